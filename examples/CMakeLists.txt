@@ -1,0 +1,16 @@
+# The polyp-cad command-line program: it composes the module's classes and holds no algorithm of
+# its own.  VTK (for meshes, .vtp files and rendering) is used here and only here.
+
+add_library(PolypCadCli STATIC
+  polyp-cad/CommandLine.cxx
+  polyp-cad/VolumeOptions.cxx
+  )
+target_include_directories(PolypCadCli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/polyp-cad)
+target_link_libraries(PolypCadCli PUBLIC LinesOfCurvature)
+
+add_executable(polyp-cad
+  polyp-cad/main.cxx
+  polyp-cad/CommandCurvature.cxx
+  )
+target_link_libraries(polyp-cad PRIVATE PolypCadCli LinesOfCurvature)
+install(TARGETS polyp-cad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,50 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#ifndef PolypCadCommands_h
+#define PolypCadCommands_h
+
+#include "CommandLine.h"
+#include "itkCTVolumeReader.h"
+
+#include <string>
+#include <vector>
+
+namespace polypcad {
+
+/** A sub-command: its arguments (after its name) in, the process exit status out. Errors are thrown:
+ * UsageError (exit 2) or any std::exception / itk::ExceptionObject (exit 1). */
+using CommandFunction = int (*)(const std::vector<std::string> & arguments);
+
+struct CommandEntry
+{
+  const char *    Name;
+  CommandFunction Run;
+  const char *    Summary;
+};
+
+/** The table of sub-commands (main.cxx). */
+const std::vector<CommandEntry> &
+Commands();
+
+int
+RunCurvature(const std::vector<std::string> & arguments);
+
+/** Declares --image IMG, --dicom DIR and --series UID on a command. */
+void
+AddVolumeOptions(CommandLine & cli);
+/** Reads the volume named by --image or --dicom (exactly one of them); decisions go to stderr. */
+itk::LinesOfCurvature::CTImageType::Pointer
+ReadVolume(const CommandLine & cli);
+
+} // namespace polypcad
+
+#endif

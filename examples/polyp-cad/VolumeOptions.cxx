@@ -1,0 +1,39 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "Commands.h"
+
+#include <iostream>
+
+namespace polypcad {
+
+void
+AddVolumeOptions(CommandLine & cli)
+{
+  cli.AddOption("image", "IMG", "input volume: any file ITK reads (.nrrd, .mha, .nii.gz) or a DICOM series folder");
+  cli.AddOption("dicom", "DIR", "input DICOM series folder");
+  cli.AddOption("series", "UID", "with --dicom: the series to read (default: the CT series with the most slices)");
+}
+
+itk::LinesOfCurvature::CTImageType::Pointer
+ReadVolume(const CommandLine & cli)
+{
+  if (cli.Has("image") == cli.Has("dicom"))
+  {
+    throw UsageError("give exactly one of --image IMG and --dicom DIR");
+  }
+  itk::LinesOfCurvature::CTReadOptions options;
+  options.SeriesUID = cli.Get("series");
+  options.Log = &std::cerr;
+  return itk::LinesOfCurvature::ReadCTVolume(cli.Has("image") ? cli.Get("image") : cli.Get("dicom"), options);
+}
+
+} // namespace polypcad

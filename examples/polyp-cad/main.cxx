@@ -1,0 +1,83 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// polyp-cad: computer-aided detection of colonic polyps in CT colonography with lines of curvature.
+#include "Commands.h"
+#include "itkMacro.h"
+
+#include <iostream>
+
+namespace polypcad {
+const std::vector<CommandEntry> &
+Commands()
+{
+  static const std::vector<CommandEntry> table = {
+    { "curvature", RunCurvature, "principal curvatures and directions of the iso-surface at given points" },
+  };
+  return table;
+}
+} // namespace polypcad
+
+namespace {
+void
+PrintOverview(std::ostream & out)
+{
+  out << "usage: polyp-cad COMMAND [options]   (polyp-cad COMMAND --help for its options)\n\ncommands:\n";
+  for (const auto & c : polypcad::Commands())
+  {
+    std::string name = std::string("  ") + c.Name;
+    name.resize(16, ' ');
+    out << name << c.Summary << "\n";
+  }
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help")
+  {
+    PrintOverview(argc < 2 ? std::cerr : std::cout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string        command = argv[1];
+  std::vector<std::string> arguments(argv + 2, argv + argc);
+  for (const auto & c : polypcad::Commands())
+  {
+    if (command != c.Name)
+    {
+      continue;
+    }
+    try
+    {
+      return c.Run(arguments);
+    }
+    catch (const polypcad::UsageError & e)
+    {
+      std::cerr << "polyp-cad " << command << ": " << e.what() << " (see polyp-cad " << command << " --help)"
+                << std::endl;
+      return 2;
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      std::cerr << "polyp-cad " << command << ": error: " << e.GetDescription() << std::endl;
+      return 1;
+    }
+    catch (const std::exception & e)
+    {
+      std::cerr << "polyp-cad " << command << ": error: " << e.what() << std::endl;
+      return 1;
+    }
+  }
+  std::cerr << "polyp-cad: unknown command '" << command << "'\n";
+  PrintOverview(std::cerr);
+  return 2;
+}

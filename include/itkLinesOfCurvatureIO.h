@@ -1,0 +1,76 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#ifndef itkLinesOfCurvatureIO_h
+#define itkLinesOfCurvatureIO_h
+
+#include "LinesOfCurvatureExport.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+/** Reads a points file: a header line naming the columns x, y, z (in any order, other columns ignored),
+ * then one point per line in mm.  Blank lines and lines starting with '#' are skipped.  Throws
+ * itk::ExceptionObject with the file name and line number on a missing header column, a bad number,
+ * a missing field or a non-finite value. */
+LinesOfCurvature_EXPORT std::vector<std::array<double, 3>>
+                        ReadPointsCsv(const std::string & fileName);
+
+/** The same, from text already in memory (`sourceName` names it in messages). */
+LinesOfCurvature_EXPORT std::vector<std::array<double, 3>>
+                        ParsePointsCsv(const std::string & text, const std::string & sourceName);
+
+/** \class AtomicFileWriter
+ * \brief Writes a file under a temporary name beside the target and renames it into place on Commit():
+ * a reader never sees a half-written file, and a failed or interrupted run leaves the old file (or no
+ * file) behind.  The destructor removes an uncommitted temporary. */
+class LinesOfCurvature_EXPORT AtomicFileWriter
+{
+public:
+  explicit AtomicFileWriter(std::string target);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter &) = delete;
+  AtomicFileWriter &
+  operator=(const AtomicFileWriter &) = delete;
+
+  /** Path of the temporary file to write. */
+  const std::string &
+  GetTemporaryPath() const
+  {
+    return m_Temporary;
+  }
+  const std::string &
+  GetTarget() const
+  {
+    return m_Target;
+  }
+  /** Renames the temporary onto the target; throws when that fails. */
+  void
+  Commit();
+
+private:
+  std::string m_Target;
+  std::string m_Temporary;
+  bool        m_Committed{ false };
+};
+
+/** Writes `contents` to `fileName` through an AtomicFileWriter. */
+LinesOfCurvature_EXPORT void
+WriteTextFileAtomically(const std::string & fileName, const std::string & contents);
+
+} // end namespace LinesOfCurvature
+} // end namespace itk
+
+#endif

@@ -1,0 +1,10 @@
+set(LinesOfCurvature_SRCS
+  itkSurfaceCurvatureMath.cxx
+  itkGaussianDerivativeField.cxx
+  itkIsoSurfaceEvaluator.cxx
+  itkNarrowBandVoxels.cxx
+  itkLinesOfCurvatureIO.cxx
+  itkCTVolumeReader.cxx
+  )
+
+itk_module_add_library(LinesOfCurvature ${LinesOfCurvature_SRCS})

@@ -1,0 +1,301 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkIsoSurfaceEvaluator.h"
+
+#include <cmath>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+const char *
+InterpolationModeName(InterpolationMode mode)
+{
+  return mode == InterpolationMode::Cubic ? "cubic" : "linear";
+}
+
+namespace {
+/** Interpolation taps along one axis: first voxel index and weights. */
+struct Taps
+{
+  long         First{ 0 };
+  unsigned int Count{ 2 };
+  double       W[4]{ 0.0, 0.0, 0.0, 0.0 };
+};
+
+/** Keys' cubic convolution kernel with a = -1/2. */
+double
+Keys(double t)
+{
+  t = std::abs(t);
+  if (t < 1.0)
+  {
+    return (1.5 * t - 2.5) * t * t + 1.0;
+  }
+  if (t < 2.0)
+  {
+    return ((-0.5 * t + 2.5) * t - 4.0) * t + 2.0;
+  }
+  return 0.0;
+}
+
+Taps
+MakeTaps(double x, std::size_t n, InterpolationMode mode)
+{
+  Taps taps;
+  // Keep the base voxel inside the grid so that the last voxel interpolates with weight 1.
+  long base = static_cast<long>(std::floor(x));
+  if (base >= static_cast<long>(n) - 1)
+  {
+    base = static_cast<long>(n) - 2;
+  }
+  if (base < 0)
+  {
+    base = 0;
+  }
+  const double f = x - base;
+  if (mode == InterpolationMode::Linear || n < 2)
+  {
+    taps.First = base;
+    taps.Count = n < 2 ? 1 : 2;
+    taps.W[0] = n < 2 ? 1.0 : 1.0 - f;
+    taps.W[1] = f;
+    return taps;
+  }
+  taps.First = base - 1;
+  taps.Count = 4;
+  for (unsigned int t = 0; t < 4; ++t)
+  {
+    taps.W[t] = Keys(f - (static_cast<double>(t) - 1.0));
+  }
+  return taps;
+}
+} // namespace
+
+IsoSurfaceEvaluator::IsoSurfaceEvaluator(const GaussianDerivativeField & field,
+                                         InterpolationMode               interpolation,
+                                         SurfaceSource                   source,
+                                         const GeometryTolerances &      tolerances)
+    : m_Field(field)
+    , m_Interpolation(interpolation)
+    , m_Source(source)
+    , m_Tolerances(tolerances)
+{}
+
+bool
+IsoSurfaceEvaluator::IsInside(const PointType & point) const
+{
+  const auto   index = m_Field.GetGeometry().PointToIndex(point);
+  const auto & n = m_Field.GetGeometry().Size;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    const double tolerance = 1e-9;
+    if (!(index[a] >= -tolerance && index[a] <= static_cast<double>(n[a]) - 1.0 + tolerance))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+double
+IsoSurfaceEvaluator::RawInterpolated(const std::array<double, 3> & index) const
+{
+  const auto & n = m_Field.GetGeometry().Size;
+  const Taps   tx = MakeTaps(index[0], n[0], m_Interpolation);
+  const Taps   ty = MakeTaps(index[1], n[1], m_Interpolation);
+  const Taps   tz = MakeTaps(index[2], n[2], m_Interpolation);
+  double       sum = 0.0;
+  for (unsigned int c = 0; c < tz.Count; ++c)
+  {
+    for (unsigned int b = 0; b < ty.Count; ++b)
+    {
+      double line = 0.0;
+      for (unsigned int a = 0; a < tx.Count; ++a)
+      {
+        line += tx.W[a] * m_Field.RawValue(tx.First + a, ty.First + b, tz.First + c);
+      }
+      sum += tz.W[c] * ty.W[b] * line;
+    }
+  }
+  return sum;
+}
+
+void
+IsoSurfaceEvaluator::ChannelsInterpolated(const std::array<double, 3> & index, double * channels) const
+{
+  const auto & n = m_Field.GetGeometry().Size;
+  const Taps   tx = MakeTaps(index[0], n[0], m_Interpolation);
+  const Taps   ty = MakeTaps(index[1], n[1], m_Interpolation);
+  const Taps   tz = MakeTaps(index[2], n[2], m_Interpolation);
+  for (unsigned int ch = 0; ch < NumberOfDerivativeChannels; ++ch)
+  {
+    channels[ch] = 0.0;
+  }
+  for (unsigned int c = 0; c < tz.Count; ++c)
+  {
+    for (unsigned int b = 0; b < ty.Count; ++b)
+    {
+      const double wbc = tz.W[c] * ty.W[b];
+      for (unsigned int a = 0; a < tx.Count; ++a)
+      {
+        const double  w = wbc * tx.W[a];
+        const float * v = m_Field.VoxelChannels(tx.First + a, ty.First + b, tz.First + c);
+        for (unsigned int ch = 0; ch < NumberOfDerivativeChannels; ++ch)
+        {
+          channels[ch] += w * v[ch];
+        }
+      }
+    }
+  }
+}
+
+bool
+IsoSurfaceEvaluator::Derivatives(const PointType & point, SurfaceDerivatives & out) const
+{
+  if (!IsInside(point))
+  {
+    return false;
+  }
+  double channels[NumberOfDerivativeChannels];
+  ChannelsInterpolated(m_Field.GetGeometry().PointToIndex(point), channels);
+  out = m_Field.ToPhysical(channels);
+  return true;
+}
+
+SurfaceGeometry
+IsoSurfaceEvaluator::Evaluate(const PointType & point) const
+{
+  SurfaceDerivatives d;
+  if (!Derivatives(point, d))
+  {
+    SurfaceGeometry outside;
+    outside.Status = GeometryStatus::Outside;
+    return outside;
+  }
+  return ComputeSurfaceGeometry(d, m_Tolerances);
+}
+
+double
+IsoSurfaceEvaluator::Value(const PointType & point) const
+{
+  const auto index = m_Field.GetGeometry().PointToIndex(point);
+  if (m_Source == SurfaceSource::Input)
+  {
+    return RawInterpolated(index);
+  }
+  double channels[NumberOfDerivativeChannels];
+  ChannelsInterpolated(index, channels);
+  return channels[0];
+}
+
+ProjectionResult
+IsoSurfaceEvaluator::Project(const PointType & point, double isoValue, double step, double maximumDistance) const
+{
+  ProjectionResult result;
+  result.Point = point;
+  SurfaceDerivatives d;
+  if (!Derivatives(point, d))
+  {
+    result.Status = GeometryStatus::Outside;
+    return result;
+  }
+  const double start = Value(point) - isoValue;
+  if (start == 0.0)
+  {
+    result.Success = true;
+    return result;
+  }
+  const double gradientMagnitude = d.Gradient.GetNorm();
+  if (!(gradientMagnitude > m_Tolerances.MinimumGradientMagnitude) || !(step > 0.0))
+  {
+    result.Status = GeometryStatus::Flat;
+    return result;
+  }
+  // March towards the iso-value: up the gradient when below it, down when above.
+  const double sign = start < 0.0 ? 1.0 : -1.0;
+  PointType    direction;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    direction[a] = sign * d.Gradient[a] / gradientMagnitude;
+  }
+  auto along = [&](double t) {
+    PointType p;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      p[a] = point[a] + t * direction[a];
+    }
+    return p;
+  };
+
+  const unsigned int maximumSteps = static_cast<unsigned int>(std::ceil(maximumDistance / step));
+  double             t1 = 0.0;
+  double             v1 = start;
+  for (unsigned int s = 1; s <= maximumSteps; ++s)
+  {
+    const double    t2 = s * step;
+    const PointType p2 = along(t2);
+    if (!IsInside(p2))
+    {
+      result.Status = GeometryStatus::Outside;
+      return result;
+    }
+    const double v2 = Value(p2) - isoValue;
+    if (v2 == 0.0 || (v1 < 0.0) != (v2 < 0.0))
+    {
+      result.Steps = s;
+      // The paper's linear interpolation between the bracketing values ...
+      double a = t1, fa = v1, b = t2, fb = v2;
+      double t = a + (fa / (fa - fb)) * (b - a);
+      // ... refined by regula falsi (Illinois variant) inside the bracket.
+      int side = 0;
+      for (int iteration = 0; iteration < 3 && fb != 0.0; ++iteration)
+      {
+        const double ft = Value(along(t)) - isoValue;
+        if (ft == 0.0)
+        {
+          break;
+        }
+        if ((ft < 0.0) == (fa < 0.0))
+        {
+          a = t;
+          fa = ft;
+          if (side == -1)
+          {
+            fb *= 0.5;
+          }
+          side = -1;
+        }
+        else
+        {
+          b = t;
+          fb = ft;
+          if (side == 1)
+          {
+            fa *= 0.5;
+          }
+          side = 1;
+        }
+        t = a + (fa / (fa - fb)) * (b - a);
+      }
+      result.Point = along(t);
+      result.Success = true;
+      return result;
+    }
+    t1 = t2;
+    v1 = v2;
+  }
+  result.Steps = maximumSteps;
+  return result;
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk

@@ -1,0 +1,190 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkLinesOfCurvatureIO.h"
+#include "itkMacro.h"
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+namespace {
+std::vector<std::string>
+SplitFields(const std::string & line)
+{
+  std::vector<std::string> fields;
+  std::string              field;
+  std::istringstream       in(line);
+  while (std::getline(in, field, ','))
+  {
+    const auto first = field.find_first_not_of(" \t\r");
+    const auto last = field.find_last_not_of(" \t\r");
+    fields.push_back(first == std::string::npos ? std::string() : field.substr(first, last - first + 1));
+  }
+  if (!line.empty() && line.back() == ',')
+  {
+    fields.emplace_back();
+  }
+  return fields;
+}
+} // namespace
+
+std::vector<std::array<double, 3>>
+ParsePointsCsv(const std::string & text, const std::string & sourceName)
+{
+  std::istringstream                 in(text);
+  std::string                        line;
+  std::vector<std::array<double, 3>> points;
+  int                                column[3] = { -1, -1, -1 };
+  bool                               haveHeader = false;
+  std::size_t                        lineNumber = 0;
+  while (std::getline(in, line))
+  {
+    ++lineNumber;
+    if (!line.empty() && line.back() == '\r')
+    {
+      line.pop_back();
+    }
+    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
+    {
+      continue;
+    }
+    const auto fields = SplitFields(line);
+    if (!haveHeader)
+    {
+      for (std::size_t f = 0; f < fields.size(); ++f)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          if (fields[f] == std::string(1, "xyz"[a]))
+          {
+            column[a] = static_cast<int>(f);
+          }
+        }
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        if (column[a] < 0)
+        {
+          itkGenericExceptionMacro(<< sourceName << ":" << lineNumber
+                                   << ": the header must name the columns x,y,z (got \"" << line << "\")");
+        }
+      }
+      haveHeader = true;
+      continue;
+    }
+    std::array<double, 3> p{};
+    for (int a = 0; a < 3; ++a)
+    {
+      if (static_cast<std::size_t>(column[a]) >= fields.size() || fields[column[a]].empty())
+      {
+        itkGenericExceptionMacro(<< sourceName << ":" << lineNumber << ": missing value for "
+                                 << "xyz"[a]);
+      }
+      const std::string & s = fields[column[a]];
+      char *              end = nullptr;
+      errno = 0;
+      const double v = std::strtod(s.c_str(), &end);
+      if (end == s.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+      {
+        itkGenericExceptionMacro(<< sourceName << ":" << lineNumber << ": \"" << s
+                                 << "\" is not a finite number (column "
+                                 << "xyz"[a] << ")");
+      }
+      p[a] = v;
+    }
+    points.push_back(p);
+  }
+  if (!haveHeader)
+  {
+    itkGenericExceptionMacro(<< sourceName << ": empty points file (expected a header x,y,z)");
+  }
+  return points;
+}
+
+std::vector<std::array<double, 3>>
+ReadPointsCsv(const std::string & fileName)
+{
+  std::ifstream in(fileName, std::ios::binary);
+  if (!in)
+  {
+    itkGenericExceptionMacro(<< fileName << ": cannot open points file (" << std::strerror(errno) << ")");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParsePointsCsv(text.str(), fileName);
+}
+
+AtomicFileWriter::AtomicFileWriter(std::string target)
+    : m_Target(std::move(target))
+{
+  static std::atomic<unsigned long> counter{ 0 };
+  const auto                        slash = m_Target.find_last_of('/');
+  const std::string                 dir = slash == std::string::npos ? std::string() : m_Target.substr(0, slash + 1);
+  const std::string                 base = slash == std::string::npos ? m_Target : m_Target.substr(slash + 1);
+  std::ostringstream                name;
+  name << dir << "." << base << ".tmp." << ::getpid() << "." << counter++;
+  m_Temporary = name.str();
+}
+
+AtomicFileWriter::~AtomicFileWriter()
+{
+  if (!m_Committed)
+  {
+    std::remove(m_Temporary.c_str());
+  }
+}
+
+void
+AtomicFileWriter::Commit()
+{
+  if (std::rename(m_Temporary.c_str(), m_Target.c_str()) != 0)
+  {
+    const std::string reason = std::strerror(errno);
+    std::remove(m_Temporary.c_str());
+    m_Committed = true;
+    itkGenericExceptionMacro(<< m_Target << ": cannot write (" << reason << ")");
+  }
+  m_Committed = true;
+}
+
+void
+WriteTextFileAtomically(const std::string & fileName, const std::string & contents)
+{
+  AtomicFileWriter writer(fileName);
+  {
+    std::ofstream out(writer.GetTemporaryPath(), std::ios::binary);
+    if (!out)
+    {
+      itkGenericExceptionMacro(<< fileName << ": cannot write (" << std::strerror(errno) << ")");
+    }
+    out << contents;
+    out.flush();
+    if (!out)
+    {
+      itkGenericExceptionMacro(<< fileName << ": write failed");
+    }
+  }
+  writer.Commit();
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk
