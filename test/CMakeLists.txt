@@ -7,3 +7,16 @@ set(LinesOfCurvatureGTests
   itkIsoSurfaceEvaluatorGTest.cxx
   )
 CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureGTests}")
+
+# Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
+add_executable(itkPrincipalCurvatureBenchmark itkPrincipalCurvatureBenchmark.cxx)
+target_link_libraries(itkPrincipalCurvatureBenchmark ${LinesOfCurvature-Test_LIBRARIES})
+
+# Command-line tests: small volumes written at test time, the program run as a user would.
+add_executable(itkMakeTestVolume itkMakeTestVolume.cxx)
+target_link_libraries(itkMakeTestVolume ${LinesOfCurvature-Test_LIBRARIES})
+if(TARGET polyp-cad)
+  itk_add_test(NAME polypCadCurvatureCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/curvature.sh $<TARGET_FILE:polyp-cad>
+      $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-curvature)
+endif()
