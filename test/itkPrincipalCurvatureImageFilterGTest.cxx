@@ -307,3 +307,31 @@ TEST(PrincipalCurvatureImageFilter, ShapeIndexOfSphereIsCap)
   EXPECT_NEAR(shapeIndex->GetOutput()->GetPixel(index), 1.0, 1e-3);
   EXPECT_NEAR(curvedness->GetOutput()->GetPixel(index), 1.0 / 8.5, 3e-3);
 }
+
+TEST(PrincipalCurvatureImageFilter, IdenticalWhateverTheThreadCount)
+{
+  Grid g;
+  g.Size = { { 40, 36, 30 } };
+  g.Origin = { { -19.5, -17.5, -14.5 } };
+  auto image = Render(Ellipsoid({ { 0, 0, 0 } }, 14.0, 11.0, 9.0), g, 1.0, -1000.0, 0.0, 20.0, 5);
+  for (bool narrow : { false, true })
+  {
+    std::vector<std::vector<float>> results;
+    for (unsigned int threads : { 1u, 2u, 5u })
+    {
+      auto filter = FilterType::New();
+      filter->SetInput(image);
+      filter->SetUseNarrowBand(narrow);
+      filter->SetNumberOfWorkUnits(threads);
+      filter->Update();
+      const float *      k = reinterpret_cast<const float *>(filter->GetOutput()->GetBufferPointer());
+      const float *      e = reinterpret_cast<const float *>(filter->GetMaximumDirectionOutput()->GetBufferPointer());
+      const std::size_t  n = image->GetBufferedRegion().GetNumberOfPixels();
+      std::vector<float> all(k, k + 2 * n);
+      all.insert(all.end(), e, e + 3 * n);
+      results.push_back(all);
+    }
+    EXPECT_EQ(results[0], results[1]) << (narrow ? "narrow band" : "full volume");
+    EXPECT_EQ(results[0], results[2]) << (narrow ? "narrow band" : "full volume");
+  }
+}
