@@ -12,8 +12,8 @@ if(NOT ITK_SOURCE_DIR)
     include(ITKModuleExternal)
   else()
     # An installed ITK without ITKModuleExternal (Debian's libinsighttoolkit5-dev):
-    # our own small driver reads itk-module.cmake and defines the few macros used below.
-    include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/LinesOfCurvatureStandalone.cmake)
+    # our own small driver (src/cmake/) reads itk-module.cmake and defines the few macros used below.
+    include(${CMAKE_CURRENT_SOURCE_DIR}/src/cmake/LinesOfCurvatureStandalone.cmake)
   endif()
 else()
   # Inside an ITK source tree, as a remote module.
