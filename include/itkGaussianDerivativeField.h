@@ -134,6 +134,14 @@ public:
     return AxisFrameToPhysical(channels, m_Geometry.Direction);
   }
 
+  /** Cubic B-spline interpolation coefficient of voxel (i, j, k) (clamped to the grid): the raw volume
+   * filtered with the inverse of the sampled cubic B-spline, sqrt(3) z^|n| with z = sqrt(3) - 2,
+   * truncated at |n| <= 12 voxels per axis (|z|^12 < 2e-7).  Computed in 8^3 blocks on first use, kept,
+   * thread-safe like VoxelChannels.  Interpolating these with the cubic B-spline reproduces the voxels
+   * exactly and is C2 between them. */
+  float
+  BSplineCoefficient(long i, long j, long k) const;
+
   /** Number of blocks computed and kept so far. */
   std::size_t
   GetNumberOfCachedBlocks() const;
@@ -146,6 +154,7 @@ private:
   std::array<std::vector<double>, 3>        m_Kernel[3]; // [order][axis] -> taps -r..r
   std::array<std::size_t, 3>                m_NumberOfBlocks{};
   mutable std::vector<std::atomic<float *>> m_Blocks;
+  mutable std::vector<std::atomic<float *>> m_CoefficientBlocks;
 };
 
 } // end namespace LinesOfCurvature

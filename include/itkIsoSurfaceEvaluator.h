@@ -24,7 +24,9 @@ namespace LinesOfCurvature {
 enum class InterpolationMode : std::uint8_t
 {
   Linear = 0, ///< trilinear, as in the paper (§4.2.2)
-  Cubic = 1   ///< Keys cubic convolution (a = -1/2) over 4 x 4 x 4 voxels: C1-continuous, exact on quadratics
+  /** Values: cubic B-spline interpolation of the prefiltered voxels (C2, exact at the voxels); derivatives:
+   * Keys cubic convolution (a = -1/2) of the derivative voxels (C1, exact on quadratics). 4 x 4 x 4 voxels. */
+  Cubic = 1
 };
 
 /** Which iso-surface points are projected onto (DESIGN.md). */

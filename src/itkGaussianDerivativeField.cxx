@@ -157,7 +157,12 @@ GaussianDerivativeField::GaussianDerivativeField(const float * voxels, const Vol
     m_NumberOfBlocks[a] = (geometry.Size[a] + B - 1) / B;
   }
   m_Blocks = std::vector<std::atomic<float *>>(m_NumberOfBlocks[0] * m_NumberOfBlocks[1] * m_NumberOfBlocks[2]);
+  m_CoefficientBlocks = std::vector<std::atomic<float *>>(m_Blocks.size());
   for (auto & b : m_Blocks)
+  {
+    b.store(nullptr, std::memory_order_relaxed);
+  }
+  for (auto & b : m_CoefficientBlocks)
   {
     b.store(nullptr, std::memory_order_relaxed);
   }
@@ -166,6 +171,10 @@ GaussianDerivativeField::GaussianDerivativeField(const float * voxels, const Vol
 GaussianDerivativeField::~GaussianDerivativeField()
 {
   for (auto & b : m_Blocks)
+  {
+    delete[] b.load();
+  }
+  for (auto & b : m_CoefficientBlocks)
   {
     delete[] b.load();
   }
@@ -289,31 +298,106 @@ GaussianDerivativeField::ComputeBlock(std::size_t bi, std::size_t bj, std::size_
   }
 }
 
+namespace {
+constexpr int BSplineRadius = 12;
+
+/** Taps -12..12 of the inverse of the sampled cubic B-spline [1/6, 2/3, 1/6]. */
+const std::vector<double> &
+BSplinePrefilter()
+{
+  static const std::vector<double> taps = [] {
+    const double        z = std::sqrt(3.0) - 2.0;
+    std::vector<double> t(2 * BSplineRadius + 1);
+    for (int n = -BSplineRadius; n <= BSplineRadius; ++n)
+    {
+      t[n + BSplineRadius] = std::sqrt(3.0) * std::pow(z, std::abs(n));
+    }
+    return t;
+  }();
+  return taps;
+}
+
+/** Atomic lazy block slot: computes with `compute` on first use. */
+template <typename TCompute>
+float *
+LazyBlock(std::atomic<float *> & slot, std::size_t count, TCompute compute)
+{
+  float * block = slot.load(std::memory_order_acquire);
+  if (block != nullptr)
+  {
+    return block;
+  }
+  auto fresh = std::make_unique<float[]>(count);
+  compute(fresh.get());
+  float * expected = nullptr;
+  if (slot.compare_exchange_strong(expected, fresh.get(), std::memory_order_acq_rel))
+  {
+    return fresh.release();
+  }
+  return expected; // another thread stored the same numbers first
+}
+} // namespace
+
 const float *
 GaussianDerivativeField::VoxelChannels(long i, long j, long k) const
 {
-  const auto &           n = m_Geometry.Size;
-  const std::size_t      ci = static_cast<std::size_t>(Clamp(i, n[0]));
-  const std::size_t      cj = static_cast<std::size_t>(Clamp(j, n[1]));
-  const std::size_t      ck = static_cast<std::size_t>(Clamp(k, n[2]));
-  const std::size_t      bi = ci / B, bj = cj / B, bk = ck / B;
-  std::atomic<float *> & slot = m_Blocks[(bk * m_NumberOfBlocks[1] + bj) * m_NumberOfBlocks[0] + bi];
-  float *                block = slot.load(std::memory_order_acquire);
-  if (block == nullptr)
-  {
-    auto fresh = std::make_unique<float[]>(BlockVoxels * NumberOfDerivativeChannels);
-    ComputeBlock(bi, bj, bk, fresh.get());
-    float * expected = nullptr;
-    if (slot.compare_exchange_strong(expected, fresh.get(), std::memory_order_acq_rel))
-    {
-      block = fresh.release();
-    }
-    else
-    {
-      block = expected; // another thread stored the same numbers first
-    }
-  }
+  const auto &      n = m_Geometry.Size;
+  const std::size_t ci = static_cast<std::size_t>(Clamp(i, n[0]));
+  const std::size_t cj = static_cast<std::size_t>(Clamp(j, n[1]));
+  const std::size_t ck = static_cast<std::size_t>(Clamp(k, n[2]));
+  const std::size_t bi = ci / B, bj = cj / B, bk = ck / B;
+  float *           block = LazyBlock(m_Blocks[(bk * m_NumberOfBlocks[1] + bj) * m_NumberOfBlocks[0] + bi],
+                            BlockVoxels * NumberOfDerivativeChannels,
+                            [&](float * out) { ComputeBlock(bi, bj, bk, out); });
   return block + (((ck % B) * B + (cj % B)) * B + (ci % B)) * NumberOfDerivativeChannels;
+}
+
+
+float
+GaussianDerivativeField::BSplineCoefficient(long i, long j, long k) const
+{
+  const auto &      n = m_Geometry.Size;
+  const std::size_t ci = static_cast<std::size_t>(Clamp(i, n[0]));
+  const std::size_t cj = static_cast<std::size_t>(Clamp(j, n[1]));
+  const std::size_t ck = static_cast<std::size_t>(Clamp(k, n[2]));
+  const std::size_t bi = ci / B, bj = cj / B, bk = ck / B;
+  float *           block = LazyBlock(
+    m_CoefficientBlocks[(bk * m_NumberOfBlocks[1] + bj) * m_NumberOfBlocks[0] + bi], BlockVoxels, [&](float * out) {
+      // Separable prefilter over the block plus 12 voxels each side: along i, then j, then k.
+      const auto & h = BSplinePrefilter();
+      const long   r = BSplineRadius, p = B + 2 * r;
+      const long   x0 = static_cast<long>(bi * B) - r, y0 = static_cast<long>(bj * B) - r,
+                 z0 = static_cast<long>(bk * B) - r;
+      std::vector<double> a(static_cast<std::size_t>(p * p) * B), b(static_cast<std::size_t>(p) * B * B);
+      for (long z = 0; z < p; ++z)
+        for (long y = 0; y < p; ++y)
+          for (unsigned int x = 0; x < B; ++x)
+          {
+            double s = 0.0;
+            for (long t = 0; t <= 2 * r; ++t)
+              s += h[t] * RawValue(x0 + r + x - r + t, y0 + y, z0 + z);
+            a[(z * p + y) * B + x] = s;
+          }
+      for (long z = 0; z < p; ++z)
+        for (unsigned int y = 0; y < B; ++y)
+          for (unsigned int x = 0; x < B; ++x)
+          {
+            double s = 0.0;
+            for (long t = 0; t <= 2 * r; ++t)
+              s += h[t] * a[(z * p + y + t) * B + x];
+            b[(z * B + y) * B + x] = s;
+          }
+      for (unsigned int z = 0; z < B; ++z)
+        for (unsigned int y = 0; y < B; ++y)
+          for (unsigned int x = 0; x < B; ++x)
+          {
+            double s = 0.0;
+            for (long t = 0; t <= 2 * r; ++t)
+              s += h[t] * b[((z + t) * B + y) * B + x];
+            out[(z * B + y) * B + x] = static_cast<float>(s);
+          }
+    });
+  return block[((ck % B) * B + (cj % B)) * B + (ci % B)];
 }
 
 SurfaceDerivatives

@@ -11,6 +11,7 @@
  *=========================================================================*/
 #include "itkIsoSurfaceEvaluator.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace itk {
@@ -78,6 +79,23 @@ MakeTaps(double x, std::size_t n, InterpolationMode mode)
   }
   return taps;
 }
+/** Cubic B-spline weights of the four coefficients around x. */
+Taps
+MakeBSplineTaps(double x, std::size_t n)
+{
+  Taps taps;
+  long base = static_cast<long>(std::floor(x));
+  base = std::max(0L, std::min(base, static_cast<long>(n) - 2));
+  const double f = x - base;
+  taps.First = base - 1;
+  taps.Count = 4;
+  const double g = 1.0 - f;
+  taps.W[0] = g * g * g / 6.0;
+  taps.W[1] = (3.0 * f * f * f - 6.0 * f * f + 4.0) / 6.0;
+  taps.W[2] = (-3.0 * f * f * f + 3.0 * f * f + 3.0 * f + 1.0) / 6.0;
+  taps.W[3] = f * f * f / 6.0;
+  return taps;
+}
 } // namespace
 
 IsoSurfaceEvaluator::IsoSurfaceEvaluator(const GaussianDerivativeField & field,
@@ -110,10 +128,33 @@ double
 IsoSurfaceEvaluator::RawInterpolated(const std::array<double, 3> & index) const
 {
   const auto & n = m_Field.GetGeometry().Size;
-  const Taps   tx = MakeTaps(index[0], n[0], m_Interpolation);
-  const Taps   ty = MakeTaps(index[1], n[1], m_Interpolation);
-  const Taps   tz = MakeTaps(index[2], n[2], m_Interpolation);
-  double       sum = 0.0;
+  if (m_Interpolation == InterpolationMode::Cubic && n[0] >= 2 && n[1] >= 2 && n[2] >= 2)
+  {
+    // Values: cubic B-spline interpolation of the prefiltered voxels (exact at voxels, C2, fourth order).
+    Taps t[3];
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      t[a] = MakeBSplineTaps(index[a], n[a]);
+    }
+    double sum = 0.0;
+    for (unsigned int c = 0; c < 4; ++c)
+    {
+      for (unsigned int b = 0; b < 4; ++b)
+      {
+        double line = 0.0;
+        for (unsigned int a = 0; a < 4; ++a)
+        {
+          line += t[0].W[a] * m_Field.BSplineCoefficient(t[0].First + a, t[1].First + b, t[2].First + c);
+        }
+        sum += t[2].W[c] * t[1].W[b] * line;
+      }
+    }
+    return sum;
+  }
+  const Taps tx = MakeTaps(index[0], n[0], m_Interpolation);
+  const Taps ty = MakeTaps(index[1], n[1], m_Interpolation);
+  const Taps tz = MakeTaps(index[2], n[2], m_Interpolation);
+  double     sum = 0.0;
   for (unsigned int c = 0; c < tz.Count; ++c)
   {
     for (unsigned int b = 0; b < ty.Count; ++b)

@@ -98,13 +98,30 @@ TEST_P(EvaluatorAccuracy, ProjectionLandsOnTheInputSurface)
     }
   }
   std::cout << InterpolationModeName(GetParam()) << ": projection worst distance " << worst << " mm" << std::endl;
-  EXPECT_LE(worst, GetParam() == InterpolationMode::Cubic ? 0.02 : 0.05);
+  EXPECT_LE(worst, GetParam() == InterpolationMode::Cubic ? 0.01 : 0.05);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes,
                          EvaluatorAccuracy,
                          ::testing::Values(InterpolationMode::Linear, InterpolationMode::Cubic),
                          [](const auto & info) { return std::string(InterpolationModeName(info.param)); });
+
+TEST(IsoSurfaceEvaluator, CubicValuesInterpolateTheVoxels)
+{
+  // The B-spline prefilter makes the cubic interpolation pass through every voxel value.
+  TorusFixture            f;
+  GaussianDerivativeField field(f.image->GetBufferPointer(), f.geometry, 1.0);
+  IsoSurfaceEvaluator     evaluator(field, InterpolationMode::Cubic);
+  double                  worst = 0.0;
+  for (long k = 2; k < 24; k += 3)
+    for (long j = 2; j < 62; j += 7)
+      for (long i = 2; i < 62; i += 5)
+      {
+        const auto p = f.geometry.IndexToPoint({ { double(i), double(j), double(k) } });
+        worst = std::max(worst, std::abs(evaluator.Value(p) - field.RawValue(i, j, k)));
+      }
+  EXPECT_LT(worst, 0.05); // HU, on a contrast of 1000
+}
 
 TEST(IsoSurfaceEvaluator, SmoothedSurfaceShrinksInsideConvexTube)
 {
