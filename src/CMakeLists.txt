@@ -5,6 +5,8 @@ set(LinesOfCurvature_SRCS
   itkNarrowBandVoxels.cxx
   itkLinesOfCurvatureIO.cxx
   itkCTVolumeReader.cxx
+  itkCurvatureLineTracer.cxx
+  itkStreamlineWriters.cxx
   )
 
 itk_module_add_library(LinesOfCurvature ${LinesOfCurvature_SRCS})

@@ -1,0 +1,180 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#ifndef itkCurvatureLineTracer_h
+#define itkCurvatureLineTracer_h
+
+#include "LinesOfCurvatureExport.h"
+#include "itkIsoSurfaceEvaluator.h"
+#include "itkStreamlineSet.h"
+
+#include <array>
+#include <vector>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+/** How each integration step is taken (§4.2.2). */
+enum class IntegratorType : std::uint8_t
+{
+  Euler = 0,       ///< first order, as in the paper
+  RungeKutta2 = 1, ///< midpoint rule
+  RungeKutta4 = 2  ///< classical fourth-order Runge-Kutta
+};
+
+/** "euler", "rk2", "rk4". */
+LinesOfCurvature_EXPORT const char *
+IntegratorTypeName(IntegratorType integrator);
+
+/** How far apart streamlines of one family are placed (§4.2.3). */
+enum class SeedingMode : std::uint8_t
+{
+  /** Seed distance d_s and validation distance d_v from the controlling curvature (the paper). */
+  CurvatureControlled = 0,
+  /** One fixed separation for both d_s and d_v (evenly spaced streamlines, for comparison). */
+  EvenlySpaced = 1
+};
+
+/** The tracing and seeding parameters.  Lengths in mm; `Defaults(D)` derives them from the voxel's
+ * longest diagonal D as DESIGN.md fixes them. */
+struct LinesOfCurvature_EXPORT CurvatureLineTracerParameters
+{
+  /** Iso-value of the surface (intensity units, HU for CT).  Default -650. */
+  double IsoValue{ -650.0 };
+  /** Integration scheme.  Default Euler (the paper). */
+  IntegratorType Integrator{ IntegratorType::Euler };
+  /** Projection marching step d (mm, > 0).  Default D / 20 (§4.2.2). */
+  double ProjectionStep{ 0.0 };
+  /** How far the projection of a traced point or generated seed searches for the surface (mm, > 0).
+   * Default 3 D. */
+  double ProjectionSearch{ 0.0 };
+  /** Sagitta bound epsL of a step (mm, > 0).  Default D / 10 (§4.2.2). */
+  double EpsilonL{ 0.0 };
+  /** Longest step Lmax (mm, > 0); also the step where |k| -> 0.  Default 0.3 mm (§4.2.2). */
+  double MaximumStep{ 0.3 };
+  /** Seeding bound eps1 (mm, > 0).  Default D / 10 (§4.2.3). */
+  double Epsilon1{ 0.0 };
+  /** Largest seed distance d_s and validation distance d_v (mm, > 0): both formulas grow without bound
+   * as the controlling curvature |k| -> 0, so they are clamped here.  Default: d_s at |k| = 1/16 mm^-1
+   * (the curvature of a sphere the size of the default patch), 2.4 mm for 1 mm voxels, 2.5 mm for
+   * 0.77 x 0.77 x 1.6 mm. */
+  double MaximumSpacing{ 0.0 };
+  /** Curvature-controlled (default) or evenly spaced seeding. */
+  SeedingMode Seeding{ SeedingMode::CurvatureControlled };
+  /** Separation (mm, > 0) of the evenly spaced mode, used as both d_s and d_v.  Default 2 mm. */
+  double EvenSpacing{ 2.0 };
+  /** Whether tracing is confined to the patch (a ball of PatchRadius about PatchCenter). */
+  bool                  UsePatch{ true };
+  std::array<double, 3> PatchCenter{ { 0.0, 0.0, 0.0 } };
+  /** Patch radius (mm, > 0).  Default 16 mm (§4.3). */
+  double PatchRadius{ 16.0 };
+  /** How far an initial seed (the patch centre or a given seed) may lie from the surface (mm, > 0).
+   * Default: the patch radius. */
+  double InitialSeedSearch{ 16.0 };
+  /** A point is treated as umbilic (directions undefined: the line stops there) when
+   * |k1 - k2| <= UmbilicTolerance * max(|k1|, |k2|), in [0, 1).  Default 0.02. */
+  double UmbilicTolerance{ 0.02 };
+  /** Bound on integration steps of each half of a streamline (>= 1).  Default 2000. */
+  unsigned int MaximumStepsPerHalf{ 2000 };
+  /** Bound on streamlines per family (>= 1).  Default 1000. */
+  unsigned int MaximumStreamlines{ 1000 };
+
+  /** The defaults for a voxel of longest diagonal D (mm). */
+  static CurvatureLineTracerParameters
+  Defaults(double voxelDiagonal);
+
+  /** Throws itk::ExceptionObject with a one-line message naming the first bad parameter. */
+  void
+  Validate() const;
+};
+
+/** \class CurvatureLineTracer
+ * \brief Traces lines of curvature on the implicit iso-surface of a volume (paper §4.2.2) and places
+ * them with curvature-controlled seeding and spacing (§4.2.3).  Plain C++, no pipeline.
+ *
+ * Tracing: from a seed on the surface the line is followed forwards along the family's principal
+ * direction (e1 for Maximum, e2 for Minimum, from IsoSurfaceEvaluator::Evaluate) and then backwards.
+ * The directions are line fields, so each evaluated direction is flipped to agree with the previous
+ * step's direction.  A step is Euler, midpoint (RK2) or classical RK4 of length
+ * L = StepFormulas::StepLength(k, epsL, Lmax), where k is the controlling curvature (k2 when tracing
+ * e1, k1 when tracing e2); L = Lmax wherever |k| -> 0.  Every new point is projected back onto the
+ * iso-surface with IsoSurfaceEvaluator::Project (marching step d).
+ *
+ * A half ends (StreamlineStopReason) when the next point leaves the patch or the image, cannot be
+ * projected, lies at a flat or umbilic point, would come closer than its d_v to another streamline of
+ * the family, returns within d_v of the line's own earlier points after an arc of at least 3 d_v
+ * (closed; when the forward half comes back to its seed it continues to the point of closest approach
+ * and records the miss distance as the closure gap), or after MaximumStepsPerHalf steps.
+ *
+ * Seeding: the initial seeds (patch centre or given points) are projected onto the surface and taken
+ * first.  At every point of a traced line two candidate seeds are queued at +-d_s along T x g, with
+ * d_s = StepFormulas::SeedSpacing(k, eps1, MaximumSpacing); when a candidate leaves the queue (first in,
+ * first out) it is projected and taken only if it lies in the patch, is not degenerate, and is at least
+ * d_v = StepFormulas::ValidationDistance(k, eps1, MaximumSpacing) (k at the seed) from every point of the
+ * family's streamlines.  The run ends when the queue is empty or after MaximumStreamlines streamlines.
+ * Distances are found through a uniform grid of cell MaximumSpacing (or EvenSpacing).
+ *
+ * Every loop is bounded: steps per half, streamlines per family, and the queue (at most two candidates
+ * per traced point).  Thread-safe: one tracer may trace several families concurrently; each call is
+ * sequential and deterministic. */
+class LinesOfCurvature_EXPORT CurvatureLineTracer
+{
+public:
+  using PointType = std::array<double, 3>;
+
+  struct FamilyResult
+  {
+    std::vector<Streamline> Streamlines;
+    StreamlineFamilySummary Summary;
+  };
+
+  /** Validates the parameters (throws on bad ones).  The evaluator must outlive the tracer. */
+  CurvatureLineTracer(const IsoSurfaceEvaluator & evaluator, const CurvatureLineTracerParameters & parameters);
+
+  const CurvatureLineTracerParameters &
+  GetParameters() const
+  {
+    return m_Parameters;
+  }
+
+  /** Traces one family with seeding from the initial seeds (each projected onto the surface first). */
+  FamilyResult
+  TraceFamily(StreamlineFamily family, const std::vector<PointType> & initialSeeds) const;
+
+  /** The curvature that controls step and spacing of a family: k2 for Maximum, k1 for Minimum. */
+  static double
+  ControllingCurvature(StreamlineFamily family, const SurfaceGeometry & geometry)
+  {
+    return family == StreamlineFamily::Maximum ? geometry.K2 : geometry.K1;
+  }
+  /** Step length L for a controlling curvature k. */
+  double
+  StepLength(double k) const;
+  /** Seed distance d_s for a controlling curvature k (EvenSpacing in the evenly spaced mode). */
+  double
+  SeedSpacing(double k) const;
+  /** Validation distance d_v for a controlling curvature k (EvenSpacing in the evenly spaced mode). */
+  double
+  ValidationDistance(double k) const;
+  /** True when the principal directions at this geometry are usable (status valid, not umbilic within
+   * UmbilicTolerance). */
+  bool
+  HasDirections(const SurfaceGeometry & geometry) const;
+
+private:
+  const IsoSurfaceEvaluator &   m_Evaluator;
+  CurvatureLineTracerParameters m_Parameters;
+};
+
+} // end namespace LinesOfCurvature
+} // end namespace itk
+
+#endif

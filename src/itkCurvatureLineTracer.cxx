@@ -1,0 +1,724 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkCurvatureLineTracer.h"
+#include "itkMacro.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <deque>
+#include <limits>
+#include <sstream>
+#include <unordered_map>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+const char *
+IntegratorTypeName(IntegratorType integrator)
+{
+  switch (integrator)
+  {
+    case IntegratorType::RungeKutta2:
+      return "rk2";
+    case IntegratorType::RungeKutta4:
+      return "rk4";
+    default:
+      return "euler";
+  }
+}
+
+CurvatureLineTracerParameters
+CurvatureLineTracerParameters::Defaults(double voxelDiagonal)
+{
+  CurvatureLineTracerParameters p;
+  p.ProjectionStep = voxelDiagonal / 20.0;
+  p.ProjectionSearch = 3.0 * voxelDiagonal;
+  p.EpsilonL = voxelDiagonal / 10.0;
+  p.MaximumStep = 0.3;
+  p.Epsilon1 = voxelDiagonal / 10.0;
+  p.MaximumSpacing = StepFormulas::SeedSpacing(1.0 / 16.0, p.Epsilon1, std::numeric_limits<double>::max());
+  return p;
+}
+
+namespace {
+[[noreturn]] void
+Fail(const std::string & message)
+{
+  throw ExceptionObject(__FILE__, __LINE__, message, "CurvatureLineTracerParameters::Validate");
+}
+
+bool
+PositiveFinite(double v)
+{
+  return std::isfinite(v) && v > 0.0;
+}
+} // namespace
+
+void
+CurvatureLineTracerParameters::Validate() const
+{
+  const std::pair<const char *, double> positive[] = {
+    { "ProjectionStep", ProjectionStep },
+    { "ProjectionSearch", ProjectionSearch },
+    { "EpsilonL", EpsilonL },
+    { "MaximumStep", MaximumStep },
+    { "Epsilon1", Epsilon1 },
+    { "MaximumSpacing", MaximumSpacing },
+    { "EvenSpacing", EvenSpacing },
+    { "InitialSeedSearch", InitialSeedSearch },
+  };
+  for (const auto & p : positive)
+  {
+    if (!PositiveFinite(p.second))
+    {
+      std::ostringstream m;
+      m << "streamline parameter " << p.first << " must be a finite number > 0 (got " << p.second << ")";
+      Fail(m.str());
+    }
+  }
+  if (UsePatch && !PositiveFinite(PatchRadius))
+  {
+    std::ostringstream m;
+    m << "patch radius must be > 0 mm (got " << PatchRadius << ")";
+    Fail(m.str());
+  }
+  if (!std::isfinite(IsoValue))
+  {
+    Fail("iso-value must be finite");
+  }
+  for (double c : PatchCenter)
+  {
+    if (!std::isfinite(c))
+    {
+      Fail("patch centre must be finite");
+    }
+  }
+  if (!(UmbilicTolerance >= 0.0 && UmbilicTolerance < 1.0))
+  {
+    Fail("UmbilicTolerance must lie in [0, 1)");
+  }
+  if (MaximumStepsPerHalf < 1 || MaximumStreamlines < 1)
+  {
+    Fail("MaximumStepsPerHalf and MaximumStreamlines must be >= 1");
+  }
+}
+
+CurvatureLineTracer::CurvatureLineTracer(const IsoSurfaceEvaluator &           evaluator,
+                                         const CurvatureLineTracerParameters & parameters)
+    : m_Evaluator(evaluator)
+    , m_Parameters(parameters)
+{
+  m_Parameters.Validate();
+}
+
+double
+CurvatureLineTracer::StepLength(double k) const
+{
+  return StepFormulas::StepLength(k, m_Parameters.EpsilonL, m_Parameters.MaximumStep);
+}
+
+double
+CurvatureLineTracer::SeedSpacing(double k) const
+{
+  if (m_Parameters.Seeding == SeedingMode::EvenlySpaced)
+  {
+    return m_Parameters.EvenSpacing;
+  }
+  return StepFormulas::SeedSpacing(k, m_Parameters.Epsilon1, m_Parameters.MaximumSpacing);
+}
+
+double
+CurvatureLineTracer::ValidationDistance(double k) const
+{
+  if (m_Parameters.Seeding == SeedingMode::EvenlySpaced)
+  {
+    return m_Parameters.EvenSpacing;
+  }
+  return StepFormulas::ValidationDistance(k, m_Parameters.Epsilon1, m_Parameters.MaximumSpacing);
+}
+
+bool
+CurvatureLineTracer::HasDirections(const SurfaceGeometry & g) const
+{
+  if (g.Status != GeometryStatus::Valid)
+  {
+    return false;
+  }
+  const double scale = std::max(std::abs(g.K1), std::abs(g.K2));
+  return std::abs(g.K1 - g.K2) > m_Parameters.UmbilicTolerance * scale && scale > 0.0;
+}
+
+namespace {
+using Point = std::array<double, 3>;
+
+inline Point
+Add(const Point & a, const Point & b, double t)
+{
+  return { { a[0] + t * b[0], a[1] + t * b[1], a[2] + t * b[2] } };
+}
+inline Point
+Sub(const Point & a, const Point & b)
+{
+  return { { a[0] - b[0], a[1] - b[1], a[2] - b[2] } };
+}
+inline double
+Dot(const Point & a, const Point & b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+inline double
+Norm(const Point & a)
+{
+  return std::sqrt(Dot(a, a));
+}
+inline Point
+Cross(const Point & a, const Point & b)
+{
+  return { { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] } };
+}
+inline Point
+ToPoint(const Vector<double, 3> & v)
+{
+  return { { v[0], v[1], v[2] } };
+}
+/** Distance from q to the segment [a, b]. */
+double
+SegmentDistance(const Point & q, const Point & a, const Point & b)
+{
+  const Point  ab = Sub(b, a);
+  const double len2 = Dot(ab, ab);
+  double       t = len2 > 0.0 ? Dot(Sub(q, a), ab) / len2 : 0.0;
+  t = std::min(1.0, std::max(0.0, t));
+  return Norm(Sub(q, Add(a, ab, t)));
+}
+
+StreamlineStopReason
+ReasonFromStatus(GeometryStatus status)
+{
+  switch (status)
+  {
+    case GeometryStatus::Outside:
+      return StreamlineStopReason::LeftImage;
+    case GeometryStatus::Flat:
+      return StreamlineStopReason::Flat;
+    default:
+      return StreamlineStopReason::Umbilic;
+  }
+}
+
+/** Uniform grid over the points of one family's streamlines. */
+class PointGrid
+{
+public:
+  struct Entry
+  {
+    Point        P;
+    unsigned int Line;
+    double       Arc; ///< signed arc length from the line's seed (forward > 0)
+  };
+  struct Answer
+  {
+    double OtherDistance{ std::numeric_limits<double>::infinity() }; ///< nearest point of another line
+    double SelfDistance{ std::numeric_limits<double>::infinity() };  ///< nearest far-arc point of this line
+  };
+
+  explicit PointGrid(double cell)
+      : m_Cell(cell)
+  {}
+
+  void
+  Insert(const Point & p, unsigned int line, double arc)
+  {
+    m_Entries.push_back({ p, line, arc });
+    m_Cells[Key(p)].push_back(static_cast<std::uint32_t>(m_Entries.size() - 1));
+  }
+  /** Removes the most recently inserted entry. */
+  void
+  RemoveLast()
+  {
+    auto & cell = m_Cells[Key(m_Entries.back().P)];
+    cell.pop_back();
+    m_Entries.pop_back();
+  }
+
+  /** Nearest points within `radius` (<= the cell size) of p: of other lines, and of line `line` whose
+   * arc differs from `arc` by at least `minimumArc`. */
+  Answer
+  Query(const Point & p, double radius, unsigned int line, double arc, double minimumArc) const
+  {
+    Answer             a;
+    const double       r2 = radius * radius;
+    const std::int64_t c[3] = { Coordinate(p[0]), Coordinate(p[1]), Coordinate(p[2]) };
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+    {
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+      {
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+        {
+          const auto it = m_Cells.find(Pack(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == m_Cells.end())
+          {
+            continue;
+          }
+          for (const std::uint32_t index : it->second)
+          {
+            const Entry & e = m_Entries[index];
+            const Point   d = Sub(e.P, p);
+            const double  d2 = Dot(d, d);
+            if (d2 >= r2)
+            {
+              continue;
+            }
+            if (e.Line != line)
+            {
+              a.OtherDistance = std::min(a.OtherDistance, std::sqrt(d2));
+            }
+            else if (std::abs(e.Arc - arc) >= minimumArc)
+            {
+              a.SelfDistance = std::min(a.SelfDistance, std::sqrt(d2));
+            }
+          }
+        }
+      }
+    }
+    return a;
+  }
+
+private:
+  std::int64_t
+  Coordinate(double x) const
+  {
+    return static_cast<std::int64_t>(std::floor(x / m_Cell));
+  }
+  static std::uint64_t
+  Pack(std::int64_t i, std::int64_t j, std::int64_t k)
+  {
+    const std::int64_t bias = 1 << 20;
+    const std::int64_t mask = (1 << 21) - 1;
+    return (static_cast<std::uint64_t>((i + bias) & mask) << 42) |
+           (static_cast<std::uint64_t>((j + bias) & mask) << 21) | static_cast<std::uint64_t>((k + bias) & mask);
+  }
+  std::uint64_t
+  Key(const Point & p) const
+  {
+    return Pack(Coordinate(p[0]), Coordinate(p[1]), Coordinate(p[2]));
+  }
+
+  double                                                        m_Cell;
+  std::vector<Entry>                                            m_Entries;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> m_Cells;
+};
+
+/** A queued candidate seed: not yet projected. */
+struct Candidate
+{
+  Point  P;
+  double Search;
+  bool   Initial;
+};
+
+/** State of one family's run. */
+class FamilyRun
+{
+public:
+  FamilyRun(const CurvatureLineTracer & tracer, const IsoSurfaceEvaluator & evaluator, StreamlineFamily family)
+      : m_Tracer(tracer)
+      , m_Evaluator(evaluator)
+      , m_P(tracer.GetParameters())
+      , m_Family(family)
+      , m_Grid(m_P.Seeding == SeedingMode::EvenlySpaced ? m_P.EvenSpacing : m_P.MaximumSpacing)
+  {}
+
+  CurvatureLineTracer::FamilyResult
+  Run(const std::vector<Point> & initialSeeds)
+  {
+    CurvatureLineTracer::FamilyResult result;
+    auto &                            summary = result.Summary;
+    summary.Traced = true;
+    for (const auto & s : initialSeeds)
+    {
+      m_Queue.push_back({ s, m_P.InitialSeedSearch, true });
+    }
+    bool                 initialProjected = false;
+    StreamlineStopReason lastDegenerate = StreamlineStopReason::None;
+    while (!m_Queue.empty())
+    {
+      if (result.Streamlines.size() >= m_P.MaximumStreamlines)
+      {
+        summary.ReachedMaximumStreamlines = true;
+        break;
+      }
+      const Candidate c = m_Queue.front();
+      m_Queue.pop_front();
+      ++summary.SeedsTried;
+      if (!m_Evaluator.IsInside(c.P))
+      {
+        ++summary.SeedsRejected;
+        continue;
+      }
+      const auto projected = m_Evaluator.Project(c.P, m_P.IsoValue, m_P.ProjectionStep, c.Search);
+      if (!projected.Success)
+      {
+        ++summary.SeedsRejected;
+        continue;
+      }
+      initialProjected = initialProjected || c.Initial;
+      const Point seed = projected.Point;
+      if (!InPatch(seed))
+      {
+        ++summary.SeedsRejected;
+        continue;
+      }
+      const SurfaceGeometry g = m_Evaluator.Evaluate(seed);
+      if (!m_Tracer.HasDirections(g))
+      {
+        ++summary.SeedsDegenerate;
+        lastDegenerate = ReasonFromStatus(g.Status == GeometryStatus::Valid ? GeometryStatus::Umbilic : g.Status);
+        ++summary.StopCounts[static_cast<unsigned int>(lastDegenerate)];
+        continue;
+      }
+      const double dv = m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, g));
+      const auto   near = m_Grid.Query(seed, dv, std::numeric_limits<unsigned int>::max(), 0.0, 0.0);
+      if (near.OtherDistance < dv)
+      {
+        ++summary.SeedsRejected;
+        continue;
+      }
+      Streamline line = TraceOne(seed, g, static_cast<unsigned int>(result.Streamlines.size()));
+      if (line.Points.size() < 2)
+      {
+        // Nothing but the seed: not a streamline.  Its point is taken out of the grid again.
+        m_Grid.RemoveLast();
+        ++summary.SeedsRejected;
+        ++summary.StopCounts[static_cast<unsigned int>(line.BackwardStop)];
+        ++summary.StopCounts[static_cast<unsigned int>(line.ForwardStop)];
+        continue;
+      }
+      ++summary.StopCounts[static_cast<unsigned int>(line.BackwardStop)];
+      ++summary.StopCounts[static_cast<unsigned int>(line.ForwardStop)];
+      result.Streamlines.push_back(std::move(line));
+    }
+    if (result.Streamlines.empty())
+    {
+      if (initialSeeds.empty())
+      {
+        summary.EmptyReason = "no seed given";
+      }
+      else if (!initialProjected)
+      {
+        std::ostringstream m;
+        m << "no iso-surface (" << m_P.IsoValue << ") within " << m_P.InitialSeedSearch << " mm of the seed";
+        summary.EmptyReason = m.str();
+      }
+      else if (lastDegenerate != StreamlineStopReason::None)
+      {
+        summary.EmptyReason = std::string("the seed lies at a degenerate point (") +
+                              StreamlineStopReasonName(lastDegenerate) + "): no principal direction";
+      }
+      else
+      {
+        summary.EmptyReason = "no streamline longer than its seed";
+      }
+    }
+    return result;
+  }
+
+private:
+  bool
+  InPatch(const Point & p) const
+  {
+    return !m_P.UsePatch || Norm(Sub(p, m_P.PatchCenter)) <= m_P.PatchRadius;
+  }
+
+  /** The family's direction at a geometry, oriented to agree with `previous`. */
+  Point
+  Direction(const SurfaceGeometry & g, const Point & previous) const
+  {
+    Point e = ToPoint(m_Family == StreamlineFamily::Maximum ? g.E1 : g.E2);
+    if (Dot(e, previous) < 0.0)
+    {
+      e = { { -e[0], -e[1], -e[2] } };
+    }
+    return e;
+  }
+
+  /** Direction at an intermediate (Runge-Kutta) point; false with a reason when there is none. */
+  bool
+  StageDirection(const Point & p, const Point & previous, Point & out, StreamlineStopReason & reason) const
+  {
+    const SurfaceGeometry g = m_Evaluator.Evaluate(p);
+    if (!m_Tracer.HasDirections(g))
+    {
+      reason = ReasonFromStatus(g.Status == GeometryStatus::Valid ? GeometryStatus::Umbilic : g.Status);
+      return false;
+    }
+    out = Direction(g, previous);
+    return true;
+  }
+
+  /** One unprojected step of length L from p along t (the oriented direction at p). */
+  bool
+  Integrate(const Point & p, const Point & t, double L, Point & out, StreamlineStopReason & reason) const
+  {
+    switch (m_P.Integrator)
+    {
+      case IntegratorType::Euler:
+        out = Add(p, t, L);
+        return true;
+      case IntegratorType::RungeKutta2: {
+        Point k2;
+        if (!StageDirection(Add(p, t, 0.5 * L), t, k2, reason))
+        {
+          return false;
+        }
+        out = Add(p, k2, L);
+        return true;
+      }
+      case IntegratorType::RungeKutta4: {
+        Point k2, k3, k4;
+        if (!StageDirection(Add(p, t, 0.5 * L), t, k2, reason) || !StageDirection(Add(p, k2, 0.5 * L), t, k3, reason) ||
+            !StageDirection(Add(p, k3, L), t, k4, reason))
+        {
+          return false;
+        }
+        Point sum;
+        for (unsigned int a = 0; a < 3; ++a)
+        {
+          sum[a] = (t[a] + 2.0 * k2[a] + 2.0 * k3[a] + k4[a]) / 6.0;
+        }
+        out = Add(p, sum, L);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  StreamlinePoint
+  MakePoint(const Point & p, const SurfaceGeometry & g) const
+  {
+    StreamlinePoint s;
+    s.Position = p;
+    s.Normal = ToPoint(g.Normal);
+    s.K1 = g.K1;
+    s.K2 = g.K2;
+    return s;
+  }
+
+  /** Queues the pair of candidate seeds at +-d_s across the line at p (direction t, geometry g). */
+  void
+  QueueSeeds(const Point & p, const Point & t, const SurfaceGeometry & g)
+  {
+    const double ds = m_Tracer.SeedSpacing(CurvatureLineTracer::ControllingCurvature(m_Family, g));
+    // V1 = T x g and V2 = g x T (§4.2.3); g = -|g| N, so T x g is parallel to N x T.
+    Point        v = Cross(ToPoint(g.Normal), t);
+    const double n = Norm(v);
+    if (!(n > 0.0))
+    {
+      return;
+    }
+    v = { { v[0] / n, v[1] / n, v[2] / n } };
+    m_Queue.push_back({ Add(p, v, ds), m_P.ProjectionSearch, false });
+    m_Queue.push_back({ Add(p, v, -ds), m_P.ProjectionSearch, false });
+  }
+
+  struct Half
+  {
+    std::vector<StreamlinePoint> Points; // without the seed
+    StreamlineStopReason         Stop{ StreamlineStopReason::None };
+    bool                         ClosedThroughSeed{ false };
+    double                       Gap{ -1.0 };
+  };
+
+  /** Traces one half from the seed along t0 (sign +1 forward, -1 backward). */
+  Half
+  TraceHalf(const Point & seed, const SurfaceGeometry & seedGeometry, const Point & t0, double sign, unsigned int line)
+  {
+    Half            half;
+    Point           p = seed;
+    SurfaceGeometry g = seedGeometry;
+    Point           t = t0;
+    double          arc = 0.0;
+    bool            closing = false;
+    unsigned int    closingSteps = 0;
+    double          closingBest = std::numeric_limits<double>::infinity();
+    for (unsigned int step = 0;; ++step)
+    {
+      if (step >= m_P.MaximumStepsPerHalf)
+      {
+        half.Stop = StreamlineStopReason::MaximumSteps;
+        break;
+      }
+      const double         kc = CurvatureLineTracer::ControllingCurvature(m_Family, g);
+      const double         L = m_Tracer.StepLength(kc);
+      StreamlineStopReason reason = StreamlineStopReason::None;
+      Point                q;
+      if (!Integrate(p, t, L, q, reason))
+      {
+        half.Stop = reason;
+        break;
+      }
+      if (!m_Evaluator.IsInside(q))
+      {
+        half.Stop = StreamlineStopReason::LeftImage;
+        break;
+      }
+      const auto projected = m_Evaluator.Project(q, m_P.IsoValue, m_P.ProjectionStep, m_P.ProjectionSearch);
+      if (!projected.Success)
+      {
+        half.Stop = projected.Status == GeometryStatus::Outside ? StreamlineStopReason::LeftImage
+                    : projected.Status == GeometryStatus::Flat  ? StreamlineStopReason::Flat
+                                                                : StreamlineStopReason::ProjectionFailed;
+        break;
+      }
+      q = projected.Point;
+      if (!InPatch(q))
+      {
+        half.Stop = StreamlineStopReason::LeftPatch;
+        break;
+      }
+      const Point  chord = Sub(q, p);
+      const double length = Norm(chord);
+      if (length > 3.0 * L)
+      {
+        // The projection jumped to another sheet of the surface.
+        half.Stop = StreamlineStopReason::ProjectionFailed;
+        break;
+      }
+      if (!(Dot(chord, t) > 0.25 * L))
+      {
+        half.Stop = StreamlineStopReason::Stalled;
+        break;
+      }
+      const SurfaceGeometry gq = m_Evaluator.Evaluate(q);
+      if (!m_Tracer.HasDirections(gq))
+      {
+        half.Stop = ReasonFromStatus(gq.Status == GeometryStatus::Valid ? GeometryStatus::Umbilic : gq.Status);
+        break;
+      }
+      const double dv = m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, gq));
+      const double arcQ = arc + sign * length;
+      const auto   near = m_Grid.Query(q, dv, line, arcQ, 3.0 * dv);
+      if (near.OtherDistance < dv)
+      {
+        half.Stop = StreamlineStopReason::TooClose;
+        break;
+      }
+      if (closing)
+      {
+        // Approaching the seed from behind: stop at the closest approach, where the line passes the
+        // seed's normal plane (or starts moving away from the seed).
+        const double gap = SegmentDistance(seed, p, q);
+        if (Dot(Sub(q, seed), t0) >= 0.0 || gap > closingBest || ++closingSteps > 64)
+        {
+          half.Stop = StreamlineStopReason::Closed;
+          half.ClosedThroughSeed = true;
+          half.Gap = std::min(gap, closingBest);
+          break;
+        }
+        closingBest = std::min(closingBest, Norm(Sub(q, seed)));
+      }
+      else if (near.SelfDistance < dv)
+      {
+        if (sign > 0.0 && Norm(Sub(q, seed)) < 1.5 * dv)
+        {
+          closing = true;
+          closingBest = Norm(Sub(q, seed));
+        }
+        else
+        {
+          half.Stop = StreamlineStopReason::Closed;
+          half.Gap = near.SelfDistance;
+          break;
+        }
+      }
+      const Point tq = Direction(gq, { { chord[0] / length, chord[1] / length, chord[2] / length } });
+      half.Points.push_back(MakePoint(q, gq));
+      m_Grid.Insert(q, line, arcQ);
+      QueueSeeds(q, tq, gq);
+      p = q;
+      g = gq;
+      t = tq;
+      arc = arcQ;
+    }
+    return half;
+  }
+
+  Streamline
+  TraceOne(const Point & seed, const SurfaceGeometry & g, unsigned int line)
+  {
+    Streamline s;
+    s.Family = m_Family;
+    s.Seed = seed;
+    const Point e = ToPoint(m_Family == StreamlineFamily::Maximum ? g.E1 : g.E2);
+    m_Grid.Insert(seed, line, 0.0);
+    const std::size_t queued = m_Queue.size();
+    QueueSeeds(seed, e, g);
+    Half forward = TraceHalf(seed, g, e, 1.0, line);
+    Half backward;
+    if (!forward.ClosedThroughSeed)
+    {
+      backward = TraceHalf(seed, g, { { -e[0], -e[1], -e[2] } }, -1.0, line);
+    }
+    s.ForwardStop = forward.Stop;
+    s.BackwardStop = backward.Stop;
+    if (forward.Points.empty() && backward.Points.empty())
+    {
+      m_Queue.resize(queued); // the seed's own candidates go with it
+      s.Points.push_back(MakePoint(seed, g));
+      return s;
+    }
+    s.Points.reserve(forward.Points.size() + backward.Points.size() + 1);
+    s.Points.assign(backward.Points.rbegin(), backward.Points.rend());
+    s.SeedIndex = s.Points.size();
+    s.Points.push_back(MakePoint(seed, g));
+    s.Points.insert(s.Points.end(), forward.Points.begin(), forward.Points.end());
+    s.Closed = forward.Stop == StreamlineStopReason::Closed || backward.Stop == StreamlineStopReason::Closed;
+    if (forward.ClosedThroughSeed)
+    {
+      s.ClosureGap = forward.Gap;
+    }
+    else if (s.Closed)
+    {
+      s.ClosureGap = forward.Stop == StreamlineStopReason::Closed ? forward.Gap : backward.Gap;
+    }
+    double length = 0.0;
+    for (std::size_t i = 1; i < s.Points.size(); ++i)
+    {
+      length += Norm(Sub(s.Points[i].Position, s.Points[i - 1].Position));
+    }
+    if (forward.ClosedThroughSeed)
+    {
+      length += Norm(Sub(s.Points.front().Position, s.Points.back().Position));
+    }
+    s.Length = length;
+    return s;
+  }
+
+  const CurvatureLineTracer &           m_Tracer;
+  const IsoSurfaceEvaluator &           m_Evaluator;
+  const CurvatureLineTracerParameters & m_P;
+  StreamlineFamily                      m_Family;
+  PointGrid                             m_Grid;
+  std::deque<Candidate>                 m_Queue;
+};
+} // namespace
+
+CurvatureLineTracer::FamilyResult
+CurvatureLineTracer::TraceFamily(StreamlineFamily family, const std::vector<PointType> & initialSeeds) const
+{
+  FamilyRun run(*this, m_Evaluator, family);
+  return run.Run(initialSeeds);
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk

@@ -1,0 +1,199 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkStreamlineWriters.h"
+#include "itkLinesOfCurvatureIO.h"
+#include "itkMacro.h"
+
+#include <cstdio>
+#include <fstream>
+#include <functional>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+namespace {
+/** One DataArray element with the values produced by `each`, eight per line. */
+template <typename TEach>
+void
+DataArray(std::ostream & out, const char * type, const char * name, unsigned int components, std::size_t n, TEach each)
+{
+  out << "        <DataArray type=\"" << type << "\"";
+  if (name != nullptr)
+  {
+    out << " Name=\"" << name << "\"";
+  }
+  if (components > 1)
+  {
+    out << " NumberOfComponents=\"" << components << "\"";
+  }
+  out << " format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    out << (i % 8 == 0 ? "          " : " ");
+    each(out, i);
+    if (i % 8 == 7 || i + 1 == n)
+    {
+      out << "\n";
+    }
+  }
+  out << "        </DataArray>\n";
+}
+
+std::string
+Number(double v)
+{
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.9g", v);
+  return buffer;
+}
+
+void
+WriteAtomically(const std::string & fileName, const std::function<void(std::ostream &)> & write)
+{
+  AtomicFileWriter writer(fileName);
+  {
+    std::ofstream out(writer.GetTemporaryPath(), std::ios::binary);
+    if (!out)
+    {
+      throw ExceptionObject(__FILE__, __LINE__, "cannot write " + fileName, "WriteStreamlines");
+    }
+    write(out);
+    out.flush();
+    if (!out)
+    {
+      throw ExceptionObject(__FILE__, __LINE__, "error while writing " + fileName, "WriteStreamlines");
+    }
+  }
+  writer.Commit();
+}
+} // namespace
+
+void
+WriteStreamlinesVTP(std::ostream & out, const std::vector<Streamline> & streamlines)
+{
+  // Flat views of the points and of each line's connectivity.
+  std::vector<const StreamlinePoint *> points;
+  std::vector<std::size_t>             connectivity;
+  std::vector<std::size_t>             offsets;
+  std::vector<std::size_t>             lineIndex;
+  for (std::size_t s = 0; s < streamlines.size(); ++s)
+  {
+    const auto & line = streamlines[s];
+    if (line.Points.empty())
+    {
+      continue;
+    }
+    const std::size_t first = points.size();
+    for (std::size_t i = 0; i < line.Points.size(); ++i)
+    {
+      points.push_back(&line.Points[i]);
+      connectivity.push_back(first + i);
+    }
+    if (line.Closed)
+    {
+      connectivity.push_back(first);
+    }
+    offsets.push_back(connectivity.size());
+    lineIndex.push_back(s);
+  }
+  const std::size_t nLines = offsets.size();
+  out << "<?xml version=\"1.0\"?>\n"
+      << "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      << "  <PolyData>\n"
+      << "    <Piece NumberOfPoints=\"" << points.size() << "\" NumberOfVerts=\"0\" NumberOfLines=\"" << nLines
+      << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
+  out << "      <PointData Normals=\"Normals\" Scalars=\"k1\">\n";
+  DataArray(out, "Float64", "Normals", 3, points.size(), [&](std::ostream & o, std::size_t i) {
+    o << Number(points[i]->Normal[0]) << " " << Number(points[i]->Normal[1]) << " " << Number(points[i]->Normal[2]);
+  });
+  DataArray(
+    out, "Float64", "k1", 1, points.size(), [&](std::ostream & o, std::size_t i) { o << Number(points[i]->K1); });
+  DataArray(
+    out, "Float64", "k2", 1, points.size(), [&](std::ostream & o, std::size_t i) { o << Number(points[i]->K2); });
+  out << "      </PointData>\n";
+  out << "      <CellData Scalars=\"family\">\n";
+  auto cell = [&](std::size_t i) -> const Streamline & { return streamlines[lineIndex[i]]; };
+  DataArray(out, "Int32", "line", 1, nLines, [&](std::ostream & o, std::size_t i) { o << lineIndex[i]; });
+  DataArray(
+    out, "Int32", "family", 1, nLines, [&](std::ostream & o, std::size_t i) { o << static_cast<int>(cell(i).Family); });
+  DataArray(out, "UInt8", "closed", 1, nLines, [&](std::ostream & o, std::size_t i) { o << (cell(i).Closed ? 1 : 0); });
+  DataArray(out, "Float64", "length", 1, nLines, [&](std::ostream & o, std::size_t i) { o << Number(cell(i).Length); });
+  DataArray(out, "Float64", "closure_gap", 1, nLines, [&](std::ostream & o, std::size_t i) {
+    o << Number(cell(i).ClosureGap);
+  });
+  DataArray(out, "Int32", "backward_stop", 1, nLines, [&](std::ostream & o, std::size_t i) {
+    o << static_cast<int>(cell(i).BackwardStop);
+  });
+  DataArray(out, "Int32", "forward_stop", 1, nLines, [&](std::ostream & o, std::size_t i) {
+    o << static_cast<int>(cell(i).ForwardStop);
+  });
+  out << "      </CellData>\n";
+  out << "      <Points>\n";
+  DataArray(out, "Float64", "Points", 3, points.size(), [&](std::ostream & o, std::size_t i) {
+    o << Number(points[i]->Position[0]) << " " << Number(points[i]->Position[1]) << " "
+      << Number(points[i]->Position[2]);
+  });
+  out << "      </Points>\n";
+  out << "      <Lines>\n";
+  DataArray(out, "Int64", "connectivity", 1, connectivity.size(), [&](std::ostream & o, std::size_t i) {
+    o << connectivity[i];
+  });
+  DataArray(out, "Int64", "offsets", 1, offsets.size(), [&](std::ostream & o, std::size_t i) { o << offsets[i]; });
+  out << "      </Lines>\n";
+  out << "    </Piece>\n"
+      << "  </PolyData>\n"
+      << "</VTKFile>\n";
+}
+
+void
+WriteStreamlinesCSV(std::ostream & out, const std::vector<Streamline> & streamlines)
+{
+  out << "line,family,closed,x,y,z,nx,ny,nz,k1,k2\n";
+  char row[512];
+  for (std::size_t s = 0; s < streamlines.size(); ++s)
+  {
+    const auto & line = streamlines[s];
+    for (const auto & p : line.Points)
+    {
+      std::snprintf(row,
+                    sizeof(row),
+                    "%zu,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.8g,%.8g\n",
+                    s,
+                    StreamlineFamilyName(line.Family),
+                    line.Closed ? 1 : 0,
+                    p.Position[0],
+                    p.Position[1],
+                    p.Position[2],
+                    p.Normal[0],
+                    p.Normal[1],
+                    p.Normal[2],
+                    p.K1,
+                    p.K2);
+      out << row;
+    }
+  }
+}
+
+void
+WriteStreamlinesVTPFile(const std::string & fileName, const std::vector<Streamline> & streamlines)
+{
+  WriteAtomically(fileName, [&](std::ostream & out) { WriteStreamlinesVTP(out, streamlines); });
+}
+
+void
+WriteStreamlinesCSVFile(const std::string & fileName, const std::vector<Streamline> & streamlines)
+{
+  WriteAtomically(fileName, [&](std::ostream & out) { WriteStreamlinesCSV(out, streamlines); });
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk
