@@ -5,6 +5,8 @@ set(LinesOfCurvature_SRCS
   itkNarrowBandVoxels.cxx
   itkLinesOfCurvatureIO.cxx
   itkCTVolumeReader.cxx
+  itkStreamlineFeatures.cxx
+  itkCohortStatistics.cxx
   itkCurvatureLineTracer.cxx
   itkStreamlineWriters.cxx
   )

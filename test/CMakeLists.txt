@@ -5,6 +5,7 @@ set(LinesOfCurvatureGTests
   itkSurfaceCurvatureMathGTest.cxx
   itkPrincipalCurvatureImageFilterGTest.cxx
   itkIsoSurfaceEvaluatorGTest.cxx
+  itkStreamlineFeaturesGTest.cxx
   )
 CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureGTests}")
 

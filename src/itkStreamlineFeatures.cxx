@@ -1,0 +1,197 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkStreamlineFeatures.h"
+#include "itkMacro.h"
+
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+namespace {
+Point3
+Sub(const Point3 & a, const Point3 & b)
+{
+  return { { a[0] - b[0], a[1] - b[1], a[2] - b[2] } };
+}
+double
+Dot(const Point3 & a, const Point3 & b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+Point3
+Cross(const Point3 & a, const Point3 & b)
+{
+  return { { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] } };
+}
+double
+Norm(const Point3 & a)
+{
+  return std::sqrt(Dot(a, a));
+}
+/** a minus its component along the unit vector n. */
+Point3
+Tangential(const Point3 & a, const Point3 & n)
+{
+  const double d = Dot(a, n);
+  return { { a[0] - d * n[0], a[1] - d * n[1], a[2] - d * n[2] } };
+}
+} // namespace
+
+std::size_t
+CountHyperbolic(const std::vector<double> & k1, const std::vector<double> & k2)
+{
+  if (k1.size() != k2.size())
+  {
+    itkGenericExceptionMacro(<< "CountHyperbolic: k1 and k2 have different lengths");
+  }
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < k1.size(); ++i)
+  {
+    n += IsHyperbolic(k1[i], k2[i]) ? 1 : 0;
+  }
+  return n;
+}
+
+double
+HyperbolicPercentage(const std::vector<double> & k1, const std::vector<double> & k2)
+{
+  return k1.empty() ? 0.0 : 100.0 * static_cast<double>(CountHyperbolic(k1, k2)) / static_cast<double>(k1.size());
+}
+
+double
+WindingAngle(const std::vector<Point3> & points, const std::vector<Point3> & normals)
+{
+  if (points.size() != normals.size())
+  {
+    itkGenericExceptionMacro(<< "WindingAngle: points and normals have different lengths");
+  }
+  double sum = 0.0;
+  bool   havePrevious = false;
+  Point3 incoming{};
+  for (std::size_t i = 0; i + 1 < points.size(); ++i)
+  {
+    const Point3 outgoing = Sub(points[i + 1], points[i]);
+    if (Norm(outgoing) < 1e-9)
+    {
+      continue;
+    }
+    if (havePrevious)
+    {
+      // Turn at sample i from the incoming segment to the outgoing one, in the tangent plane at i.
+      const Point3 & n = normals[i];
+      const Point3   a = Tangential(incoming, n);
+      const Point3   b = Tangential(outgoing, n);
+      if (Norm(a) > 1e-12 && Norm(b) > 1e-12)
+      {
+        sum += std::atan2(Dot(Cross(a, b), n), Dot(a, b));
+      }
+    }
+    incoming = outgoing;
+    havePrevious = true;
+  }
+  return std::abs(sum);
+}
+
+double
+MeanRadius(const std::vector<Point3> & points)
+{
+  if (points.empty())
+  {
+    return 0.0;
+  }
+  Point3 c{ { 0.0, 0.0, 0.0 } };
+  for (const auto & p : points)
+  {
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      c[a] += p[a];
+    }
+  }
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    c[a] /= static_cast<double>(points.size());
+  }
+  double sum = 0.0;
+  for (const auto & p : points)
+  {
+    sum += Norm(Sub(p, c));
+  }
+  return sum / static_cast<double>(points.size());
+}
+
+double
+ArcLength(const std::vector<Point3> & points)
+{
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < points.size(); ++i)
+  {
+    length += Norm(Sub(points[i + 1], points[i]));
+  }
+  return length;
+}
+
+bool
+IsClosed(const std::vector<Point3> & points, double closeDistance, double minimumArcLength)
+{
+  if (points.size() < 3 || !(closeDistance > 0.0))
+  {
+    return false;
+  }
+  // Cumulative arc length, and a hash of the samples on a grid of cell size closeDistance.
+  std::vector<double> arc(points.size(), 0.0);
+  for (std::size_t i = 1; i < points.size(); ++i)
+  {
+    arc[i] = arc[i - 1] + Norm(Sub(points[i], points[i - 1]));
+  }
+  auto cell = [closeDistance](const Point3 & p) {
+    return std::array<std::int64_t, 3>{ { static_cast<std::int64_t>(std::floor(p[0] / closeDistance)),
+                                          static_cast<std::int64_t>(std::floor(p[1] / closeDistance)),
+                                          static_cast<std::int64_t>(std::floor(p[2] / closeDistance)) } };
+  };
+  auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return (static_cast<std::uint64_t>(x) * 73856093u) ^ (static_cast<std::uint64_t>(y) * 19349663u) ^
+           (static_cast<std::uint64_t>(z) * 83492791u);
+  };
+  std::unordered_multimap<std::uint64_t, std::size_t> grid;
+  grid.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    const auto c = cell(points[i]);
+    // Compare with every earlier sample in the neighbouring cells.
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+    {
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+      {
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+        {
+          const auto range = grid.equal_range(key(c[0] + dx, c[1] + dy, c[2] + dz));
+          for (auto it = range.first; it != range.second; ++it)
+          {
+            const std::size_t j = it->second;
+            if (arc[i] - arc[j] >= minimumArcLength && Norm(Sub(points[i], points[j])) < closeDistance)
+            {
+              return true;
+            }
+          }
+        }
+      }
+    }
+    grid.emplace(key(c[0], c[1], c[2]), i);
+  }
+  return false;
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk

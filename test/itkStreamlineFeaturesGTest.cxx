@@ -1,0 +1,203 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// The §5 feature math on analytic curves, and the §6.1 statistics against known values.
+#include "itkStreamlineFeatures.h"
+#include "itkCohortStatistics.h"
+#include "itkAnalyticVolumes.h"
+
+#include "gtest/gtest.h"
+
+#include <cmath>
+
+using namespace itk::LinesOfCurvature;
+
+namespace {
+constexpr double Pi = 3.14159265358979323846;
+
+/** A planar circle of radius r in the z = 0 plane, counter-clockwise about +z, n samples (not repeated). */
+void
+Circle(double r, std::size_t n, std::vector<Point3> & p, std::vector<Point3> & nrm, double turns = 1.0)
+{
+  p.clear();
+  nrm.clear();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double t = 2 * Pi * turns * static_cast<double>(i) / static_cast<double>(n);
+    p.push_back({ { r * std::cos(t), r * std::sin(t), 0.0 } });
+    nrm.push_back({ { 0.0, 0.0, 1.0 } });
+  }
+}
+} // namespace
+
+TEST(StreamlineFeatures, PlanarCircleWindsTwoPi)
+{
+  std::vector<Point3> p, n;
+  Circle(4.0, 400, p, n);
+  p.push_back(p.front()); // closed polyline
+  n.push_back(n.front());
+  EXPECT_NEAR(WindingAngle(p, n), 2 * Pi * 399.0 / 400.0, 1e-9); // every turn but the one at the seam
+  EXPECT_NEAR(MeanRadius(p), 4.0, 0.02);
+  EXPECT_TRUE(IsClosed(p, 0.5, 10.0));
+  // Traversed the other way, or seen with the opposite normal, the absolute value is the same.
+  std::reverse(p.begin(), p.end());
+  EXPECT_NEAR(WindingAngle(p, n), 2 * Pi * 399.0 / 400.0, 1e-9);
+}
+
+TEST(StreamlineFeatures, SpiralOfOneAndAHalfTurnsWindsThreePi)
+{
+  std::vector<Point3> p, n;
+  for (std::size_t i = 0; i <= 600; ++i)
+  {
+    const double t = 3 * Pi * static_cast<double>(i) / 600.0;
+    const double r = 2.0 + 0.5 * t;
+    p.push_back({ { r * std::cos(t), r * std::sin(t), 0.0 } });
+    n.push_back({ { 0.0, 0.0, 1.0 } });
+  }
+  // The tangent of an Archimedean spiral turns by 3 pi plus the change of its angle to the radius.
+  const auto   angleToRadius = [](double t) { return std::atan((2.0 + 0.5 * t) / 0.5); };
+  const double expected = 3 * Pi + angleToRadius(3 * Pi) - angleToRadius(0.0);
+  EXPECT_NEAR(WindingAngle(p, n), expected, 0.02);
+  EXPECT_FALSE(IsClosed(p, 0.3, 5.0));
+}
+
+TEST(StreamlineFeatures, LatitudeCircleOnSphereWindsByItsGeodesicTurning)
+{
+  // Polar angle a = 50 degrees on a sphere of radius 10: total geodesic turning 2 pi cos a.
+  const double        a = 50.0 * Pi / 180.0, R = 10.0;
+  std::vector<Point3> p, n;
+  for (std::size_t i = 0; i <= 720; ++i)
+  {
+    const double t = 2 * Pi * static_cast<double>(i) / 720.0;
+    const Point3 u{ { std::sin(a) * std::cos(t), std::sin(a) * std::sin(t), std::cos(a) } };
+    p.push_back({ { R * u[0], R * u[1], R * u[2] } });
+    n.push_back(u);
+  }
+  EXPECT_NEAR(WindingAngle(p, n), 2 * Pi * std::cos(a), 0.02);
+  EXPECT_NEAR(MeanRadius(p), R * std::sin(a), 0.01);
+}
+
+TEST(StreamlineFeatures, StraightLineAndFigureEight)
+{
+  std::vector<Point3> p, n;
+  for (int i = 0; i < 50; ++i)
+  {
+    p.push_back({ { 0.3 * i, 0.1 * i, 0.0 } });
+    n.push_back({ { 0.0, 0.0, 1.0 } });
+  }
+  EXPECT_NEAR(WindingAngle(p, n), 0.0, 1e-12);
+  EXPECT_NEAR(ArcLength(p), 49 * std::sqrt(0.1), 1e-9);
+  EXPECT_FALSE(IsClosed(p, 0.2, 1.0));
+  // Figure-eight (lemniscate of Gerono): the two lobes turn in opposite senses.
+  p.clear();
+  n.clear();
+  for (int i = 0; i <= 800; ++i)
+  {
+    const double t = 2 * Pi * i / 800.0;
+    p.push_back({ { 5 * std::sin(t), 5 * std::sin(t) * std::cos(t), 0.0 } });
+    n.push_back({ { 0.0, 0.0, 1.0 } });
+  }
+  EXPECT_LT(WindingAngle(p, n), 0.05);
+  EXPECT_TRUE(IsClosed(p, 0.2, 5.0)); // it returns to its start
+}
+
+TEST(StreamlineFeatures, NoisyCircleStillWindsAboutTwoPi)
+{
+  itk::LinesOfCurvatureTest::NormalNoise noise(17);
+  std::vector<Point3>                    p, n;
+  Circle(3.0, 60, p, n); // 0.31 mm segments
+  p.push_back(p.front());
+  n.push_back(n.front());
+  for (auto & q : p)
+  {
+    q[0] += 0.01 * noise.Next();
+    q[1] += 0.01 * noise.Next();
+    q[2] += 0.05 * noise.Next(); // off the tangent plane: removed by the projection
+  }
+  // The turns telescope: noise changes only the directions at the two ends (about 0.05 rad each).
+  EXPECT_NEAR(WindingAngle(p, n), 2 * Pi * 59.0 / 60.0, 0.15);
+  EXPECT_NEAR(MeanRadius(p), 3.0, 0.02);
+}
+
+TEST(StreamlineFeatures, HyperbolicPercentage)
+{
+  const std::vector<double> k1 = { 0.2, 0.1, 0.3, 0.05, 0.0 };
+  const std::vector<double> k2 = { -0.1, 0.05, -0.2, -0.01, -0.1 };
+  EXPECT_EQ(CountHyperbolic(k1, k2), 3u); // k1 k2 < 0; a parabolic point (k1 = 0) is not hyperbolic
+  EXPECT_DOUBLE_EQ(HyperbolicPercentage(k1, k2), 60.0);
+  EXPECT_DOUBLE_EQ(HyperbolicPercentage({}, {}), 0.0);
+}
+
+TEST(CohortStatistics, QuantilesAndMedianIQR)
+{
+  const std::vector<double> v = { 7, 1, 3, 5, 9, 2, 8 };
+  const auto                m = ComputeMedianIQR(v);
+  EXPECT_DOUBLE_EQ(m.Median, 5.0);
+  EXPECT_DOUBLE_EQ(m.Q1, 2.5); // type 7: 1 + 0.25 * 6 = 2.5th order statistic -> between 2 and 3
+  EXPECT_DOUBLE_EQ(m.Q3, 7.5);
+  EXPECT_DOUBLE_EQ(Quantile({ 1.0, 2.0, 3.0, 4.0 }, 0.5), 2.5);
+  EXPECT_THROW(Quantile({}, 0.5), itk::ExceptionObject);
+}
+
+TEST(CohortStatistics, WilcoxonExactMatchesReferenceValues)
+{
+  // Completely separated samples of 3 and 3: U = 0 and p = 2 / C(6, 3) = 0.1.
+  auto r = WilcoxonRankSum({ 1, 2, 3 }, { 4, 5, 6 });
+  EXPECT_TRUE(r.Exact);
+  EXPECT_DOUBLE_EQ(r.U, 0.0);
+  EXPECT_NEAR(r.PValue, 0.1, 1e-12);
+  // Hollander and Wolfe's depression-scale data (10 vs 5): W = 35 (as U), two-sided exact p = 0.2544.
+  r = WilcoxonRankSum({ 0.80, 0.83, 1.89, 1.04, 1.45, 1.38, 1.91, 1.64, 0.73, 1.46 }, { 1.15, 0.88, 0.90, 0.74, 1.21 });
+  EXPECT_TRUE(r.Exact);
+  EXPECT_DOUBLE_EQ(r.U, 35.0);
+  EXPECT_NEAR(r.PValue, 0.2544, 5e-4);
+}
+
+TEST(CohortStatistics, WilcoxonNormalApproximationWithTies)
+{
+  // 30 vs 30 with many ties: compare with the formula written out by hand.
+  std::vector<double> x, y;
+  for (int i = 0; i < 30; ++i)
+  {
+    x.push_back(i % 7 + 2);
+    y.push_back(i % 5);
+  }
+  const auto r = WilcoxonRankSum(x, y);
+  EXPECT_FALSE(r.Exact);
+  // U by counting pairs.
+  double U = 0;
+  for (double a : x)
+    for (double b : y)
+      U += a > b ? 1.0 : (a == b ? 0.5 : 0.0);
+  EXPECT_DOUBLE_EQ(r.U, U);
+  EXPECT_LT(r.PValue, 1e-3);
+  EXPECT_GT(r.PValue, 0.0);
+  // Symmetric: swapping the samples gives the same p.
+  EXPECT_NEAR(WilcoxonRankSum(y, x).PValue, r.PValue, 1e-12);
+  EXPECT_NEAR(RocAuc(x, y), U / 900.0, 1e-12);
+}
+
+TEST(CohortStatistics, FrocCountsPolypsOnceAndFalsePositivesPerScan)
+{
+  // Two scans, scan 0 with 2 polyps, scan 1 with 1.
+  const std::vector<ScoredCandidate> c = { { 0, 0.9, 0 },  { 0, 0.8, 0 }, { 0, 0.7, -1 }, { 0, 0.4, 1 },
+                                           { 1, 0.6, -1 }, { 1, 0.5, 0 }, { 1, 0.3, -1 }, { 1, 0.2, -2 } };
+  const auto                         curve = FrocCurve(c, { 2, 1 });
+  // At threshold 0.4 all three polyps are found with false positives 0.7 and 0.6: 1 per scan.
+  const auto p = SensitivityAt(curve, 1.0);
+  EXPECT_NEAR(p.Sensitivity, 1.0, 1e-12);
+  EXPECT_NEAR(p.FalsePositivesPerScan, 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(p.Threshold, 0.4);
+  // At most 0.5 per scan: threshold 0.7 finds polyp (0, 0) only (its second candidate is no extra find).
+  EXPECT_NEAR(SensitivityAt(curve, 0.5).Sensitivity, 1.0 / 3.0, 1e-12);
+  // The ignored (-2) candidate is no false positive.
+  EXPECT_NEAR(curve.back().FalsePositivesPerScan, 1.5, 1e-12);
+}
