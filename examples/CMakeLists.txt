@@ -11,6 +11,7 @@ target_link_libraries(PolypCadCli PUBLIC LinesOfCurvature)
 add_executable(polyp-cad
   polyp-cad/main.cxx
   polyp-cad/CommandCurvature.cxx
+  polyp-cad/CommandPhantom.cxx
   )
 target_link_libraries(polyp-cad PRIVATE PolypCadCli LinesOfCurvature)
 install(TARGETS polyp-cad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,6 +5,8 @@ set(LinesOfCurvature_SRCS
   itkNarrowBandVoxels.cxx
   itkLinesOfCurvatureIO.cxx
   itkCTVolumeReader.cxx
+  itkColonPhantomModel.cxx
+  itkDicomSeriesWriter.cxx
   itkStreamlineFeatures.cxx
   itkCohortStatistics.cxx
   itkCurvatureLineTracer.cxx
@@ -12,3 +14,6 @@ set(LinesOfCurvature_SRCS
   )
 
 itk_module_add_library(LinesOfCurvature ${LinesOfCurvature_SRCS})
+# GDCM's own headers (series scanner, UID generator) for the DICOM reader and writer; private.
+target_include_directories(LinesOfCurvature SYSTEM PRIVATE ${ITKGDCM_INCLUDE_DIRS})
+target_link_libraries(LinesOfCurvature PRIVATE ${ITKGDCM_LIBRARIES})

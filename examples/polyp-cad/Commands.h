@@ -37,6 +37,8 @@ Commands();
 
 int
 RunCurvature(const std::vector<std::string> & arguments);
+int
+RunPhantom(const std::vector<std::string> & arguments);
 
 /** Declares --image IMG, --dicom DIR and --series UID on a command. */
 void

@@ -21,6 +21,7 @@ Commands()
 {
   static const std::vector<CommandEntry> table = {
     { "curvature", RunCurvature, "principal curvatures and directions of the iso-surface at given points" },
+    { "phantom", RunPhantom, "a synthetic CT colonography scan with known polyps (DICOM or NRRD) and its truth" },
   };
   return table;
 }

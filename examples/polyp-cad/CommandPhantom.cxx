@@ -1,0 +1,110 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// polyp-cad phantom: a synthetic CT colonography scan with known polyps (DICOM series or NRRD) + truth.json.
+#include "Commands.h"
+#include "itkColonPhantomImageSource.h"
+#include "itkDicomSeriesWriter.h"
+#include "itkImageFileWriter.h"
+#include "itkLinesOfCurvatureIO.h"
+#include "itksys/SystemTools.hxx"
+
+#include <cmath>
+#include <iostream>
+
+namespace polypcad {
+
+int
+RunPhantom(const std::vector<std::string> & arguments)
+{
+  using namespace itk::LinesOfCurvature;
+  CommandLine cli("phantom",
+                  "A synthetic CT colonography scan: a colon segment with haustral folds, sessile, pedunculated and\n"
+                  "flat polyps, stool balls (some tagged), wall bumps and a rectal tube, partial volume and noise.\n"
+                  "Writes DIR/dicom/ (one CT file per slice) or DIR/volume.nrrd, and DIR/truth.json.");
+  cli.AddOption("out", "DIR", "output folder (created if missing)");
+  cli.AddOption("seed", "N", "random seed: the same seed gives the same scan", "1");
+  cli.AddOption("polyps", "N", "number of polyps (0..100)", "8");
+  cli.AddOption("spacing", "SX,SY,SZ", "voxel spacing in mm", "0.77,0.77,1.6");
+  cli.AddOption("size", "NX,NY,NZ", "volume size in voxels", "320,320,200");
+  cli.AddOption("noise", "HU", "standard deviation of the noise (0 = none)", "20");
+  cli.AddOption("noise-correlation", "MM", "in-plane correlation length of the noise (0 = white)", "0");
+  cli.AddOption("format", "dicom|nrrd", "volume format", "dicom");
+  if (!cli.Parse(arguments))
+  {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  const std::string out = cli.Require("out");
+  const long        seed = cli.GetInteger("seed", 0, 2147483647L);
+  const long        polyps = cli.GetInteger("polyps", 0, 100);
+  const auto        spacing = cli.GetTriple("spacing");
+  const auto        size = cli.GetTriple("size");
+  const double      noise = cli.GetDouble("noise", 0.0, 1000.0);
+  const double      correlation = cli.GetDouble("noise-correlation", 0.0, 5.0);
+  const std::string format = cli.GetChoice("format", { "dicom", "nrrd" });
+
+  using Source = itk::ColonPhantomImageSource<CTImageType>;
+  auto                source = Source::New();
+  Source::SizeType    sz;
+  Source::SpacingType sp;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    if (!(size[d] >= 8 && size[d] <= 4096 && size[d] == std::floor(size[d])))
+    {
+      throw UsageError("--size needs three whole numbers 8..4096");
+    }
+    if (!(spacing[d] >= 0.05 && spacing[d] <= 10.0))
+    {
+      throw UsageError("--spacing needs three numbers 0.05..10 (mm)");
+    }
+    sz[d] = static_cast<itk::SizeValueType>(size[d]);
+    sp[d] = spacing[d];
+  }
+  source->SetSeed(static_cast<std::uint64_t>(seed));
+  source->SetNumberOfPolyps(static_cast<unsigned int>(polyps));
+  source->SetSize(sz);
+  source->SetSpacing(sp);
+  source->SetNoiseSigma(noise);
+  source->SetNoiseCorrelation(correlation);
+  source->Update();
+
+  if (!itksys::SystemTools::FileIsDirectory(out) && !itksys::SystemTools::MakeDirectory(out))
+  {
+    itkGenericExceptionMacro(<< out << ": cannot create the output folder");
+  }
+  if (format == "dicom")
+  {
+    DicomSeriesOptions options;
+    options.PatientID = "LOC-PHANTOM-" + std::to_string(seed);
+    options.SeriesDescription = "colon phantom seed " + std::to_string(seed);
+    WriteCTDicomSeries(source->GetOutput(), out + "/dicom", options);
+  }
+  else
+  {
+    AtomicFileWriter file(out + "/volume.nrrd");
+    auto             writer = itk::ImageFileWriter<CTImageType>::New();
+    writer->SetInput(source->GetOutput());
+    writer->SetFileName(file.GetTemporaryPath());
+    writer->SetImageIO(itk::ImageIOFactory::CreateImageIO("x.nrrd", itk::ImageIOFactory::IOFileModeEnum::WriteMode));
+    writer->UseCompressionOn();
+    writer->Update();
+    file.Commit();
+  }
+  source->WriteTruth(out + "/truth.json");
+  const auto & model = source->GetModel();
+  std::cerr << "polyp-cad phantom: " << sz[0] << " x " << sz[1] << " x " << sz[2] << " voxels, "
+            << model.GetPolyps().size() << " polyps, " << model.GetMimics().size() << " mimics -> " << out
+            << (format == "dicom" ? "/dicom/" : "/volume.nrrd") << " and " << out << "/truth.json" << std::endl;
+  return 0;
+}
+
+} // namespace polypcad

@@ -1,0 +1,249 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkDicomSeriesWriter.h"
+
+#include "itkGDCMImageIO.h"
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkImageSeriesWriter.h"
+#include "itkMetaDataObject.h"
+#include "itksys/SystemTools.hxx"
+
+#include "gdcmUIDGenerator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <unistd.h>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+namespace {
+std::string
+Format(const char * format, double a, double b, double c)
+{
+  char buffer[256];
+  std::snprintf(buffer, sizeof(buffer), format, a, b, c);
+  return buffer;
+}
+
+std::string
+NewUID()
+{
+  gdcm::UIDGenerator generator;
+  return generator.Generate();
+}
+
+/** A temporary folder beside `target` that is removed unless released. */
+class TemporaryFolder
+{
+public:
+  explicit TemporaryFolder(const std::string & target)
+  {
+    static int counter = 0;
+    m_Path = target + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(++counter);
+    itksys::SystemTools::RemoveADirectory(m_Path);
+    if (!itksys::SystemTools::MakeDirectory(m_Path))
+    {
+      itkGenericExceptionMacro(<< target << ": cannot create the temporary folder " << m_Path);
+    }
+  }
+  ~TemporaryFolder()
+  {
+    if (!m_Path.empty())
+    {
+      itksys::SystemTools::RemoveADirectory(m_Path);
+    }
+  }
+  TemporaryFolder(const TemporaryFolder &) = delete;
+  TemporaryFolder &
+  operator=(const TemporaryFolder &) = delete;
+  const std::string &
+  Path() const
+  {
+    return m_Path;
+  }
+  /** Moves the folder onto `target` (replacing an existing folder there). */
+  void
+  Commit(const std::string & target)
+  {
+    std::string old;
+    if (itksys::SystemTools::FileExists(target))
+    {
+      if (!itksys::SystemTools::FileIsDirectory(target))
+      {
+        itkGenericExceptionMacro(<< target << ": exists and is not a folder");
+      }
+      old = m_Path + ".old";
+      if (std::rename(target.c_str(), old.c_str()) != 0)
+      {
+        itkGenericExceptionMacro(<< target << ": cannot move the existing folder aside");
+      }
+    }
+    if (std::rename(m_Path.c_str(), target.c_str()) != 0)
+    {
+      if (!old.empty())
+      {
+        std::rename(old.c_str(), target.c_str());
+      }
+      itkGenericExceptionMacro(<< target << ": cannot rename the written series into place");
+    }
+    m_Path.clear();
+    if (!old.empty())
+    {
+      itksys::SystemTools::RemoveADirectory(old);
+    }
+  }
+
+private:
+  std::string m_Path;
+};
+} // namespace
+
+std::string
+WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const DicomSeriesOptions & options)
+{
+  if (image == nullptr || image->GetBufferedRegion().GetNumberOfPixels() == 0)
+  {
+    itkGenericExceptionMacro(<< folder << ": no image to write");
+  }
+  if (image->GetBufferedRegion() != image->GetLargestPossibleRegion())
+  {
+    itkGenericExceptionMacro(<< folder << ": the image is not fully buffered");
+  }
+  const auto direction = image->GetDirection();
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    for (unsigned int b = 0; b < 3; ++b)
+    {
+      double dot = 0.0;
+      for (unsigned int r = 0; r < 3; ++r)
+      {
+        dot += direction(r, a) * direction(r, b);
+      }
+      if (std::abs(dot - (a == b ? 1.0 : 0.0)) > 1e-4)
+      {
+        itkGenericExceptionMacro(<< folder << ": the direction cosines are not orthonormal; DICOM cannot store them");
+      }
+    }
+  }
+
+  // HU as signed 16 bit; GDCMImageIO subtracts the intercept when it stores them.
+  using ShortImage = Image<short, 3>;
+  auto stored = ShortImage::New();
+  stored->CopyInformation(image);
+  stored->SetRegions(image->GetLargestPossibleRegion());
+  stored->Allocate();
+  {
+    const double                          lo = -32768.0 + options.RescaleIntercept;
+    const double                          hi = 32767.0 + options.RescaleIntercept;
+    ImageRegionConstIterator<CTImageType> in(image, image->GetLargestPossibleRegion());
+    ImageRegionIterator<ShortImage>       out(stored, stored->GetLargestPossibleRegion());
+    for (; !in.IsAtEnd(); ++in, ++out)
+    {
+      const double v = std::isfinite(in.Get()) ? std::round(static_cast<double>(in.Get())) : lo;
+      out.Set(static_cast<short>(std::min(std::max(v, std::max(lo, -32768.0)), std::min(hi, 32767.0))));
+    }
+  }
+
+  const std::string study = options.StudyInstanceUID.empty() ? NewUID() : options.StudyInstanceUID;
+  const std::string series = options.SeriesInstanceUID.empty() ? NewUID() : options.SeriesInstanceUID;
+  const std::string frame = options.FrameOfReferenceUID.empty() ? NewUID() : options.FrameOfReferenceUID;
+  char              date[16], time[16];
+  {
+    const std::time_t now = std::time(nullptr);
+    std::tm           tm{};
+    gmtime_r(&now, &tm);
+    std::strftime(date, sizeof(date), "%Y%m%d", &tm);
+    std::strftime(time, sizeof(time), "%H%M%S", &tm);
+  }
+
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  const auto spacing = image->GetSpacing();
+  using DictionaryArray = std::vector<MetaDataDictionary *>;
+  std::vector<MetaDataDictionary> dictionaries(size[2]);
+  DictionaryArray                 pointers;
+  std::vector<std::string>        names;
+  TemporaryFolder                 temporary(folder);
+  const std::string orientation = Format("%.6f\\%.6f\\%.6f", direction(0, 0), direction(1, 0), direction(2, 0)) + "\\" +
+                                  Format("%.6f\\%.6f\\%.6f", direction(0, 1), direction(1, 1), direction(2, 1));
+  for (unsigned int k = 0; k < size[2]; ++k)
+  {
+    MetaDataDictionary & d = dictionaries[k];
+    auto set = [&d](const char * tag, const std::string & value) { EncapsulateMetaData<std::string>(d, tag, value); };
+    CTImageType::IndexType index{ { 0, 0, static_cast<IndexValueType>(k) } };
+    CTImageType::PointType position;
+    image->TransformIndexToPhysicalPoint(index, position);
+    double location = 0.0;
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      location += position[r] * direction(r, 2);
+    }
+    set("0008|0008", "ORIGINAL\\PRIMARY\\AXIAL");
+    set("0008|0016", "1.2.840.10008.5.1.4.1.1.2"); // CT Image Storage
+    set("0008|0018", NewUID());
+    set("0008|0020", date);
+    set("0008|0021", date);
+    set("0008|0030", time);
+    set("0008|0031", time);
+    set("0008|0060", options.Modality);
+    set("0008|0070", "LinesOfCurvature");
+    set("0008|1030", options.StudyDescription);
+    set("0008|103e", options.SeriesDescription);
+    set("0010|0010", options.PatientName);
+    set("0010|0020", options.PatientID);
+    set("0018|0015", "COLON");
+    set("0018|0050", Format("%.4f", spacing[2], 0, 0));
+    set("0018|0060", "120");
+    set("0018|0088", Format("%.4f", spacing[2], 0, 0));
+    set("0020|000d", study);
+    set("0020|000e", series);
+    set("0020|0010", "1");
+    set("0020|0011", std::to_string(options.SeriesNumber));
+    set("0020|0013", std::to_string(k + 1));
+    set("0020|0032", Format("%.6f\\%.6f\\%.6f", position[0], position[1], position[2]));
+    set("0020|0037", orientation);
+    set("0020|0052", frame);
+    set("0020|1041", Format("%.6f", location, 0, 0));
+    set("0028|0030", Format("%.6f\\%.6f", spacing[1], spacing[0], 0));
+    set("0028|1052", std::to_string(options.RescaleIntercept));
+    set("0028|1053", "1");
+    set("0028|1054", "HU");
+    pointers.push_back(&d);
+    char name[32];
+    std::snprintf(name, sizeof(name), "/IM%05u.dcm", k + 1);
+    names.push_back(temporary.Path() + name);
+  }
+
+  try
+  {
+    auto io = GDCMImageIO::New();
+    io->KeepOriginalUIDOn();
+    auto writer = ImageSeriesWriter<ShortImage, Image<short, 2>>::New();
+    writer->SetInput(stored);
+    writer->SetImageIO(io);
+    writer->SetFileNames(names);
+    writer->SetMetaDataDictionaryArray(&pointers);
+    writer->Update();
+  }
+  catch (const ExceptionObject & e)
+  {
+    itkGenericExceptionMacro(<< folder << ": writing the DICOM series failed: " << e.GetDescription());
+  }
+  temporary.Commit(folder);
+  return series;
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk
