@@ -7,6 +7,8 @@ set(LinesOfCurvature_SRCS
   itkCTVolumeReader.cxx
   itkColonPhantomModel.cxx
   itkDicomSeriesWriter.cxx
+  itkColonLumenSegmentation.cxx
+  itkPolypCandidateRegions.cxx
   itkStreamlineFeatures.cxx
   itkCohortStatistics.cxx
   itkCurvatureLineTracer.cxx

@@ -9,6 +9,10 @@ set(LinesOfCurvatureGTests
   )
 CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureGTests}")
 
+# Lumen segmentation and polyp candidate pre-detection: its own driver.
+set(LinesOfCurvatureCandidatesGTests itkPolypCandidateGTest.cxx)
+CreateGoogleTestDriver(LinesOfCurvatureCandidates "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureCandidatesGTests}")
+
 # Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
 add_executable(itkPrincipalCurvatureBenchmark itkPrincipalCurvatureBenchmark.cxx)
 target_link_libraries(itkPrincipalCurvatureBenchmark ${LinesOfCurvature-Test_LIBRARIES})

@@ -1,0 +1,482 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// Lumen segmentation and polyp candidate pre-detection on analytic colon scenes made at test time: an air
+// tube in tissue with hemispherical bumps of known centre and diameter, thin ring folds, outside air, a
+// lung-sized air body, gas bubbles and tagged fluid.
+#include "itkColonLumenSegmentation.h"
+#include "itkPolypCandidateDetector.h"
+#include "itkPolypCandidateRegions.h"
+#include "itkColonTestScenes.h"
+
+#include "gtest/gtest.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+using namespace itk::LinesOfCurvatureTest;
+namespace loc = itk::LinesOfCurvature;
+using DetectorType = itk::PolypCandidateDetector<ImageType>;
+
+namespace {
+double
+Distance(const std::array<double, 3> & a, const Point3 & b)
+{
+  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+
+unsigned char
+MaskAt(const loc::LumenMaskImageType * mask, const Point3 & p)
+{
+  loc::LumenMaskImageType::PointType q;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    q[a] = p[a];
+  }
+  loc::LumenMaskImageType::IndexType index;
+  if (!mask->TransformPhysicalPointToIndex(q, index))
+  {
+    ADD_FAILURE() << "point " << q << " is outside the mask";
+    return 255;
+  }
+  return mask->GetPixel(index);
+}
+
+/** The full pre-detection: lumen, then candidates with default settings. */
+std::vector<loc::PolypCandidate>
+Detect(const ImageType * image, unsigned int workUnits = 0, DetectorType::Pointer * keep = nullptr)
+{
+  const loc::LumenSegmentationResult lumen = loc::SegmentColonLumen(image);
+  auto                               detector = DetectorType::New();
+  detector->SetInput(image);
+  detector->SetLumenMask(lumen.Mask);
+  if (workUnits > 0)
+  {
+    detector->SetNumberOfWorkUnits(workUnits);
+  }
+  detector->Update();
+  for (const auto & c : detector->GetCandidates())
+  {
+    std::cout << "  candidate " << c.Id << " at (" << c.Center[0] << ", " << c.Center[1] << ", " << c.Center[2]
+              << "): " << c.Voxels << " voxels, extent " << c.ExtentMM << " mm, SI " << c.MeanShapeIndex << ", CV "
+              << c.MeanCurvedness << std::endl;
+  }
+  if (keep != nullptr)
+  {
+    *keep = detector;
+  }
+  return detector->GetCandidates();
+}
+
+TubeScene
+BumpyTube()
+{
+  TubeScene s;
+  s.Bumps = { { 0.0, -30.0, 10.0 }, { 2.0, 0.0, 6.0 }, { -2.2, 30.0, 8.0 } };
+  s.Folds = { { -13.0, 5.0, 2.5 }, { 15.0, 6.0, 2.5 } };
+  return s;
+}
+} // namespace
+
+// ---------------------------------------------------------------------------------------------------
+// Lumen segmentation
+// ---------------------------------------------------------------------------------------------------
+
+TEST(LinesOfCurvatureCandidates, LumenKeepsTheColonAndDropsOutsideAirLungsAndBubbles)
+{
+  TubeScene scene;
+  scene.TubeAxis = { { -70.0, 0.0, 0.0 } };
+  scene.TubeRadius = 20.0;
+  scene.BodyRadius = 120.0;
+  scene.AirBodies = { { { { 45.0, 0.0, 0.0 } }, 60.0 },    // a lung: far thicker than any colon
+                      { { { -70.0, 60.0, 0.0 } }, 5.0 } }; // a gas bubble of 0.5 mL
+  const Grid grid = CentredGrid(256.0, 160.0, { { 2.0, 2.0, 2.0 } });
+  const auto image = scene.Render(grid);
+  const auto result = loc::SegmentColonLumen(image);
+  std::cout << loc::DescribeLumenSegmentation(result);
+
+  EXPECT_EQ(MaskAt(result.Mask, { { -70.0, 0.0, 0.0 } }), 1) << "tube axis";
+  EXPECT_EQ(MaskAt(result.Mask, { { -70.0, 0.0, 78.0 } }), 1) << "tube at the last slice";
+  EXPECT_EQ(MaskAt(result.Mask, { { -70.0, 17.0, 0.0 } }), 1) << "tube near its wall";
+  EXPECT_EQ(MaskAt(result.Mask, { { -70.0, 22.0, 0.0 } }), 0) << "wall tissue";
+  EXPECT_EQ(MaskAt(result.Mask, { { 45.0, 0.0, 0.0 } }), 0) << "lung";
+  EXPECT_EQ(MaskAt(result.Mask, { { -70.0, 60.0, 0.0 } }), 0) << "bubble";
+  EXPECT_EQ(MaskAt(result.Mask, { { 126.0, 126.0, 0.0 } }), 0) << "outside air";
+
+  // The kept lumen: the tube's air up to the -800 HU level of the erf edge.
+  const double level = std::sqrt(2.0) * scene.EdgeWidth * -0.6145; // erfc^-1 (2 * 200/1040) * sqrt2 * w
+  const double expected = M_PI * std::pow(scene.TubeRadius + level, 2) * 162.0 / 8.0;
+  EXPECT_NEAR(static_cast<double>(result.LumenVoxels), expected, 0.02 * expected);
+
+  const double cell = 4.0; // the coarse cell of the radius measurement: 2 x 2 mm voxels (3 mm rounds to 2)
+  unsigned int kept = 0, outside = 0, thick = 0, small = 0;
+  for (const auto & c : result.Components)
+  {
+    switch (c.Decision)
+    {
+      case loc::LumenComponentDecision::Kept:
+        ++kept;
+        EXPECT_NEAR(c.InscribedRadiusMM, scene.TubeRadius + level, cell);
+        break;
+      case loc::LumenComponentDecision::OutsideAir:
+        ++outside;
+        break;
+      case loc::LumenComponentDecision::TooThick:
+        ++thick;
+        EXPECT_NEAR(c.InscribedRadiusMM, 60.0 + level, cell);
+        break;
+      case loc::LumenComponentDecision::TooSmall:
+        ++small;
+        EXPECT_NEAR(
+          c.VolumeMM3, 4.0 / 3.0 * M_PI * std::pow(5.0 + level, 3), 0.3 * 4.0 / 3.0 * M_PI * std::pow(5.0 + level, 3));
+        break;
+    }
+  }
+  EXPECT_EQ(kept, 1u);
+  EXPECT_EQ(outside, 1u);
+  EXPECT_EQ(thick, 1u);
+  EXPECT_EQ(small, 1u);
+  // The mask is on the image's grid.
+  EXPECT_EQ(result.Mask->GetLargestPossibleRegion(), image->GetLargestPossibleRegion());
+  EXPECT_EQ(result.Mask->GetSpacing(), image->GetSpacing());
+  EXPECT_EQ(result.Mask->GetOrigin(), image->GetOrigin());
+}
+
+TEST(LinesOfCurvatureCandidates, LumenIncludesTaggedFluidOnlyOnRequest)
+{
+  TubeScene scene;
+  scene.BodyRadius = 34.0;
+  const Grid grid = CentredGrid(72.0, 60.0, { { 1.0, 1.0, 1.5 } });
+  auto       image = scene.Render(grid);
+  // A pool of tagged fluid (400 HU) in the dependent part of the lumen (posterior: +y), with a level
+  // at y = 8 mm, and a dense "bone" of 400 HU in the body away from the lumen.
+  float * v = image->GetBufferPointer();
+  for (itk::SizeValueType o = 0; o < image->GetBufferedRegion().GetNumberOfPixels(); ++o)
+  {
+    ImageType::PointType p;
+    image->TransformIndexToPhysicalPoint(image->ComputeIndex(o), p);
+    const double rho = std::hypot(p[0], p[1]);
+    if (rho < scene.TubeRadius - 0.5 && p[1] > 8.0)
+    {
+      v[o] = 400.0f;
+    }
+    if (std::hypot(p[0] - 20.0, p[1] + 20.0) < 2.0)
+    {
+      v[o] = 400.0f;
+    }
+  }
+  loc::LumenSegmentationParameters parameters;
+  const auto                       plain = loc::SegmentColonLumen(image, parameters);
+  parameters.IncludeTaggedFluid = true;
+  const auto fluid = loc::SegmentColonLumen(image, parameters);
+  std::cout << loc::DescribeLumenSegmentation(fluid);
+
+  const Point3 air{ { 0.0, -5.0, 0.0 } }, pool{ { 0.0, 15.0, 0.0 } }, level{ { 0.0, 8.0, 0.0 } },
+    bone{ { 20.0, -20.0, 0.0 } };
+  EXPECT_EQ(MaskAt(plain.Mask, air), 1);
+  EXPECT_EQ(MaskAt(plain.Mask, pool), 0);
+  EXPECT_EQ(plain.FluidVoxels, 0u);
+  EXPECT_EQ(MaskAt(fluid.Mask, air), 1);
+  EXPECT_EQ(MaskAt(fluid.Mask, pool), 1);
+  EXPECT_EQ(MaskAt(fluid.Mask, level), 1) << "the air-fluid level joins the lumen";
+  EXPECT_EQ(MaskAt(fluid.Mask, bone), 0) << "dense tissue away from the lumen stays out";
+  EXPECT_EQ(MaskAt(fluid.Mask, { { 0.0, 23.0, 0.0 } }), 0) << "the wall under the pool";
+  // Fluid voxels: the pool's cross-section (a circular segment of radius R - 0.5 below y = 8) times the
+  // length, and a thin layer at the level.
+  const double r = scene.TubeRadius - 0.5, h = 8.0;
+  const double segment = r * r * std::acos(h / r) - h * std::sqrt(r * r - h * h);
+  const double poolVoxels = segment * 61.5 / 1.5;
+  EXPECT_GT(static_cast<double>(fluid.FluidVoxels), 0.95 * poolVoxels);
+  EXPECT_LT(static_cast<double>(fluid.FluidVoxels), 1.35 * poolVoxels);
+}
+
+TEST(LinesOfCurvatureCandidates, LumenBadInputs)
+{
+  EXPECT_THROW(loc::SegmentColonLumen(nullptr), itk::ExceptionObject);
+  TubeScene                        scene;
+  const auto                       image = scene.Render(CentredGrid(40.0, 20.0));
+  loc::LumenSegmentationParameters p;
+  p.MinimumComponentVolume = -1.0;
+  EXPECT_THROW(loc::SegmentColonLumen(image, p), itk::ExceptionObject);
+  p = {};
+  p.CoarseCellSize = 0.0;
+  EXPECT_THROW(loc::SegmentColonLumen(image, p), itk::ExceptionObject);
+  p = {};
+  p.IncludeTaggedFluid = true;
+  p.TaggedFluidThreshold = -900.0; // below the air threshold
+  EXPECT_THROW(loc::SegmentColonLumen(image, p), itk::ExceptionObject);
+
+  // No air at all: an empty mask, not an error.
+  auto solid = ImageType::New();
+  solid->SetRegions(ImageType::RegionType(ImageType::SizeType{ { 20, 20, 20 } }));
+  solid->Allocate();
+  solid->FillBuffer(40.0f);
+  const auto none = loc::SegmentColonLumen(solid);
+  EXPECT_EQ(none.LumenVoxels, 0u);
+  EXPECT_TRUE(none.Components.empty());
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Candidate grouping (plain function, exact counts)
+// ---------------------------------------------------------------------------------------------------
+
+namespace {
+loc::VolumeGeometry
+UnitGrid(std::size_t n)
+{
+  loc::VolumeGeometry g;
+  g.Size = { { n, n, n } };
+  return g;
+}
+/** A cube of side `side` voxels at (i0, j0, k0) with the given SI and curvedness, appended in offset order
+ * after sorting by the caller. */
+void
+AddCube(std::vector<loc::WallSample> & samples,
+        const loc::VolumeGeometry &    g,
+        std::size_t                    i0,
+        std::size_t                    j0,
+        std::size_t                    k0,
+        std::size_t                    side,
+        float                          si,
+        float                          cv)
+{
+  for (std::size_t k = k0; k < k0 + side; ++k)
+    for (std::size_t j = j0; j < j0 + side; ++j)
+      for (std::size_t i = i0; i < i0 + side; ++i)
+        samples.push_back({ (k * g.Size[1] + j) * g.Size[0] + i, si, cv });
+}
+void
+SortSamples(std::vector<loc::WallSample> & samples)
+{
+  std::sort(samples.begin(), samples.end(), [](const loc::WallSample & a, const loc::WallSample & b) {
+    return a.Offset < b.Offset;
+  });
+}
+} // namespace
+
+TEST(LinesOfCurvatureCandidates, GroupingIsHysteresisThenMergeThenSize)
+{
+  const auto                   g = UnitGrid(60);
+  std::vector<loc::WallSample> samples;
+  // A: 4^3 voxels of SI 0.85 with one seed voxel (SI 0.95) in a corner: grows over all 64.
+  AddCube(samples, g, 5, 5, 5, 4, 0.85f, 0.2f);
+  samples.back().ShapeIndex = 0.95f;
+  // B: 4^3 voxels of SI 0.85 and no seed: no candidate.
+  AddCube(samples, g, 30, 5, 5, 4, 0.85f, 0.2f);
+  // C: a seed cube 3^3 whose neighbours have SI 0.7 (below growth): 27 voxels only.
+  AddCube(samples, g, 5, 30, 5, 3, 0.95f, 0.2f);
+  AddCube(samples, g, 8, 30, 5, 3, 0.7f, 0.2f);
+  // D, E: two seed cubes of 2^3, 6 voxels apart (centres 7 apart): merged into one of 16 voxels.
+  AddCube(samples, g, 5, 5, 40, 2, 0.95f, 0.2f);
+  AddCube(samples, g, 12, 5, 40, 2, 0.95f, 0.2f);
+  // F: a seed cube of 2^3 with too low a curvedness: not a seed.
+  AddCube(samples, g, 40, 40, 40, 2, 0.95f, 0.01f);
+  // G: a single seed voxel: 1 mm^3, below the minimum volume.
+  AddCube(samples, g, 50, 20, 20, 1, 0.99f, 0.3f);
+  SortSamples(samples);
+
+  const auto c = loc::GroupCandidateRegions(samples, g, loc::CandidateRegionParameters{});
+  ASSERT_EQ(c.size(), 3u);
+  // In the order of their first seed voxel: C (k = 5, j = 30), A (its seed at k = 8), D+E (k = 40).
+  EXPECT_EQ(c[0].Voxels, 27u);
+  EXPECT_NEAR(c[0].Center[0], 6.0, 1e-9);
+  EXPECT_NEAR(c[0].ExtentMM, 2.0 * std::sqrt(3.0), 1e-9);
+  EXPECT_EQ(c[1].Voxels, 64u);
+  EXPECT_NEAR(c[1].Center[0], 6.5, 1e-9);
+  EXPECT_NEAR(c[1].MeanShapeIndex, (63 * 0.85 + 0.95) / 64.0, 1e-6);
+  EXPECT_NEAR(c[1].ExtentMM, 2.0 * std::sqrt(3.0) * 1.5, 1e-9);
+  EXPECT_EQ(c[2].Voxels, 16u);
+  EXPECT_NEAR(c[2].Center[0], 9.0, 1e-9);
+  EXPECT_NEAR(c[2].VolumeMM3, 16.0, 1e-9);
+  for (unsigned int i = 0; i < c.size(); ++i)
+  {
+    EXPECT_EQ(c[i].Id, i + 1);
+  }
+
+  // No merging below the distance of D and E: four candidates of which G is still too small.
+  loc::CandidateRegionParameters p;
+  p.MergeDistance = 5.0;
+  p.MinimumVolume = 5.0;
+  EXPECT_EQ(loc::GroupCandidateRegions(samples, g, p).size(), 4u);
+  // Too large: the 64-voxel region goes when the maximum is 50 mm^3.
+  p = {};
+  p.MaximumVolume = 50.0;
+  EXPECT_EQ(loc::GroupCandidateRegions(samples, g, p).size(), 2u);
+}
+
+TEST(LinesOfCurvatureCandidates, GroupingBadInputs)
+{
+  const auto                   g = UnitGrid(10);
+  std::vector<loc::WallSample> unsorted = { { 5, 0.95f, 0.2f }, { 3, 0.95f, 0.2f } };
+  EXPECT_THROW(loc::GroupCandidateRegions(unsorted, g, {}), itk::ExceptionObject);
+  std::vector<loc::WallSample> outside = { { 1000, 0.95f, 0.2f } };
+  EXPECT_THROW(loc::GroupCandidateRegions(outside, g, {}), itk::ExceptionObject);
+  loc::CandidateRegionParameters p;
+  p.GrowthShapeIndex = 0.95; // above the seed threshold
+  EXPECT_THROW(loc::ValidateCandidateRegionParameters(p), itk::ExceptionObject);
+  p = {};
+  p.MaximumSeedCurvedness = 0.05;
+  EXPECT_THROW(loc::ValidateCandidateRegionParameters(p), itk::ExceptionObject);
+  p = {};
+  p.MergeDistance = std::nan("");
+  EXPECT_THROW(loc::ValidateCandidateRegionParameters(p), itk::ExceptionObject);
+  p = {};
+  p.MinimumVolume = 100.0;
+  p.MaximumVolume = 50.0;
+  EXPECT_THROW(loc::ValidateCandidateRegionParameters(p), itk::ExceptionObject);
+  EXPECT_TRUE(loc::GroupCandidateRegions({}, g, {}).empty());
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The detector on analytic scenes
+// ---------------------------------------------------------------------------------------------------
+
+TEST(LinesOfCurvatureCandidates, BumpsOfKnownPositionAndSizeAreFound)
+{
+  const TubeScene scene = BumpyTube();
+  const auto      image = scene.Render(CentredGrid(70.0, 100.0));
+  const auto      candidates = Detect(image);
+
+  std::vector<int> matchOf(candidates.size(), -1);
+  for (std::size_t b = 0; b < scene.Bumps.size(); ++b)
+  {
+    const Point3 centre = scene.BumpCentre(scene.Bumps[b]);
+    const double d = scene.Bumps[b].Diameter;
+    int          best = -1;
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+    {
+      if (Distance(candidates[c].Center, centre) <= d &&
+          (best < 0 || Distance(candidates[c].Center, centre) < Distance(candidates[best].Center, centre)))
+      {
+        best = static_cast<int>(c);
+      }
+    }
+    ASSERT_GE(best, 0) << "bump " << b << " of " << d << " mm at z = " << centre[2] << " not found";
+    matchOf[best] = static_cast<int>(b);
+    const auto & c = candidates[best];
+    // The patch is the cap: its extent follows the bump's diameter and its shape is cap-like.
+    EXPECT_GT(c.ExtentMM, 0.5 * d) << "bump " << b;
+    EXPECT_LT(c.ExtentMM, 1.6 * d) << "bump " << b;
+    EXPECT_GE(c.MeanShapeIndex, 0.85);
+    EXPECT_GT(c.MeanCurvedness, 0.5 / d);
+    EXPECT_LT(c.MeanCurvedness, 4.0 / d);
+  }
+  // Nothing else: the folds and the smooth wall give no candidate.
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+  {
+    EXPECT_GE(matchOf[c], 0) << "false candidate " << candidates[c].Id << " at z = " << candidates[c].Center[2];
+  }
+  // Larger bumps give larger patches.
+  std::vector<double> extentOf(scene.Bumps.size(), 0.0);
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+  {
+    if (matchOf[c] >= 0)
+    {
+      extentOf[matchOf[c]] = candidates[c].ExtentMM;
+    }
+  }
+  EXPECT_GT(extentOf[0], extentOf[2]); // 10 mm > 8 mm
+  EXPECT_GT(extentOf[2], extentOf[1]); // 8 mm > 6 mm
+}
+
+TEST(LinesOfCurvatureCandidates, SmoothTubeGivesNone)
+{
+  TubeScene             scene;
+  const auto            image = scene.Render(CentredGrid(70.0, 100.0), 7);
+  DetectorType::Pointer detector;
+  const auto            candidates = Detect(image, 0, &detector);
+  EXPECT_TRUE(candidates.empty());
+  // The band is the wall: about its area times its depth, a shell around the tube.
+  EXPECT_GT(detector->GetNumberOfBandVoxels(), 2.0 * M_PI * scene.TubeRadius * 100.0 / (0.77 * 1.6));
+}
+
+TEST(LinesOfCurvatureCandidates, FoldsAreNotCaps)
+{
+  TubeScene scene;
+  scene.Folds = { { -20.0, 3.0, 2.0 }, { 0.0, 5.0, 2.5 }, { 20.0, 8.0, 3.0 } };
+  const auto image = scene.Render(CentredGrid(70.0, 100.0), 3);
+  EXPECT_TRUE(Detect(image).empty());
+}
+
+TEST(LinesOfCurvatureCandidates, SameCandidatesForAnyNumberOfThreads)
+{
+  const auto image = BumpyTube().Render(CentredGrid(70.0, 100.0), 5);
+  const auto one = Detect(image, 1);
+  const auto three = Detect(image, 3);
+  EXPECT_EQ(loc::FormatCandidatesCsv(one), loc::FormatCandidatesCsv(three));
+  EXPECT_FALSE(one.empty());
+}
+
+TEST(LinesOfCurvatureCandidates, CsvIsWrittenAtomically)
+{
+  const auto        image = BumpyTube().Render(CentredGrid(70.0, 100.0), 2);
+  const auto        candidates = Detect(image);
+  const std::string file = "candidates-test.csv";
+  loc::WriteCandidatesCsv(file, candidates);
+  std::ifstream in(file);
+  std::string   line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "id,x,y,z,voxels,volume_mm3,extent_mm,mean_si,mean_cv");
+  std::size_t rows = 0;
+  while (std::getline(in, line))
+  {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 8);
+  }
+  EXPECT_EQ(rows, candidates.size());
+  std::remove(file.c_str());
+  EXPECT_THROW(loc::WriteCandidatesCsv("no-such-directory/x.csv", candidates), itk::ExceptionObject);
+}
+
+TEST(LinesOfCurvatureCandidates, DetectorBadInputs)
+{
+  TubeScene  scene;
+  const auto image = scene.Render(CentredGrid(40.0, 20.0));
+  auto       detector = DetectorType::New();
+  detector->SetInput(image);
+  EXPECT_THROW(detector->Update(), itk::ExceptionObject) << "no lumen mask";
+
+  auto small = loc::LumenMaskImageType::New();
+  small->SetRegions(loc::LumenMaskImageType::RegionType(loc::LumenMaskImageType::SizeType{ { 8, 8, 8 } }));
+  small->Allocate();
+  small->FillBuffer(0);
+  detector->SetLumenMask(small);
+  EXPECT_THROW(detector->Update(), itk::ExceptionObject) << "mask of another size";
+
+  const auto lumen = loc::SegmentColonLumen(image);
+  detector->SetLumenMask(lumen.Mask);
+  detector->SetSigma(0.0);
+  EXPECT_THROW(detector->Update(), itk::ExceptionObject) << "sigma 0";
+  detector->SetSigma(2.0);
+  detector->SetGrowthShapeIndex(0.95);
+  EXPECT_THROW(detector->Update(), itk::ExceptionObject) << "growth above seed";
+  detector->SetGrowthShapeIndex(0.8);
+  detector->Update();
+  EXPECT_TRUE(detector->GetCandidates().empty());
+
+  // An empty lumen: no band, no candidates, no error.
+  auto empty = loc::LumenMaskImageType::New();
+  empty->CopyInformation(image);
+  empty->SetRegions(image->GetLargestPossibleRegion());
+  empty->Allocate();
+  empty->FillBuffer(0);
+  detector->SetLumenMask(empty);
+  detector->Update();
+  EXPECT_TRUE(detector->GetCandidates().empty());
+  EXPECT_EQ(detector->GetNumberOfBandVoxels(), 0u);
+
+  std::ostringstream print;
+  detector->Print(print);
+  EXPECT_NE(print.str().find("MergeDistance: 10"), std::string::npos);
+}
