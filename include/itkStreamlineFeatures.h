@@ -46,9 +46,10 @@ HyperbolicPercentage(const std::vector<double> & k1, const std::vector<double> &
  * and the angle from the first to the second, signed by the right-hand rule about N, is summed along the
  * line; the result is the absolute value of the sum.  A planar circle gives 2 pi (less one segment's turn
  * per end of an open polyline), a straight line 0, a figure-eight about 0, a latitude circle at polar angle
- * a on a sphere 2 pi cos a (its geodesic turning).  Segments shorter than 1e-9 mm are skipped. */
+ * a on a sphere 2 pi cos a (its geodesic turning).  With `closed` the polyline is a loop (its last sample
+ * joins its first) and the turn at every sample counts.  Segments shorter than 1e-9 mm are skipped. */
 LinesOfCurvature_EXPORT double
-WindingAngle(const std::vector<Point3> & points, const std::vector<Point3> & normals);
+WindingAngle(const std::vector<Point3> & points, const std::vector<Point3> & normals, bool closed = false);
 
 /** Mean distance of the samples from their centroid, mm (paper §5.2's mean radius). */
 LinesOfCurvature_EXPORT double

@@ -11,6 +11,9 @@ set(LinesOfCurvature_SRCS
   itkPolypCandidateRegions.cxx
   itkStreamlineFeatures.cxx
   itkCohortStatistics.cxx
+  itkLinesOfCurvatureJson.cxx
+  itkLogisticModel.cxx
+  itkPolypCandidateFeatureCalculator.cxx
   itkCurvatureLineTracer.cxx
   itkStreamlineWriters.cxx
   )

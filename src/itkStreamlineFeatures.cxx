@@ -71,35 +71,40 @@ HyperbolicPercentage(const std::vector<double> & k1, const std::vector<double> &
 }
 
 double
-WindingAngle(const std::vector<Point3> & points, const std::vector<Point3> & normals)
+WindingAngle(const std::vector<Point3> & points, const std::vector<Point3> & normals, bool closed)
 {
   if (points.size() != normals.size())
   {
     itkGenericExceptionMacro(<< "WindingAngle: points and normals have different lengths");
   }
-  double sum = 0.0;
-  bool   havePrevious = false;
-  Point3 incoming{};
-  for (std::size_t i = 0; i + 1 < points.size(); ++i)
+  const std::size_t n = points.size();
+  // The segments of non-zero length, each with the sample it starts at; a closed line has one more
+  // segment, from its last sample back to its first.
+  std::vector<std::pair<std::size_t, Point3>> segments;
+  const std::size_t                           count = closed ? n : (n > 0 ? n - 1 : 0);
+  for (std::size_t i = 0; i < count && n >= 2; ++i)
   {
-    const Point3 outgoing = Sub(points[i + 1], points[i]);
-    if (Norm(outgoing) < 1e-9)
+    const Point3 d = Sub(points[(i + 1) % n], points[i]);
+    if (Norm(d) >= 1e-9)
     {
-      continue;
+      segments.emplace_back(i, d);
     }
-    if (havePrevious)
+  }
+  // Turn at the start of every segment but the first (and of the first too when closed), measured in the
+  // tangent plane at that sample and signed about its normal.
+  double            sum = 0.0;
+  const std::size_t first = closed ? 0 : 1;
+  for (std::size_t s = first; s < segments.size(); ++s)
+  {
+    const auto &   incoming = segments[(s + segments.size() - 1) % segments.size()].second;
+    const auto &   outgoing = segments[s].second;
+    const Point3 & nrm = normals[segments[s].first];
+    const Point3   a = Tangential(incoming, nrm);
+    const Point3   b = Tangential(outgoing, nrm);
+    if (Norm(a) > 1e-12 && Norm(b) > 1e-12)
     {
-      // Turn at sample i from the incoming segment to the outgoing one, in the tangent plane at i.
-      const Point3 & n = normals[i];
-      const Point3   a = Tangential(incoming, n);
-      const Point3   b = Tangential(outgoing, n);
-      if (Norm(a) > 1e-12 && Norm(b) > 1e-12)
-      {
-        sum += std::atan2(Dot(Cross(a, b), n), Dot(a, b));
-      }
+      sum += std::atan2(Dot(Cross(a, b), nrm), Dot(a, b));
     }
-    incoming = outgoing;
-    havePrevious = true;
   }
   return std::abs(sum);
 }

@@ -6,6 +6,7 @@ set(LinesOfCurvatureGTests
   itkPrincipalCurvatureImageFilterGTest.cxx
   itkIsoSurfaceEvaluatorGTest.cxx
   itkStreamlineFeaturesGTest.cxx
+  itkJsonAndModelGTest.cxx
   )
 CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureGTests}")
 

@@ -46,6 +46,11 @@ TEST(StreamlineFeatures, PlanarCircleWindsTwoPi)
   n.push_back(n.front());
   EXPECT_NEAR(WindingAngle(p, n), 2 * Pi * 399.0 / 400.0, 1e-9); // every turn but the one at the seam
   EXPECT_NEAR(MeanRadius(p), 4.0, 0.02);
+  {
+    std::vector<Point3> loop(p.begin(), p.end() - 1), loopNormals(n.begin(), n.end() - 1);
+    EXPECT_NEAR(WindingAngle(loop, loopNormals, true), 2 * Pi, 1e-9); // as a loop: the whole turn
+    EXPECT_NEAR(MeanRadius(loop), 4.0, 1e-9);
+  }
   EXPECT_TRUE(IsClosed(p, 0.5, 10.0));
   // Traversed the other way, or seen with the opposite normal, the absolute value is the same.
   std::reverse(p.begin(), p.end());
@@ -200,4 +205,105 @@ TEST(CohortStatistics, FrocCountsPolypsOnceAndFalsePositivesPerScan)
   EXPECT_NEAR(SensitivityAt(curve, 0.5).Sensitivity, 1.0 / 3.0, 1e-12);
   // The ignored (-2) candidate is no false positive.
   EXPECT_NEAR(curve.back().FalsePositivesPerScan, 1.5, 1e-12);
+}
+
+#include "itkPolypCandidateFeatureCalculator.h"
+
+namespace {
+/** A streamline of the maximum family along a parametric curve; k1 k2 < 0 where `hyperbolic(t)`. */
+template <typename TCurve, typename THyperbolic>
+Streamline
+MakeLine(TCurve curve, THyperbolic hyperbolic, std::size_t n, StreamlineFamily family = StreamlineFamily::Maximum)
+{
+  Streamline s;
+  s.Family = family;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double    t = static_cast<double>(i) / static_cast<double>(n);
+    StreamlinePoint p;
+    p.Position = curve(t);
+    p.Normal = { { 0.0, 0.0, 1.0 } };
+    p.K1 = 0.2;
+    p.K2 = hyperbolic(t) ? -0.1 : 0.05;
+    s.Points.push_back(p);
+  }
+  return s;
+}
+} // namespace
+
+TEST(PolypCandidateFeatureCalculator, SelectsTheNeckLoopAndMeasuresIt)
+{
+  std::vector<Streamline> lines;
+  // 0: a closed loop of radius 4 mm around (10, 0, 0), all hyperbolic: the neck.
+  lines.push_back(MakeLine(
+    [](double t) {
+      return Point3{ { 10 + 4 * std::cos(2 * Pi * t), 4 * std::sin(2 * Pi * t), 0 } };
+    },
+    [](double) { return true; },
+    200));
+  lines.back().Closed = true;
+  // 1: a straight line, 60 % hyperbolic: selected, but winds 0.
+  lines.push_back(MakeLine(
+    [](double t) {
+      return Point3{ { 30 * t, 8.0, 0 } };
+    },
+    [](double t) { return t < 0.6; },
+    100));
+  // 2: a half circle, 40 % hyperbolic: below HP 50 %, never selected though it turns.
+  lines.push_back(MakeLine(
+    [](double t) {
+      return Point3{ { 2 * std::cos(Pi * t), 2 * std::sin(Pi * t), 0 } };
+    },
+    [](double t) { return t < 0.4; },
+    300));
+  // 3: a loop of the minimum family: not examined.
+  lines.push_back(MakeLine(
+    [](double t) {
+      return Point3{ { 3 * std::cos(2 * Pi * t), 3 * std::sin(2 * Pi * t), 1 } };
+    },
+    [](double) { return true; },
+    500,
+    StreamlineFamily::Minimum));
+  auto set = itk::StreamlineSet::New();
+  set->SetStreamlines(lines);
+
+  auto calculator = itk::PolypCandidateFeatureCalculator::New();
+  calculator->SetStreamlineSet(set);
+  calculator->SetCandidateCenter({ { 10.0, 0.0, 0.0 } });
+  calculator->SetPreDetection(0.95, 0.2, 120.0, 7.0);
+  calculator->Compute();
+  const auto & f = calculator->GetFeatures();
+  EXPECT_EQ(f.NumberOfStreamlines, 4u);
+  EXPECT_EQ(f.NumberOfFamilyStreamlines, 3u);
+  ASSERT_EQ(f.Selected.size(), 2u);
+  EXPECT_EQ(f.Selected[0], 0u); // most hyperbolic points first
+  EXPECT_EQ(f.Selected[1], 1u);
+  EXPECT_EQ(f.BestStreamline, 0);
+  EXPECT_NEAR(f.MaximumWindingAngle, 2 * Pi, 1e-9); // closed before summing: the full turn
+  EXPECT_NEAR(f.MeanRadius, 4.0, 1e-3);
+  EXPECT_DOUBLE_EQ(f.HyperbolicPercentage, 100.0);
+  EXPECT_TRUE(f.Closed);
+  EXPECT_NEAR(f.CentroidOffset, 0.0, 1e-3);
+  EXPECT_DOUBLE_EQ(f.ShapeIndex, 0.95);
+
+  // With N = 1 only the loop is selected; with HP >= 100 % only the loop too; the minimum family's loop wins
+  // when that family is examined.
+  calculator->SetNumberOfSelected(1);
+  calculator->Compute();
+  EXPECT_EQ(calculator->GetFeatures().Selected.size(), 1u);
+  calculator->SetFamily(StreamlineFamily::Minimum);
+  calculator->Compute();
+  EXPECT_EQ(calculator->GetFeatures().BestStreamline, 3);
+  EXPECT_NEAR(calculator->GetFeatures().MeanRadius, 3.0, 1e-3);
+}
+
+TEST(PolypCandidateFeatureCalculator, EmptySetGivesZeroFeatures)
+{
+  auto calculator = itk::PolypCandidateFeatureCalculator::New();
+  EXPECT_THROW(calculator->Compute(), itk::ExceptionObject);
+  calculator->SetStreamlineSet(itk::StreamlineSet::New());
+  calculator->Compute();
+  EXPECT_EQ(calculator->GetFeatures().BestStreamline, -1);
+  EXPECT_EQ(calculator->GetFeatures().MaximumWindingAngle, 0.0);
+  EXPECT_TRUE(calculator->GetFeatures().Selected.empty());
 }

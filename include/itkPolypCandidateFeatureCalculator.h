@@ -1,0 +1,152 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#ifndef itkPolypCandidateFeatureCalculator_h
+#define itkPolypCandidateFeatureCalculator_h
+
+#include "LinesOfCurvatureExport.h"
+#include "itkObject.h"
+#include "itkObjectFactory.h"
+#include "itkStreamlineSet.h"
+
+#include <array>
+#include <vector>
+
+namespace itk {
+namespace LinesOfCurvature {
+/** The features of one polyp candidate (paper §5), plus the pre-detection figures passed through. */
+struct PolypCandidateFeatures
+{
+  /** Largest winding angle (rad) among the selected streamlines; 0 when none is selected. */
+  double MaximumWindingAngle{ 0.0 };
+  /** Mean radius (mm) of the selected streamline with the largest winding angle. */
+  double MeanRadius{ 0.0 };
+  /** Its hyperbolic percentage HP (%). */
+  double HyperbolicPercentage{ 0.0 };
+  /** Whether it is (almost) closed. */
+  bool Closed{ false };
+  /** Its arc length (mm), and the distance (mm) of its centroid from the candidate centre. */
+  double ArcLength{ 0.0 };
+  double CentroidOffset{ 0.0 };
+  /** Index (into the streamline set) of that streamline, -1 when none is selected. */
+  long BestStreamline{ -1 };
+  /** Indices of the selected streamlines, most hyperbolic points first. */
+  std::vector<std::size_t> Selected;
+  /** Streamlines of the examined family, and of the whole set. */
+  unsigned int NumberOfStreamlines{ 0 };
+  unsigned int NumberOfFamilyStreamlines{ 0 };
+  /** Pre-detection figures of the candidate (not computed here: copied from SetPreDetection). */
+  double ShapeIndex{ 0.0 };
+  double Curvedness{ 0.0 };
+  double VolumeMM3{ 0.0 };
+  double ExtentMM{ 0.0 };
+};
+} // end namespace LinesOfCurvature
+
+/** \class PolypCandidateFeatureCalculator
+ * \brief Features of the lines of curvature around one polyp candidate (paper §5).
+ *
+ * Input: the StreamlineSet traced on the candidate's patch and the candidate's centre (mm, LPS).
+ * - §5.1 selection: for every streamline of the examined family the number of hyperbolic points n_h
+ *   (k1 k2 < 0) and HP = 100 n_h / N; the NumberOfSelected streamlines with the largest n_h whose HP is at
+ *   least MinimumHyperbolicPercentage are selected (ties: the lower index first, so results do not depend
+ *   on anything but the set's order).
+ * - §5.2 features on each selected streamline: the winding angle (LinesOfCurvature::WindingAngle; a closed
+ *   streamline is summed as a loop), closure (the tracer's own closed flag, or
+ *   two points closer than ClosureDistance with at least ClosureArcLength of line between them), and the
+ *   mean radius; the streamline with the largest winding angle gives the candidate's features.
+ *
+ * Parameters:
+ * - Family: which lines to examine, default Maximum (the circular pattern around the polyp neck, §3).
+ * - NumberOfSelected: N, default 3 (the paper uses 3 or 5), range >= 1.
+ * - MinimumHyperbolicPercentage: default 50 (%), range 0..100.
+ * - ClosureDistance: default 1.0 mm, > 0.  ClosureArcLength: default 5.0 mm, >= 0.
+ *
+ * Use: SetStreamlineSet, SetCandidateCenter, optionally SetPreDetection, then Compute() and GetFeatures().
+ * \ingroup LinesOfCurvature
+ */
+class LinesOfCurvature_EXPORT PolypCandidateFeatureCalculator : public Object
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(PolypCandidateFeatureCalculator);
+  using Self = PolypCandidateFeatureCalculator;
+  using Superclass = Object;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(PolypCandidateFeatureCalculator, Object);
+
+  using PointType = std::array<double, 3>;
+  using FeaturesType = LinesOfCurvature::PolypCandidateFeatures;
+  using FamilyType = LinesOfCurvature::StreamlineFamily;
+
+  itkSetConstObjectMacro(StreamlineSet, StreamlineSet);
+  itkGetConstObjectMacro(StreamlineSet, StreamlineSet);
+  void
+  SetCandidateCenter(const PointType & centre)
+  {
+    m_CandidateCenter = centre;
+    this->Modified();
+  }
+  const PointType &
+  GetCandidateCenter() const
+  {
+    return m_CandidateCenter;
+  }
+  /** The pre-detection figures copied into the features: mean shape index, mean curvedness (1/mm), volume
+   * (mm^3) and extent (mm). */
+  void
+  SetPreDetection(double shapeIndex, double curvedness, double volumeMM3, double extentMM);
+
+  itkSetEnumMacro(Family, FamilyType);
+  itkGetEnumMacro(Family, FamilyType);
+  itkSetClampMacro(NumberOfSelected, unsigned int, 1, 1000);
+  itkGetConstMacro(NumberOfSelected, unsigned int);
+  itkSetClampMacro(MinimumHyperbolicPercentage, double, 0.0, 100.0);
+  itkGetConstMacro(MinimumHyperbolicPercentage, double);
+  itkSetMacro(ClosureDistance, double);
+  itkGetConstMacro(ClosureDistance, double);
+  itkSetMacro(ClosureArcLength, double);
+  itkGetConstMacro(ClosureArcLength, double);
+
+  /** Computes the features; throws when no streamline set is given or a parameter is out of range. */
+  void
+  Compute();
+  const FeaturesType &
+  GetFeatures() const
+  {
+    return m_Features;
+  }
+
+protected:
+  PolypCandidateFeatureCalculator() = default;
+  ~PolypCandidateFeatureCalculator() override = default;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  StreamlineSet::ConstPointer m_StreamlineSet;
+  PointType                   m_CandidateCenter{ { 0.0, 0.0, 0.0 } };
+  FamilyType                  m_Family{ FamilyType::Maximum };
+  unsigned int                m_NumberOfSelected{ 3 };
+  double                      m_MinimumHyperbolicPercentage{ 50.0 };
+  double                      m_ClosureDistance{ 1.0 };
+  double                      m_ClosureArcLength{ 5.0 };
+  double                      m_ShapeIndex{ 0.0 };
+  double                      m_Curvedness{ 0.0 };
+  double                      m_VolumeMM3{ 0.0 };
+  double                      m_ExtentMM{ 0.0 };
+  FeaturesType                m_Features;
+};
+
+} // end namespace itk
+
+#endif
