@@ -82,6 +82,12 @@ struct LinesOfCurvature_EXPORT CurvatureLineTracerParameters
   /** A point is treated as umbilic (directions undefined: the line stops there) when
    * |k1 - k2| <= UmbilicTolerance * max(|k1|, |k2|), in [0, 1).  Default 0.02. */
   double UmbilicTolerance{ 0.02 };
+  /** A seed is valid, and a streamline goes on, while it is at least (1 - SeparationTolerance) d_v from
+   * every other streamline of its family; in [0, 1).  A seed placed at d_s across a curved surface and
+   * projected lands almost exactly d_v from its own line (that is how eps2 follows from eps1), so a test
+   * at exactly d_v would reject seeds and end neighbouring lines at the first wobble of the numbers.
+   * Default 0.1. */
+  double SeparationTolerance{ 0.1 };
   /** Bound on integration steps of each half of a streamline (>= 1).  Default 2000. */
   unsigned int MaximumStepsPerHalf{ 2000 };
   /** Bound on streamlines per family (>= 1).  Default 1000. */
@@ -110,17 +116,19 @@ struct LinesOfCurvature_EXPORT CurvatureLineTracerParameters
  *
  * A half ends (StreamlineStopReason) when the next point leaves the patch or the image, cannot be
  * projected, lies at a flat or umbilic point, would come closer than its d_v to another streamline of
- * the family, returns within d_v of the line's own earlier points after an arc of at least 3 d_v
- * (closed; when the forward half comes back to its seed it continues to the point of closest approach
- * and records the miss distance as the closure gap), or after MaximumStepsPerHalf steps.
+ * the family (less SeparationTolerance), returns within d_v of the line's own earlier points after an arc of at least 3
+ * d_v (closed; when the forward half comes back to its seed it continues to the point of closest approach and records
+ * the miss distance as the closure gap), or after MaximumStepsPerHalf steps.
  *
  * Seeding: the initial seeds (patch centre or given points) are projected onto the surface and taken
- * first.  At every point of a traced line two candidate seeds are queued at +-d_s along T x g, with
+ * first; when one lies at a flat or umbilic point (a polyp's cap is nearly spherical), candidates on
+ * rings of radius MaximumSpacing, 2 MaximumSpacing, ... (up to the patch radius, eight per ring) about
+ * it are queued instead.  At every point of a traced line two candidate seeds are queued at +-d_s along T x g, with
  * d_s = StepFormulas::SeedSpacing(k, eps1, MaximumSpacing); when a candidate leaves the queue (first in,
  * first out) it is projected and taken only if it lies in the patch, is not degenerate, and is at least
- * d_v = StepFormulas::ValidationDistance(k, eps1, MaximumSpacing) (k at the seed) from every point of the
- * family's streamlines.  The run ends when the queue is empty or after MaximumStreamlines streamlines.
- * Distances are found through a uniform grid of cell MaximumSpacing (or EvenSpacing).
+ * d_v = StepFormulas::ValidationDistance(k, eps1, MaximumSpacing) (k at the seed; less
+ * SeparationTolerance) from every point of the family's streamlines.  The run ends when the queue is empty or after
+ * MaximumStreamlines streamlines. Distances are found through a uniform grid of cell MaximumSpacing (or EvenSpacing).
  *
  * Every loop is bounded: steps per half, streamlines per family, and the queue (at most two candidates
  * per traced point).  Thread-safe: one tracer may trace several families concurrently; each call is

@@ -107,6 +107,10 @@ CurvatureLineTracerParameters::Validate() const
   {
     Fail("UmbilicTolerance must lie in [0, 1)");
   }
+  if (!(SeparationTolerance >= 0.0 && SeparationTolerance < 1.0))
+  {
+    Fail("SeparationTolerance must lie in [0, 1)");
+  }
   if (MaximumStepsPerHalf < 1 || MaximumStreamlines < 1)
   {
     Fail("MaximumStepsPerHalf and MaximumStreamlines must be >= 1");
@@ -325,6 +329,7 @@ struct Candidate
   Point  P;
   double Search;
   bool   Initial;
+  bool   Fallback; ///< on a ring about a degenerate initial seed
 };
 
 /** State of one family's run. */
@@ -347,7 +352,7 @@ public:
     summary.Traced = true;
     for (const auto & s : initialSeeds)
     {
-      m_Queue.push_back({ s, m_P.InitialSeedSearch, true });
+      m_Queue.push_back({ s, m_P.InitialSeedSearch, true, false });
     }
     bool                 initialProjected = false;
     StreamlineStopReason lastDegenerate = StreamlineStopReason::None;
@@ -385,11 +390,15 @@ public:
         ++summary.SeedsDegenerate;
         lastDegenerate = ReasonFromStatus(g.Status == GeometryStatus::Valid ? GeometryStatus::Umbilic : g.Status);
         ++summary.StopCounts[static_cast<unsigned int>(lastDegenerate)];
+        if (c.Initial && !c.Fallback)
+        {
+          QueueRings(seed);
+        }
         continue;
       }
       const double dv = m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, g));
       const auto   near = m_Grid.Query(seed, dv, std::numeric_limits<unsigned int>::max(), 0.0, 0.0);
-      if (near.OtherDistance < dv)
+      if (near.OtherDistance < (1.0 - m_P.SeparationTolerance) * dv)
       {
         ++summary.SeedsRejected;
         continue;
@@ -400,12 +409,10 @@ public:
         // Nothing but the seed: not a streamline.  Its point is taken out of the grid again.
         m_Grid.RemoveLast();
         ++summary.SeedsRejected;
-        ++summary.StopCounts[static_cast<unsigned int>(line.BackwardStop)];
-        ++summary.StopCounts[static_cast<unsigned int>(line.ForwardStop)];
+        CountStops(summary, line);
         continue;
       }
-      ++summary.StopCounts[static_cast<unsigned int>(line.BackwardStop)];
-      ++summary.StopCounts[static_cast<unsigned int>(line.ForwardStop)];
+      CountStops(summary, line);
       result.Streamlines.push_back(std::move(line));
     }
     if (result.Streamlines.empty())
@@ -434,10 +441,57 @@ public:
   }
 
 private:
+  static void
+  CountStops(StreamlineFamilySummary & summary, const Streamline & line)
+  {
+    for (const StreamlineStopReason r : { line.BackwardStop, line.ForwardStop })
+    {
+      if (r != StreamlineStopReason::None)
+      {
+        ++summary.StopCounts[static_cast<unsigned int>(r)];
+      }
+    }
+  }
+
   bool
   InPatch(const Point & p) const
   {
     return !m_P.UsePatch || Norm(Sub(p, m_P.PatchCenter)) <= m_P.PatchRadius;
+  }
+
+  /** Candidates on rings about a degenerate initial seed: radii MaximumSpacing, 2 MaximumSpacing, ... up
+   * to the patch radius (or 8 rings without a patch), eight per ring, in the plane normal to the
+   * gradient there. */
+  void
+  QueueRings(const Point & seed)
+  {
+    SurfaceDerivatives d;
+    if (!m_Evaluator.Derivatives(seed, d) || !(d.Gradient.GetNorm() > 0.0))
+    {
+      return;
+    }
+    Point        n = ToPoint(d.Gradient);
+    const double gn = Norm(n);
+    n = { { n[0] / gn, n[1] / gn, n[2] / gn } };
+    // Any unit vector orthogonal to n, then the second one.
+    const Point  helper = std::abs(n[0]) < 0.9 ? Point{ { 1.0, 0.0, 0.0 } } : Point{ { 0.0, 1.0, 0.0 } };
+    Point        u = Cross(n, helper);
+    const double un = Norm(u);
+    u = { { u[0] / un, u[1] / un, u[2] / un } };
+    const Point  v = Cross(n, u);
+    const double step = m_P.MaximumSpacing;
+    const double reach = m_P.UsePatch ? m_P.PatchRadius : 8.0 * step;
+    for (unsigned int ring = 1; ring <= 64 && ring * step <= reach; ++ring)
+    {
+      for (unsigned int i = 0; i < 8; ++i)
+      {
+        const double a = 2.0 * 3.14159265358979323846 * (i + 0.5 * (ring % 2)) / 8.0;
+        const Point  offset = { { std::cos(a) * u[0] + std::sin(a) * v[0],
+                                  std::cos(a) * u[1] + std::sin(a) * v[1],
+                                  std::cos(a) * u[2] + std::sin(a) * v[2] } };
+        m_Queue.push_back({ Add(seed, offset, ring * step), m_P.ProjectionSearch, true, true });
+      }
+    }
   }
 
   /** The family's direction at a geometry, oriented to agree with `previous`. */
@@ -527,8 +581,8 @@ private:
       return;
     }
     v = { { v[0] / n, v[1] / n, v[2] / n } };
-    m_Queue.push_back({ Add(p, v, ds), m_P.ProjectionSearch, false });
-    m_Queue.push_back({ Add(p, v, -ds), m_P.ProjectionSearch, false });
+    m_Queue.push_back({ Add(p, v, ds), m_P.ProjectionSearch, false, false });
+    m_Queue.push_back({ Add(p, v, -ds), m_P.ProjectionSearch, false, false });
   }
 
   struct Half
@@ -608,7 +662,7 @@ private:
       const double dv = m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, gq));
       const double arcQ = arc + sign * length;
       const auto   near = m_Grid.Query(q, dv, line, arcQ, 3.0 * dv);
-      if (near.OtherDistance < dv)
+      if (near.OtherDistance < (1.0 - m_P.SeparationTolerance) * dv)
       {
         half.Stop = StreamlineStopReason::TooClose;
         break;

@@ -14,6 +14,10 @@ CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${
 set(LinesOfCurvatureCandidatesGTests itkPolypCandidateGTest.cxx)
 CreateGoogleTestDriver(LinesOfCurvatureCandidates "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureCandidatesGTests}")
 
+# Lines of curvature on iso-surfaces (paper 4.2.2-4.2.3): its own driver.
+set(LinesOfCurvatureStreamlinesGTests itkCurvatureStreamlineGTest.cxx)
+CreateGoogleTestDriver(LinesOfCurvatureStreamlines "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureStreamlinesGTests}")
+
 # Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
 add_executable(itkPrincipalCurvatureBenchmark itkPrincipalCurvatureBenchmark.cxx)
 target_link_libraries(itkPrincipalCurvatureBenchmark ${LinesOfCurvature-Test_LIBRARIES})
