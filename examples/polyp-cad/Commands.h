@@ -39,6 +39,8 @@ int
 RunCurvature(const std::vector<std::string> & arguments);
 int
 RunPhantom(const std::vector<std::string> & arguments);
+int
+RunStreamlines(const std::vector<std::string> & arguments);
 
 /** Declares --image IMG, --dicom DIR and --series UID on a command. */
 void

@@ -21,6 +21,7 @@ Commands()
 {
   static const std::vector<CommandEntry> table = {
     { "curvature", RunCurvature, "principal curvatures and directions of the iso-surface at given points" },
+    { "streamlines", RunStreamlines, "lines of curvature on the iso-surface in a patch (VTK .vtp, CSV, JSON summary)" },
     { "phantom", RunPhantom, "a synthetic CT colonography scan with known polyps (DICOM or NRRD) and its truth" },
   };
   return table;

@@ -1,0 +1,153 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// polyp-cad streamlines: lines of curvature on the iso-surface around a patch centre (paper §4.2.2-4.2.3).
+#include "Commands.h"
+#include "itkCurvatureStreamlineSource.h"
+#include "itkLinesOfCurvatureJson.h"
+#include "itkStreamlineWriters.h"
+
+#include <chrono>
+#include <iostream>
+
+namespace polypcad {
+
+int
+RunStreamlines(const std::vector<std::string> & arguments)
+{
+  using namespace itk::LinesOfCurvature;
+  using SourceType = itk::CurvatureStreamlineSource<CTImageType>;
+  CommandLine cli("streamlines",
+                  "Lines of curvature on the iso-surface in a patch about a centre (paper 4.2.2-4.2.3), with\n"
+                  "curvature-controlled seeding; prints one JSON object (streamlines, points and closed ones per\n"
+                  "family, seconds) and writes the lines as VTK polydata (.vtp) and/or CSV.");
+  AddVolumeOptions(cli);
+  cli.AddOption("center", "X,Y,Z", "patch centre (physical LPS mm); projected onto the surface it is the first seed");
+  cli.AddOption("radius", "MM", "patch radius", "16");
+  cli.AddOption("sigma", "MM", "Gaussian scale of the derivatives", "2.0");
+  cli.AddOption("iso", "HU", "iso-value of the surface", "-650");
+  cli.AddOption("family", "max|min|both", "which lines: along e1 (max), e2 (min) or both", "both");
+  cli.AddOption("integrator", "euler|rk2|rk4", "integration scheme", "euler");
+  cli.AddOption("interpolation", "linear|cubic", "interpolation between voxels", "linear");
+  cli.AddOption("spacing",
+                "curvature|even[:MM]",
+                "curvature-controlled spacing (paper) or one fixed separation (default 2 mm)",
+                "curvature");
+  cli.AddOption("out", "LINES.vtp", "VTK XML polydata output (ParaView, 3D Slicer)");
+  cli.AddOption("csv", "LINES.csv", "CSV output: line,family,closed,x,y,z,nx,ny,nz,k1,k2");
+  if (!cli.Parse(arguments))
+  {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  const auto   center = cli.GetTriple("center");
+  const double radius = cli.GetDouble("radius", 1e-3, 1000.0);
+  const double sigma = cli.GetDouble("sigma", 1e-3, 100.0);
+  const double iso = cli.GetDouble("iso");
+  const auto   family = cli.GetChoice("family", { "max", "min", "both" });
+  const auto   integrator = cli.GetChoice("integrator", { "euler", "rk2", "rk4" });
+  const auto   interpolation = cli.GetChoice("interpolation", { "linear", "cubic" });
+  const auto   spacing = cli.Get("spacing");
+  double       evenSpacing = 2.0;
+  bool         even = false;
+  if (spacing == "even" || spacing.rfind("even:", 0) == 0)
+  {
+    even = true;
+    if (spacing.size() > 5)
+    {
+      std::size_t used = 0;
+      try
+      {
+        evenSpacing = std::stod(spacing.substr(5), &used);
+      }
+      catch (const std::exception &)
+      {
+        used = 0;
+      }
+      if (used != spacing.size() - 5 || !(evenSpacing > 0.0) || !(evenSpacing <= 100.0))
+      {
+        throw UsageError("--spacing: expected even:MM with 0 < MM <= 100, got '" + spacing + "'");
+      }
+    }
+  }
+  else if (spacing != "curvature")
+  {
+    throw UsageError("--spacing: expected curvature, even or even:MM, got '" + spacing + "'");
+  }
+  const auto image = ReadVolume(cli);
+
+  auto source = SourceType::New();
+  source->SetInput(image);
+  source->SetIsoValue(iso);
+  source->SetSigma(sigma);
+  source->SetFamilies(family == "max"   ? StreamlineFamilySelection::Maximum
+                      : family == "min" ? StreamlineFamilySelection::Minimum
+                                        : StreamlineFamilySelection::Both);
+  source->SetIntegrator(integrator == "rk4"   ? IntegratorType::RungeKutta4
+                        : integrator == "rk2" ? IntegratorType::RungeKutta2
+                                              : IntegratorType::Euler);
+  source->SetInterpolation(interpolation == "cubic" ? InterpolationMode::Cubic : InterpolationMode::Linear);
+  source->SetSeeding(even ? SeedingMode::EvenlySpaced : SeedingMode::CurvatureControlled);
+  source->SetEvenSpacing(evenSpacing);
+  SourceType::PointType c;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    c[a] = center[a];
+  }
+  source->SetCenter(c);
+  source->SetRadius(radius);
+
+  const auto start = std::chrono::steady_clock::now();
+  source->Update();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto * set = source->GetOutput();
+
+  JsonValue   json = JsonValue::MakeObject();
+  std::string emptyReason;
+  json.Set("family", JsonValue::MakeString(family));
+  for (const StreamlineFamily f : { StreamlineFamily::Maximum, StreamlineFamily::Minimum })
+  {
+    const auto & summary = set->GetSummary(f);
+    if (!summary.Traced)
+    {
+      continue;
+    }
+    JsonValue entry = JsonValue::MakeObject();
+    entry.Set("streamlines", JsonValue::MakeNumber(static_cast<double>(set->GetNumberOfStreamlines(f))));
+    entry.Set("points", JsonValue::MakeNumber(static_cast<double>(set->GetNumberOfPoints(f))));
+    entry.Set("closed", JsonValue::MakeNumber(static_cast<double>(set->GetNumberOfClosedStreamlines(f))));
+    if (!summary.EmptyReason.empty())
+    {
+      entry.Set("empty_reason", JsonValue::MakeString(summary.EmptyReason));
+      emptyReason = summary.EmptyReason;
+    }
+    json.Set(StreamlineFamilyName(f), entry);
+  }
+  json.Set("seconds", JsonValue::MakeNumber(seconds));
+  std::cout << json.Write(false) << std::endl;
+  if (set->GetStreamlines().empty())
+  {
+    // Nothing to write: say why, leave no files behind.
+    std::cerr << "polyp-cad streamlines: error: no streamlines: " << emptyReason << std::endl;
+    return 1;
+  }
+  if (cli.Has("out"))
+  {
+    WriteStreamlinesVTPFile(cli.Get("out"), set->GetStreamlines());
+  }
+  if (cli.Has("csv"))
+  {
+    WriteStreamlinesCSVFile(cli.Get("csv"), set->GetStreamlines());
+  }
+  return 0;
+}
+
+} // namespace polypcad
