@@ -12,6 +12,7 @@ add_executable(polyp-cad
   polyp-cad/main.cxx
   polyp-cad/CommandCurvature.cxx
   polyp-cad/CommandPhantom.cxx
+  polyp-cad/CommandCandidates.cxx
   polyp-cad/CommandStreamlines.cxx
   )
 target_link_libraries(polyp-cad PRIVATE PolypCadCli LinesOfCurvature)

@@ -50,7 +50,7 @@ namespace itk {
  * - BandRadius: voxels by which the iso-crossing voxels are dilated, 1, 0..8.
  * - LumenDilation: voxels by which the lumen is dilated to reach its wall, 3, 1..16.  The lumen mask of
  *   SegmentColonLumen stops at -800 HU, about one voxel short of the -650 HU surface.
- * - SeedShapeIndex 0.9, MinimumSeedCurvedness 0.08 1/mm, MaximumSeedCurvedness 1.0 1/mm,
+ * - SeedShapeIndex 0.9, MinimumSeedCurvedness 0.04 1/mm, MaximumSeedCurvedness 1.0 1/mm,
  *   GrowthShapeIndex 0.8, MinimumGrowthCurvedness 0.04 1/mm, MergeDistance 10 mm, MinimumVolume 10 mm^3,
  *   MaximumVolume 4000 mm^3, MaximumExtent 40 mm: see LinesOfCurvature::CandidateRegionParameters.
  *

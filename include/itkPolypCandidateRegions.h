@@ -62,9 +62,11 @@ struct CandidateRegionParameters
   /** A seed has SI >= this.  Default 0.9 (cap-like); range (GrowthShapeIndex, 1]. */
   double SeedShapeIndex{ 0.9 };
   /** A seed has curvedness in [MinimumSeedCurvedness, MaximumSeedCurvedness] (1/mm).  Curvedness of a
-   * sphere is 1/radius: the defaults 0.08 and 1.0 accept caps of radius 1 to 12.5 mm, i.e. polyps of
-   * about 2-25 mm, and reject the gently curved wall (colon radius 20-45 mm: curvedness <= 0.035). */
-  double MinimumSeedCurvedness{ 0.08 };
+   * sphere is 1/radius: the defaults 0.04 and 1.0 accept caps of radius 1 to 25 mm.  The lower bound is
+   * set by flat polyps (Paris 0-IIa): a 14 mm plaque 2.5 mm high has a top of curvedness about 0.055
+   * at sigma 2 mm, and 0.08 missed two of sixteen flat polyps of the phantoms.  The wall itself (colon
+   * radius 20-45 mm: curvedness <= 0.035) is a rut (SI about 0.25), not a seed. */
+  double MinimumSeedCurvedness{ 0.04 };
   double MaximumSeedCurvedness{ 1.0 };
   /** A region grows from its seeds over 26-connected wall voxels with SI >= this.  Default 0.8; range
    * [0, SeedShapeIndex]. */

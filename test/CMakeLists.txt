@@ -13,6 +13,9 @@ CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${
 # Lumen segmentation and polyp candidate pre-detection: its own driver.
 set(LinesOfCurvatureCandidatesGTests itkPolypCandidateGTest.cxx)
 CreateGoogleTestDriver(LinesOfCurvatureCandidates "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureCandidatesGTests}")
+# Candidate evaluation on the phantoms of seeds 1-10 (sensitivity, false candidates per scan): run by hand.
+add_executable(itkCandidateEvaluation itkCandidateEvaluation.cxx)
+target_link_libraries(itkCandidateEvaluation ${LinesOfCurvature-Test_LIBRARIES})
 
 # Lines of curvature on iso-surfaces (paper 4.2.2-4.2.3): its own driver.
 set(LinesOfCurvatureStreamlinesGTests itkCurvatureStreamlineGTest.cxx)

@@ -326,7 +326,7 @@ TEST(LinesOfCurvatureCandidates, GroupingBadInputs)
   p.GrowthShapeIndex = 0.95; // above the seed threshold
   EXPECT_THROW(loc::ValidateCandidateRegionParameters(p), itk::ExceptionObject);
   p = {};
-  p.MaximumSeedCurvedness = 0.05;
+  p.MaximumSeedCurvedness = 0.03; // below the minimum
   EXPECT_THROW(loc::ValidateCandidateRegionParameters(p), itk::ExceptionObject);
   p = {};
   p.MergeDistance = std::nan("");

@@ -23,6 +23,7 @@ Commands()
     { "curvature", RunCurvature, "principal curvatures and directions of the iso-surface at given points" },
     { "streamlines", RunStreamlines, "lines of curvature on the iso-surface in a patch (VTK .vtp, CSV, JSON summary)" },
     { "phantom", RunPhantom, "a synthetic CT colonography scan with known polyps (DICOM or NRRD) and its truth" },
+    { "candidates", RunCandidates, "colon lumen and polyp candidates by shape index and curvedness (CSV)" },
   };
   return table;
 }
