@@ -356,15 +356,17 @@ public:
     }
     bool                 initialProjected = false;
     StreamlineStopReason lastDegenerate = StreamlineStopReason::None;
-    while (!m_Queue.empty())
+    while (!m_Queue.empty() || !m_Fallback.empty())
     {
       if (result.Streamlines.size() >= m_P.MaximumStreamlines)
       {
         summary.ReachedMaximumStreamlines = true;
         break;
       }
-      const Candidate c = m_Queue.front();
-      m_Queue.pop_front();
+      // The ring candidates about the initial seeds are taken only when no other candidate is left.
+      std::deque<Candidate> & from = m_Queue.empty() ? m_Fallback : m_Queue;
+      const Candidate         c = from.front();
+      from.pop_front();
       ++summary.SeedsTried;
       if (!m_Evaluator.IsInside(c.P))
       {
@@ -379,6 +381,10 @@ public:
       }
       initialProjected = initialProjected || c.Initial;
       const Point seed = projected.Point;
+      if (c.Initial && !c.Fallback)
+      {
+        QueueRings(seed);
+      }
       if (!InPatch(seed))
       {
         ++summary.SeedsRejected;
@@ -390,10 +396,6 @@ public:
         ++summary.SeedsDegenerate;
         lastDegenerate = ReasonFromStatus(g.Status == GeometryStatus::Valid ? GeometryStatus::Umbilic : g.Status);
         ++summary.StopCounts[static_cast<unsigned int>(lastDegenerate)];
-        if (c.Initial && !c.Fallback)
-        {
-          QueueRings(seed);
-        }
         continue;
       }
       const double dv = m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, g));
@@ -459,9 +461,9 @@ private:
     return !m_P.UsePatch || Norm(Sub(p, m_P.PatchCenter)) <= m_P.PatchRadius;
   }
 
-  /** Candidates on rings about a degenerate initial seed: radii MaximumSpacing, 2 MaximumSpacing, ... up
-   * to the patch radius (or 8 rings without a patch), eight per ring, in the plane normal to the
-   * gradient there. */
+  /** Fallback candidates on rings about an initial seed: radii MaximumSpacing, 2 MaximumSpacing, ... up
+   * to the patch radius (or 8 rings without a patch), about MaximumSpacing apart along each ring, in the
+   * plane normal to the gradient there. */
   void
   QueueRings(const Point & seed)
   {
@@ -481,15 +483,17 @@ private:
     const Point  v = Cross(n, u);
     const double step = m_P.MaximumSpacing;
     const double reach = m_P.UsePatch ? m_P.PatchRadius : 8.0 * step;
+    const double pi = 3.14159265358979323846;
     for (unsigned int ring = 1; ring <= 64 && ring * step <= reach; ++ring)
     {
-      for (unsigned int i = 0; i < 8; ++i)
+      const unsigned int count = std::max(8u, static_cast<unsigned int>(std::ceil(2.0 * pi * ring)));
+      for (unsigned int i = 0; i < count; ++i)
       {
-        const double a = 2.0 * 3.14159265358979323846 * (i + 0.5 * (ring % 2)) / 8.0;
+        const double a = 2.0 * pi * (i + 0.5 * (ring % 2)) / count;
         const Point  offset = { { std::cos(a) * u[0] + std::sin(a) * v[0],
                                   std::cos(a) * u[1] + std::sin(a) * v[1],
                                   std::cos(a) * u[2] + std::sin(a) * v[2] } };
-        m_Queue.push_back({ Add(seed, offset, ring * step), m_P.ProjectionSearch, true, true });
+        m_Fallback.push_back({ Add(seed, offset, ring * step), m_P.InitialSeedSearch, true, true });
       }
     }
   }
@@ -764,6 +768,7 @@ private:
   StreamlineFamily                      m_Family;
   PointGrid                             m_Grid;
   std::deque<Candidate>                 m_Queue;
+  std::deque<Candidate>                 m_Fallback;
 };
 } // namespace
 

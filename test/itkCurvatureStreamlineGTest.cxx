@@ -390,7 +390,16 @@ TEST(CurvatureStreamlineSource, SessilePolypNeckHasClosedMaximumLine)
       d = std::remainder(d, 2 * Pi);
       sweep += d;
     }
-    if (std::abs(sweep) > std::abs(bestSweep))
+    // The neck: between the polyp's ball and the wall, hyperbolic (k1 > 0 > k2) for most of the line.
+    std::size_t hyperbolic = 0;
+    for (const auto & q : line.Points)
+    {
+      hyperbolic += q.K1 > 0.0 && q.K2 < 0.0 ? 1 : 0;
+    }
+    const bool aroundNeck = radius >= 0.8 * phantom.Polyps[0].Radius &&
+                            radius <= phantom.Polyps[0].Radius + 2.0 * phantom.Blend &&
+                            2 * hyperbolic >= line.Points.size();
+    if (aroundNeck && std::abs(sweep) > std::abs(bestSweep))
     {
       bestSweep = sweep;
       bestGap = line.Closed ? line.ClosureGap : Distance(line.Points.front().Position, line.Points.back().Position);
@@ -401,9 +410,9 @@ TEST(CurvatureStreamlineSource, SessilePolypNeckHasClosedMaximumLine)
   std::cout << "sessile polyp (radius " << phantom.Polyps[0].Radius
             << " mm): " << set->GetNumberOfStreamlines(StreamlineFamily::Maximum) << " max streamlines, "
             << set->GetNumberOfClosedStreamlines(StreamlineFamily::Maximum)
-            << " closed; the one farthest round the polyp axis sweeps " << std::abs(bestSweep) * 180 / Pi
-            << " deg at mean radius " << bestRadius << " mm, closed " << bestClosed << ", gap " << bestGap << " mm"
-            << std::endl;
+            << " closed; of those on the (hyperbolic) neck the one farthest round the polyp axis sweeps "
+            << std::abs(bestSweep) * 180 / Pi << " deg at mean radius " << bestRadius << " mm, closed " << bestClosed
+            << ", gap " << bestGap << " mm" << std::endl;
   EXPECT_GE(std::abs(bestSweep), 2 * Pi * 330.0 / 360.0);
   EXPECT_TRUE(bestClosed || bestGap < 2.0);
 }
