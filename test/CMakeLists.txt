@@ -24,8 +24,6 @@ CreateGoogleTestDriver(LinesOfCurvatureStreamlines "${LinesOfCurvature-Test_LIBR
 # Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
 add_executable(itkPrincipalCurvatureBenchmark itkPrincipalCurvatureBenchmark.cxx)
 target_link_libraries(itkPrincipalCurvatureBenchmark ${LinesOfCurvature-Test_LIBRARIES})
-add_executable(itkStreamlineBenchmark itkStreamlineBenchmark.cxx)
-target_link_libraries(itkStreamlineBenchmark ${LinesOfCurvature-Test_LIBRARIES})
 
 # Command-line tests: small volumes written at test time, the program run as a user would.
 add_executable(itkMakeTestVolume itkMakeTestVolume.cxx)
@@ -34,4 +32,7 @@ if(TARGET polyp-cad)
   itk_add_test(NAME polypCadCurvatureCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/curvature.sh $<TARGET_FILE:polyp-cad>
       $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-curvature)
+  itk_add_test(NAME polypCadCandidatesCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/candidates.sh $<TARGET_FILE:polyp-cad>
+      $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-candidates)
 endif()

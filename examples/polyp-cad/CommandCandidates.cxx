@@ -16,8 +16,20 @@
 
 #include <chrono>
 #include <iostream>
+#include <sstream>
 
 namespace polypcad {
+
+namespace {
+/** A default value as the usage shows it: 0.9, not 0.900000. */
+std::string
+Text(double value)
+{
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+} // namespace
 
 int
 RunCandidates(const std::vector<std::string> & arguments)
@@ -35,15 +47,15 @@ RunCandidates(const std::vector<std::string> & arguments)
   cli.AddOption("iso", "HU", "iso-value of the colon wall", "-650");
   cli.AddOption("air", "HU", "lumen: voxels below this are air", "-800");
   cli.AddFlag("tagged-fluid", "lumen: include tagged fluid (above 200 HU) pooled under the air");
-  cli.AddOption("seed-si", "SI", "seeds: shape index at least", std::to_string(defaults.SeedShapeIndex));
-  cli.AddOption("min-cv", "1/MM", "seeds: curvedness at least", std::to_string(defaults.MinimumSeedCurvedness));
-  cli.AddOption("max-cv", "1/MM", "seeds: curvedness at most", std::to_string(defaults.MaximumSeedCurvedness));
-  cli.AddOption("growth-si", "SI", "growth: shape index at least", std::to_string(defaults.GrowthShapeIndex));
-  cli.AddOption("growth-cv", "1/MM", "growth: curvedness at least", std::to_string(defaults.MinimumGrowthCurvedness));
-  cli.AddOption("merge", "MM", "merge regions whose centres are closer", std::to_string(defaults.MergeDistance));
-  cli.AddOption("min-volume", "MM3", "drop smaller regions", std::to_string(defaults.MinimumVolume));
-  cli.AddOption("max-volume", "MM3", "drop larger regions", std::to_string(defaults.MaximumVolume));
-  cli.AddOption("max-extent", "MM", "drop wider regions", std::to_string(defaults.MaximumExtent));
+  cli.AddOption("seed-si", "SI", "seeds: shape index at least", Text(defaults.SeedShapeIndex));
+  cli.AddOption("min-cv", "1/MM", "seeds: curvedness at least", Text(defaults.MinimumSeedCurvedness));
+  cli.AddOption("max-cv", "1/MM", "seeds: curvedness at most", Text(defaults.MaximumSeedCurvedness));
+  cli.AddOption("growth-si", "SI", "growth: shape index at least", Text(defaults.GrowthShapeIndex));
+  cli.AddOption("growth-cv", "1/MM", "growth: curvedness at least", Text(defaults.MinimumGrowthCurvedness));
+  cli.AddOption("merge", "MM", "merge regions whose centres are closer", Text(defaults.MergeDistance));
+  cli.AddOption("min-volume", "MM3", "drop smaller regions", Text(defaults.MinimumVolume));
+  cli.AddOption("max-volume", "MM3", "drop larger regions", Text(defaults.MaximumVolume));
+  cli.AddOption("max-extent", "MM", "drop wider regions", Text(defaults.MaximumExtent));
   cli.AddFlag("verbose", "report the lumen segmentation's decisions on standard error");
   if (!cli.Parse(arguments))
   {
@@ -69,7 +81,13 @@ RunCandidates(const std::vector<std::string> & arguments)
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw UsageError(e.GetDescription());
+    std::string       message = e.GetDescription();
+    const std::string prefix = "ITK ERROR: ";
+    if (message.compare(0, prefix.size(), prefix) == 0)
+    {
+      message.erase(0, prefix.size());
+    }
+    throw UsageError(message);
   }
   LumenSegmentationParameters lumenParameters;
   lumenParameters.AirThreshold = cli.GetDouble("air", -2000.0, 2000.0);
