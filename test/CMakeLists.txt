@@ -26,8 +26,6 @@ add_executable(itkPrincipalCurvatureBenchmark itkPrincipalCurvatureBenchmark.cxx
 target_link_libraries(itkPrincipalCurvatureBenchmark ${LinesOfCurvature-Test_LIBRARIES})
 add_executable(itkStreamlineBenchmark itkStreamlineBenchmark.cxx)
 target_link_libraries(itkStreamlineBenchmark ${LinesOfCurvature-Test_LIBRARIES})
-add_executable(itkStreamlineBenchmark itkStreamlineBenchmark.cxx)
-target_link_libraries(itkStreamlineBenchmark ${LinesOfCurvature-Test_LIBRARIES})
 
 # Command-line tests: small volumes written at test time, the program run as a user would.
 add_executable(itkMakeTestVolume itkMakeTestVolume.cxx)
