@@ -34,6 +34,9 @@ if(TARGET polyp-cad)
   itk_add_test(NAME polypCadCurvatureCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/curvature.sh $<TARGET_FILE:polyp-cad>
       $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-curvature)
+  itk_add_test(NAME polypCadStreamlinesCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/streamlines.sh $<TARGET_FILE:polyp-cad>
+      $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-streamlines)
   itk_add_test(NAME polypCadCandidatesCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/candidates.sh $<TARGET_FILE:polyp-cad>
       $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-candidates)
