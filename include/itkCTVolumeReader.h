@@ -36,7 +36,29 @@ struct CTReadOptions
 /** Reads a 3-D scalar volume from a file ITK reads (.nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, ...) or
  * from a folder holding a DICOM series.  Throws itk::ExceptionObject with a one-line message for a
  * missing path, an unreadable file, a 2-D image, a multi-component image, or a folder without a
- * usable series. */
+ * usable series.
+ *
+ * A DICOM folder (its files, not sub-folders) is read as follows; every decision is reported on
+ * options.Log, one line each, prefixed by the folder:
+ * - GDCM's scanner reads the headers of every file; files that are not DICOM are ignored (reported).
+ * - Files are grouped by SeriesInstanceUID.  With options.SeriesUID that series is read (an error lists the
+ *   series present when it is not there); otherwise the CT series (Modality CT) with the most files;
+ *   other series and non-CT series are listed and skipped.  Without any CT series it is an error that
+ *   names the series found and --series.
+ * - Within the series: files without ImagePositionPatient / ImageOrientationPatient, or whose size or
+ *   orientation differs from the majority, are dropped.  Slices are sorted by their position along the
+ *   slice normal (row x column direction); slices at the same position are duplicates: the first (by
+ *   InstanceNumber, then file name) is kept.  A slice whose pixels cannot be read (e.g. a truncated file)
+ *   is dropped.
+ * - The slice spacing is the median distance between consecutive positions (SliceThickness is not used).
+ *   Gaps (missing slices) or otherwise non-uniform spacing are reported and the volume is resampled onto
+ *   a uniform grid at that spacing by linear interpolation between the neighbouring slices.
+ * - A gantry tilt (positions drifting in-plane from slice to slice, or a non-zero GantryDetectorTilt) is
+ *   reported and corrected: each slice is resampled onto the orthogonal grid of the first one (bilinear;
+ *   outside the scanned field -1024 HU).
+ * - Values are HU through each file's RescaleSlope / RescaleIntercept.  Origin = position of the first
+ *   slice, direction = (row, column, normal), spacing = (PixelSpacing column, row, slice spacing).
+ * - A single multi-frame file is read as a volume as it is.  Fewer than two usable slices is an error. */
 LinesOfCurvature_EXPORT CTImageType::Pointer
                         ReadCTVolume(const std::string & path, const CTReadOptions & options = {});
 

@@ -208,6 +208,16 @@ public:
   /** Lumen radius (without folds) at arc length s, mm. */
   double
   LumenRadius(double s) const;
+  /** Length of the centreline, mm. */
+  double
+  GetLength() const
+  {
+    return m_Arc.back();
+  }
+  /** The undisturbed inner wall (no folds, polyps or mimics) at arc length s and angle theta around the
+   * centreline; `inward` (if given) receives the unit direction from there towards the centreline. */
+  std::array<double, 3>
+  WallPoint(double s, double theta, std::array<double, 3> * inward) const;
 
   /** The noise-free attenuation at a physical point (HU); the slow path, for tests and probes. */
   double
@@ -262,8 +272,6 @@ private:
   void
   BuildBlocks();
 
-  std::array<double, 3>
-  WallPoint(double s, double theta, std::array<double, 3> * inward) const;
   double
   ThetaOfDirection(double s, const std::array<double, 3> & direction) const;
   std::size_t

@@ -12,11 +12,22 @@
 #include "itkCTVolumeReader.h"
 
 #include "itkGDCMImageIO.h"
-#include "itkGDCMSeriesFileNames.h"
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
-#include "itkImageSeriesReader.h"
+#include "itksys/Directory.hxx"
 #include "itksys/SystemTools.hxx"
+
+#include "gdcmScanner.h"
+#include "gdcmTrace.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -49,46 +60,577 @@ ReadFile(const std::string & path)
   return reader->GetOutput();
 }
 
+/** One slice file of a series, from its header. */
+struct SliceFile
+{
+  std::string              Name;
+  std::array<double, 3>    Position{};
+  std::array<double, 6>    Orientation{};
+  unsigned                 Rows{ 0 }, Columns{ 0 };
+  long                     Instance{ 0 };
+  double                   Along{ 0 }; // position along the slice normal
+  Image<float, 2>::Pointer Pixels;
+};
+
+bool
+ParseNumbers(const char * text, double * values, unsigned count)
+{
+  if (text == nullptr)
+  {
+    return false;
+  }
+  std::string s(text);
+  std::replace(s.begin(), s.end(), '\\', ' ');
+  std::istringstream in(s);
+  for (unsigned n = 0; n < count; ++n)
+  {
+    if (!(in >> values[n]) || !std::isfinite(values[n]))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string
+Trimmed(const char * text)
+{
+  std::string s = text != nullptr ? text : "";
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\0'))
+  {
+    s.pop_back();
+  }
+  while (!s.empty() && s.front() == ' ')
+  {
+    s.erase(s.begin());
+  }
+  return s;
+}
+
+std::string
+NameList(const std::vector<std::string> & names)
+{
+  std::string list;
+  for (std::size_t n = 0; n < names.size() && n < 3; ++n)
+  {
+    list += (n ? ", " : "") + itksys::SystemTools::GetFilenameName(names[n]);
+  }
+  if (names.size() > 3)
+  {
+    list += ", ...";
+  }
+  return list;
+}
+
+/** Keeps GDCM's own warnings off the console while the reader reports its own decisions. */
+class QuietGdcm
+{
+public:
+  QuietGdcm()
+      : m_Warning(gdcm::Trace::GetWarningFlag())
+  {
+    gdcm::Trace::WarningOff();
+  }
+  ~QuietGdcm() { gdcm::Trace::SetWarning(m_Warning); }
+  QuietGdcm(const QuietGdcm &) = delete;
+  QuietGdcm &
+  operator=(const QuietGdcm &) = delete;
+
+private:
+  bool m_Warning;
+};
+
 CTImageType::Pointer
 ReadDicomFolder(const std::string & folder, const CTReadOptions & options)
 {
-  auto names = GDCMSeriesFileNames::New();
-  names->SetUseSeriesDetails(true);
-  names->SetDirectory(folder);
-  const auto & uids = names->GetSeriesUIDs();
-  if (uids.empty())
-  {
-    itkGenericExceptionMacro(<< folder << ": no DICOM series in this folder");
-  }
-  std::string chosen = options.SeriesUID;
-  if (chosen.empty())
-  {
-    std::size_t most = 0;
-    for (const auto & uid : uids)
+  auto log = [&](const std::string & message) {
+    if (options.Log != nullptr)
     {
-      const std::size_t n = names->GetFileNames(uid).size();
-      if (n > most)
-      {
-        most = n;
-        chosen = uid;
-      }
+      *options.Log << folder << ": " << message << std::endl;
     }
-    if (uids.size() > 1 && options.Log != nullptr)
+  };
+  QuietGdcm quiet;
+
+  itksys::Directory directory;
+  if (!directory.Load(folder))
+  {
+    itkGenericExceptionMacro(<< folder << ": cannot list the folder");
+  }
+  std::vector<std::string> files;
+  for (unsigned long n = 0; n < directory.GetNumberOfFiles(); ++n)
+  {
+    const std::string name = directory.GetFile(n);
+    const std::string path = folder + "/" + name;
+    if (name != "." && name != ".." && !itksys::SystemTools::FileIsDirectory(path))
     {
-      *options.Log << folder << ": " << uids.size() << " series; reading the one with the most slices (" << most << ")"
-                   << std::endl;
+      files.push_back(path);
     }
   }
-  const auto files = names->GetFileNames(chosen);
+  std::sort(files.begin(), files.end());
   if (files.empty())
   {
-    itkGenericExceptionMacro(<< folder << ": no series " << chosen << " in this folder");
+    itkGenericExceptionMacro(<< folder << ": the folder holds no files");
   }
-  auto reader = ImageSeriesReader<CTImageType>::New();
-  reader->SetImageIO(GDCMImageIO::New());
-  reader->SetFileNames(files);
-  reader->Update();
-  return reader->GetOutput();
+
+  const gdcm::Tag tSeries(0x0020, 0x000e), tModality(0x0008, 0x0060), tPosition(0x0020, 0x0032),
+    tOrientation(0x0020, 0x0037), tRows(0x0028, 0x0010), tColumns(0x0028, 0x0011), tInstance(0x0020, 0x0013),
+    tTilt(0x0018, 0x1120), tDescription(0x0008, 0x103e), tFrames(0x0028, 0x0008), tPixels(0x7fe0, 0x0010);
+  gdcm::Scanner scanner;
+  for (const auto & t :
+       { tSeries, tModality, tPosition, tOrientation, tRows, tColumns, tInstance, tTilt, tDescription, tFrames })
+  {
+    scanner.AddTag(t);
+  }
+  scanner.Scan(files);
+
+  std::vector<std::string>                        notDicom, damaged;
+  std::map<std::string, std::vector<std::string>> bySeries;
+  for (const auto & f : files)
+  {
+    if (!scanner.IsKey(f.c_str()))
+    {
+      // A file with the DICOM preamble that GDCM cannot parse is damaged (e.g. truncated), not foreign.
+      char          magic[132] = {};
+      std::ifstream in(f, std::ios::binary);
+      in.read(magic, sizeof(magic));
+      (in && std::string(magic + 128, 4) == "DICM" ? damaged : notDicom).push_back(f);
+      continue;
+    }
+    bySeries[Trimmed(scanner.GetValue(f.c_str(), tSeries))].push_back(f);
+  }
+  if (!notDicom.empty())
+  {
+    log("ignored " + std::to_string(notDicom.size()) + " file(s) that are not DICOM (" + NameList(notDicom) + ")");
+  }
+  if (!damaged.empty())
+  {
+    log("ignored " + std::to_string(damaged.size()) +
+        " damaged DICOM file(s) that cannot be parsed (truncated?: " + NameList(damaged) + ")");
+  }
+  if (bySeries.empty())
+  {
+    itkGenericExceptionMacro(<< folder << ": no DICOM files in this folder");
+  }
+  auto describe = [&](const std::string & uid) {
+    const auto &      members = bySeries[uid];
+    const std::string modality = Trimmed(scanner.GetValue(members.front().c_str(), tModality));
+    const std::string description = Trimmed(scanner.GetValue(members.front().c_str(), tDescription));
+    return (uid.empty() ? std::string("(no series UID)") : uid) + " (" + (modality.empty() ? "no modality" : modality) +
+           ", " + std::to_string(members.size()) + " file(s)" + (description.empty() ? "" : ", '" + description + "'") +
+           ")";
+  };
+  auto isCT = [&](const std::string & uid) {
+    return Trimmed(scanner.GetValue(bySeries[uid].front().c_str(), tModality)) == "CT";
+  };
+
+  std::string chosen;
+  if (!options.SeriesUID.empty())
+  {
+    if (bySeries.count(options.SeriesUID) == 0)
+    {
+      std::string present;
+      for (const auto & s : bySeries)
+      {
+        present += (present.empty() ? "" : "; ") + describe(s.first);
+      }
+      itkGenericExceptionMacro(<< folder << ": no series " << options.SeriesUID
+                               << " here; series present: " << present);
+    }
+    chosen = options.SeriesUID;
+    if (!isCT(chosen))
+    {
+      log("series " + describe(chosen) + " is not CT; reading it as asked (values are taken as HU)");
+    }
+  }
+  else
+  {
+    std::size_t most = 0;
+    for (const auto & s : bySeries)
+    {
+      if (isCT(s.first) && s.second.size() > most)
+      {
+        most = s.second.size();
+        chosen = s.first;
+      }
+    }
+    if (most == 0)
+    {
+      std::string present;
+      for (const auto & s : bySeries)
+      {
+        present += (present.empty() ? "" : "; ") + describe(s.first);
+      }
+      itkGenericExceptionMacro(<< folder << ": no CT series here (" << present
+                               << "); name one with --series UID to read it anyway");
+    }
+    if (bySeries.size() > 1)
+    {
+      std::string others;
+      for (const auto & s : bySeries)
+      {
+        if (s.first != chosen)
+        {
+          others += (others.empty() ? "" : "; ") + describe(s.first) + (isCT(s.first) ? "" : " [not CT]");
+        }
+      }
+      log(std::to_string(bySeries.size()) + " series; reading " + describe(chosen) +
+          ", the CT series with the most slices; skipped: " + others);
+    }
+  }
+  const auto & members = bySeries[chosen];
+
+  // A single multi-frame file is a volume by itself.
+  if (members.size() == 1)
+  {
+    double frames = 1;
+    if (ParseNumbers(scanner.GetValue(members.front().c_str(), tFrames), &frames, 1) && frames > 1)
+    {
+      log("series " + chosen + " is one multi-frame file (" + std::to_string(static_cast<long>(frames)) +
+          " frames); reading it as a volume");
+      return ReadFile(members.front());
+    }
+  }
+
+  // Headers: position, orientation, size.
+  std::vector<SliceFile>   slices;
+  std::vector<std::string> unplaced;
+  double                   tiltTag = 0.0;
+  for (const auto & f : members)
+  {
+    SliceFile s;
+    s.Name = f;
+    double rows = 0, columns = 0, instance = 0;
+    if (!ParseNumbers(scanner.GetValue(f.c_str(), tPosition), s.Position.data(), 3) ||
+        !ParseNumbers(scanner.GetValue(f.c_str(), tOrientation), s.Orientation.data(), 6) ||
+        !ParseNumbers(scanner.GetValue(f.c_str(), tRows), &rows, 1) ||
+        !ParseNumbers(scanner.GetValue(f.c_str(), tColumns), &columns, 1) || rows < 1 || columns < 1)
+    {
+      unplaced.push_back(f);
+      continue;
+    }
+    s.Rows = static_cast<unsigned>(rows);
+    s.Columns = static_cast<unsigned>(columns);
+    if (ParseNumbers(scanner.GetValue(f.c_str(), tInstance), &instance, 1))
+    {
+      s.Instance = static_cast<long>(instance);
+    }
+    double tilt = 0;
+    if (ParseNumbers(scanner.GetValue(f.c_str(), tTilt), &tilt, 1) && std::abs(tilt) > std::abs(tiltTag))
+    {
+      tiltTag = tilt;
+    }
+    slices.push_back(s);
+  }
+  if (!unplaced.empty())
+  {
+    log("dropped " + std::to_string(unplaced.size()) + " file(s) without a usable position, orientation or size (" +
+        NameList(unplaced) + ")");
+  }
+  if (slices.empty())
+  {
+    itkGenericExceptionMacro(<< folder << ": no file of series " << chosen
+                             << " has ImagePositionPatient, ImageOrientationPatient, Rows and Columns");
+  }
+  // The majority geometry (size and orientation); others are dropped.
+  {
+    std::map<std::string, std::size_t> votes;
+    auto                               key = [](const SliceFile & s) {
+      char buffer[256];
+      std::snprintf(buffer,
+                    sizeof(buffer),
+                    "%u %u %.4f %.4f %.4f %.4f %.4f %.4f",
+                    s.Rows,
+                    s.Columns,
+                    s.Orientation[0],
+                    s.Orientation[1],
+                    s.Orientation[2],
+                    s.Orientation[3],
+                    s.Orientation[4],
+                    s.Orientation[5]);
+      return std::string(buffer);
+    };
+    for (const auto & s : slices)
+    {
+      ++votes[key(s)];
+    }
+    const auto               best = std::max_element(votes.begin(), votes.end(), [](const auto & a, const auto & b) {
+                        return a.second < b.second;
+                      })->first;
+    std::vector<std::string> odd;
+    std::vector<SliceFile>   kept;
+    for (auto & s : slices)
+    {
+      (key(s) == best ? kept.push_back(s) : odd.push_back(s.Name));
+    }
+    if (!odd.empty())
+    {
+      log("dropped " + std::to_string(odd.size()) + " slice(s) whose size or orientation differs from the series (" +
+          NameList(odd) + ")");
+    }
+    slices.swap(kept);
+  }
+  std::array<double, 3> row{ slices[0].Orientation[0], slices[0].Orientation[1], slices[0].Orientation[2] };
+  std::array<double, 3> column{ slices[0].Orientation[3], slices[0].Orientation[4], slices[0].Orientation[5] };
+  auto                  normalize = [](std::array<double, 3> & v) {
+    const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (n > 0)
+    {
+      for (auto & x : v)
+      {
+        x /= n;
+      }
+    }
+    return n;
+  };
+  if (normalize(row) < 1e-6 || normalize(column) < 1e-6 ||
+      std::abs(row[0] * column[0] + row[1] * column[1] + row[2] * column[2]) > 1e-3)
+  {
+    itkGenericExceptionMacro(<< folder << ": ImageOrientationPatient of series " << chosen
+                             << " is not two orthogonal unit vectors");
+  }
+  const std::array<double, 3> normal{ row[1] * column[2] - row[2] * column[1],
+                                      row[2] * column[0] - row[0] * column[2],
+                                      row[0] * column[1] - row[1] * column[0] };
+  for (auto & s : slices)
+  {
+    s.Along = s.Position[0] * normal[0] + s.Position[1] * normal[1] + s.Position[2] * normal[2];
+  }
+  std::stable_sort(slices.begin(), slices.end(), [](const SliceFile & a, const SliceFile & b) {
+    return a.Along < b.Along || (a.Along == b.Along && a.Instance < b.Instance);
+  });
+
+  // Pixels (HU through the rescale tags); unreadable slices are dropped.
+  {
+    std::vector<std::string> broken;
+    std::vector<SliceFile>   kept;
+    for (auto & s : slices)
+    {
+      try
+      {
+        auto reader = ImageFileReader<Image<float, 2>>::New();
+        reader->SetImageIO(GDCMImageIO::New());
+        reader->SetFileName(s.Name);
+        reader->Update();
+        s.Pixels = reader->GetOutput();
+        const auto size = s.Pixels->GetLargestPossibleRegion().GetSize();
+        if (size[0] != s.Columns || size[1] != s.Rows)
+        {
+          broken.push_back(s.Name);
+          continue;
+        }
+        kept.push_back(s);
+      }
+      catch (const ExceptionObject &)
+      {
+        broken.push_back(s.Name);
+      }
+    }
+    if (!broken.empty())
+    {
+      log("dropped " + std::to_string(broken.size()) +
+          " slice(s) whose pixels cannot be read (truncated or damaged: " + NameList(broken) + ")");
+    }
+    slices.swap(kept);
+  }
+  // Duplicates: slices at the same position; the first (lowest InstanceNumber, then name) is kept.
+  {
+    std::vector<std::string> duplicates;
+    std::vector<SliceFile>   kept;
+    for (auto & s : slices)
+    {
+      if (!kept.empty() && std::abs(s.Along - kept.back().Along) < 1e-3)
+      {
+        duplicates.push_back(s.Name);
+        continue;
+      }
+      kept.push_back(s);
+    }
+    if (!duplicates.empty())
+    {
+      log("dropped " + std::to_string(duplicates.size()) + " duplicate slice(s) at a position already read (" +
+          NameList(duplicates) + ")");
+    }
+    slices.swap(kept);
+  }
+  if (slices.size() < 2)
+  {
+    itkGenericExceptionMacro(<< folder << ": series " << chosen << " has " << slices.size()
+                             << " usable slice(s); a volume needs at least 2");
+  }
+
+  // Slice spacing: the median step between positions.
+  std::vector<double> steps;
+  for (std::size_t n = 1; n < slices.size(); ++n)
+  {
+    steps.push_back(slices[n].Along - slices[n - 1].Along);
+  }
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+  const double dz = sorted[sorted.size() / 2];
+  const double tolerance = 0.01 * dz + 1e-3;
+  bool         uniform = true;
+  long         missing = 0;
+  double       smallest = steps[0], largest = steps[0];
+  for (const double step : steps)
+  {
+    smallest = std::min(smallest, step);
+    largest = std::max(largest, step);
+    if (std::abs(step - dz) > tolerance)
+    {
+      uniform = false;
+      const double ratio = step / dz;
+      if (ratio > 1.5 && std::abs(ratio - std::round(ratio)) * dz < tolerance)
+      {
+        missing += static_cast<long>(std::round(ratio)) - 1;
+      }
+    }
+  }
+  const auto count = static_cast<unsigned>(std::floor((slices.back().Along - slices.front().Along) / dz + 0.01)) + 1;
+  if (!uniform)
+  {
+    std::ostringstream message;
+    if (missing > 0)
+    {
+      message << missing << " slice(s) missing (gaps in the positions); ";
+    }
+    message << "slice spacing varies from " << smallest << " to " << largest << " mm; resampled onto " << count
+            << " slices " << dz << " mm apart (the median step) by linear interpolation between neighbours";
+    log(message.str());
+  }
+  if (count > 100000)
+  {
+    itkGenericExceptionMacro(<< folder << ": slice positions span " << count << " steps of " << dz
+                             << " mm; not a volume");
+  }
+
+  // In-plane drift of the positions from slice to slice: a gantry tilt (or a sheared stack).
+  const auto &        first = slices.front();
+  std::vector<double> u(slices.size()), v(slices.size());
+  double              drift = 0.0;
+  for (std::size_t n = 0; n < slices.size(); ++n)
+  {
+    std::array<double, 3> d;
+    for (unsigned r = 0; r < 3; ++r)
+    {
+      d[r] = slices[n].Position[r] - first.Position[r];
+    }
+    u[n] = d[0] * row[0] + d[1] * row[1] + d[2] * row[2];
+    v[n] = d[0] * column[0] + d[1] * column[1] + d[2] * column[2];
+    drift = std::max(drift, std::hypot(u[n], v[n]));
+  }
+  const auto spacing2 = first.Pixels->GetSpacing();
+  const bool tilted = drift > 0.05 * std::min(spacing2[0], spacing2[1]);
+  if (tilted || std::abs(tiltTag) > 1e-3)
+  {
+    const double       span = slices.back().Along - first.Along;
+    const double       angle = std::atan2(std::hypot(u.back(), v.back()), span) * 180.0 / 3.14159265358979323846;
+    std::ostringstream message;
+    message << "gantry tilt: GantryDetectorTilt " << tiltTag << " degrees, slice positions drift " << drift
+            << " mm in-plane over the series (" << angle << " degrees)";
+    if (tilted)
+    {
+      message << "; resampled every slice onto the orthogonal grid of the first (bilinear, -1024 HU outside)";
+    }
+    else
+    {
+      message << "; the positions are already orthogonal, nothing to correct";
+    }
+    log(message.str());
+  }
+
+  // Assemble the volume.
+  auto                  image = CTImageType::New();
+  CTImageType::SizeType size{ { first.Columns, first.Rows, count } };
+  image->SetRegions(size);
+  CTImageType::SpacingType spacing;
+  spacing[0] = spacing2[0];
+  spacing[1] = spacing2[1];
+  spacing[2] = dz;
+  image->SetSpacing(spacing);
+  CTImageType::PointType     origin;
+  CTImageType::DirectionType direction;
+  for (unsigned r = 0; r < 3; ++r)
+  {
+    origin[r] = first.Position[r];
+    direction(r, 0) = row[r];
+    direction(r, 1) = column[r];
+    direction(r, 2) = normal[r];
+  }
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+  image->Allocate();
+  const std::size_t plane = static_cast<std::size_t>(first.Columns) * first.Rows;
+  float *           out = image->GetBufferPointer();
+  auto              sample = [&](std::size_t n, double x, double y) -> double {
+    // Bilinear in slice n at pixel coordinates (x, y); -1024 outside (a thousandth of a pixel of slack).
+    const double xm = first.Columns - 1.0, ym = first.Rows - 1.0;
+    if (!(x > -1e-3 && y > -1e-3 && x < xm + 1e-3 && y < ym + 1e-3))
+    {
+      return -1024.0;
+    }
+    x = std::min(std::max(x, 0.0), xm);
+    y = std::min(std::max(y, 0.0), ym);
+    const auto     x0 = static_cast<unsigned>(std::min(std::floor(x), std::max(xm - 1.0, 0.0)));
+    const auto     y0 = static_cast<unsigned>(std::min(std::floor(y), std::max(ym - 1.0, 0.0)));
+    const unsigned x1 = std::min(x0 + 1, first.Columns - 1), y1 = std::min(y0 + 1, first.Rows - 1);
+    const double   fx = x - x0, fy = y - y0;
+    const float *  p = slices[n].Pixels->GetBufferPointer();
+    const auto     at = [&](unsigned xx, unsigned yy) {
+      return static_cast<double>(p[static_cast<std::size_t>(yy) * first.Columns + xx]);
+    };
+    return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
+  };
+  if (!tilted)
+  {
+    std::fill(u.begin(), u.end(), 0.0);
+    std::fill(v.begin(), v.end(), 0.0);
+  }
+  std::size_t a = 0;
+  for (unsigned k = 0; k < count; ++k)
+  {
+    const double z = first.Along + dz * k;
+    while (a + 2 < slices.size() && slices[a + 1].Along <= z + 1e-6)
+    {
+      slices[a].Pixels = nullptr; // no longer needed
+      ++a;
+    }
+    double w = (z - slices[a].Along) / (slices[a + 1].Along - slices[a].Along);
+    w = std::min(1.0, std::max(0.0, w));
+    if (w < 1e-4)
+    {
+      w = 0.0;
+    }
+    if (w > 1.0 - 1e-4)
+    {
+      w = 1.0;
+    }
+    float * dst = out + plane * k;
+    if (!tilted && (w == 0.0 || w == 1.0))
+    {
+      const float * src = slices[w == 0.0 ? a : a + 1].Pixels->GetBufferPointer();
+      std::copy(src, src + plane, dst);
+      continue;
+    }
+    for (unsigned j = 0; j < first.Rows; ++j)
+    {
+      for (unsigned i = 0; i < first.Columns; ++i)
+      {
+        double value = 0.0;
+        for (int side = 0; side < 2; ++side)
+        {
+          const double weight = side == 0 ? 1.0 - w : w;
+          if (weight == 0.0)
+          {
+            continue;
+          }
+          const std::size_t n = a + static_cast<std::size_t>(side);
+          value += weight * sample(n, i - u[n] / spacing2[0], j - v[n] / spacing2[1]);
+        }
+        dst[static_cast<std::size_t>(j) * first.Columns + i] = static_cast<float>(value);
+      }
+    }
+  }
+  return image;
 }
 } // namespace
 

@@ -216,6 +216,7 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
     set("0020|0037", orientation);
     set("0020|0052", frame);
     set("0020|1041", Format("%.6f", location, 0, 0));
+    set("0028|0004", "MONOCHROME2");
     set("0028|0030", Format("%.6f\\%.6f", spacing[1], spacing[0], 0));
     set("0028|1052", std::to_string(options.RescaleIntercept));
     set("0028|1053", "1");

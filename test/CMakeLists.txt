@@ -21,6 +21,17 @@ target_link_libraries(itkCandidateEvaluation ${LinesOfCurvature-Test_LIBRARIES})
 set(LinesOfCurvatureStreamlinesGTests itkCurvatureStreamlineGTest.cxx)
 CreateGoogleTestDriver(LinesOfCurvatureStreamlines "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureStreamlinesGTests}")
 
+# The colon phantom and DICOM in / out: their own driver (dump2dcm writes the foreign series).
+set(LinesOfCurvaturePhantomGTests itkColonPhantomGTest.cxx itkDicomIOGTest.cxx)
+CreateGoogleTestDriver(LinesOfCurvaturePhantom "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvaturePhantomGTests}")
+find_program(LOC_DUMP2DCM dump2dcm)
+target_include_directories(LinesOfCurvaturePhantomGTestDriver SYSTEM PRIVATE ${ITKGDCM_INCLUDE_DIRS})
+target_link_libraries(LinesOfCurvaturePhantomGTestDriver ${ITKGDCM_LIBRARIES})
+target_compile_definitions(LinesOfCurvaturePhantomGTestDriver PRIVATE
+  LOC_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}" LOC_DUMP2DCM="${LOC_DUMP2DCM}")
+add_executable(itkColonPhantomBenchmark itkColonPhantomBenchmark.cxx)
+target_link_libraries(itkColonPhantomBenchmark ${LinesOfCurvature-Test_LIBRARIES})
+
 # Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
 add_executable(itkPrincipalCurvatureBenchmark itkPrincipalCurvatureBenchmark.cxx)
 target_link_libraries(itkPrincipalCurvatureBenchmark ${LinesOfCurvature-Test_LIBRARIES})

@@ -1,0 +1,362 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// The colon phantom: deterministic for a seed whatever the threading, HU levels and partial volume
+// against the erfc edge model, noise statistics, and a truth that agrees with the volume.
+#include "itkColonPhantomImageSource.h"
+
+#include "gtest/gtest.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+using namespace itk::LinesOfCurvature;
+
+namespace {
+using ImageType = itk::Image<float, 3>;
+using SourceType = itk::ColonPhantomImageSource<ImageType>;
+using P3 = std::array<double, 3>;
+
+/** A small phantom (142 x 142 x 240 mm at the default spacing): quick to make, room for four polyps. */
+SourceType::Pointer
+SmallSource(std::uint64_t seed, double noise, unsigned polyps = 4)
+{
+  auto                 source = SourceType::New();
+  SourceType::SizeType size{ { 184, 184, 150 } };
+  source->SetSize(size);
+  source->SetSeed(seed);
+  source->SetNoiseSigma(noise);
+  source->SetNumberOfPolyps(polyps);
+  return source;
+}
+
+P3
+Along(const P3 & p, const P3 & d, double t)
+{
+  return { p[0] + t * d[0], p[1] + t * d[1], p[2] + t * d[2] };
+}
+
+double
+Distance(const P3 & a, const P3 & b)
+{
+  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+
+/** Value of the image at the voxel nearest a physical point. */
+float
+At(const ImageType * image, const P3 & p)
+{
+  ImageType::PointType q;
+  q[0] = p[0];
+  q[1] = p[1];
+  q[2] = p[2];
+  ImageType::IndexType index;
+  EXPECT_TRUE(image->TransformPhysicalPointToIndex(q, index));
+  return image->GetPixel(index);
+}
+
+/** Is a point of the undisturbed wall far from every polyp, mimic and fold? */
+bool
+Undisturbed(const ColonPhantomModel & model, double s, const P3 & wall, double margin)
+{
+  for (const auto & f : model.GetFolds())
+  {
+    if (std::abs(s - f.ArcLength) < f.HalfWidth + margin)
+    {
+      return false;
+    }
+  }
+  for (const auto & p : model.GetPolyps())
+  {
+    if (Distance(wall, p.Base) < p.Diameter + p.Height + margin)
+    {
+      return false;
+    }
+  }
+  for (const auto & m : model.GetMimics())
+  {
+    const bool hit = m.Kind == MimicKind::RectalTube ? s < Distance(m.Centre, m.End) + 40.0
+                                                     : Distance(wall, m.Centre) < m.Diameter + margin;
+    if (hit)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+TEST(ColonPhantom, SameSeedSameVolumeWhateverTheThreading)
+{
+  auto one = SmallSource(7, 20.0);
+  one->SetNumberOfWorkUnits(1);
+  one->Update();
+  auto many = SmallSource(7, 20.0);
+  many->SetNumberOfWorkUnits(7);
+  many->Update();
+  const auto n = one->GetOutput()->GetBufferedRegion().GetNumberOfPixels();
+  ASSERT_EQ(n, many->GetOutput()->GetBufferedRegion().GetNumberOfPixels());
+  EXPECT_EQ(
+    0, std::memcmp(one->GetOutput()->GetBufferPointer(), many->GetOutput()->GetBufferPointer(), n * sizeof(float)));
+  EXPECT_EQ(one->GetModel().TruthJson(), many->GetModel().TruthJson());
+
+  auto other = SmallSource(8, 20.0);
+  other->Update();
+  EXPECT_NE(
+    0, std::memcmp(one->GetOutput()->GetBufferPointer(), other->GetOutput()->GetBufferPointer(), n * sizeof(float)));
+  EXPECT_NE(one->GetModel().TruthJson(), other->GetModel().TruthJson());
+}
+
+TEST(ColonPhantom, FastPathAgreesWithThePointEvaluation)
+{
+  auto source = SmallSource(3, 0.0);
+  source->Update();
+  const auto &      model = source->GetModel();
+  const ImageType * image = source->GetOutput();
+  const auto        size = image->GetLargestPossibleRegion().GetSize();
+  PortableRandom    random(99);
+  int               nearColon = 0;
+  for (int n = 0; n < 3000; ++n)
+  {
+    ImageType::IndexType index;
+    for (unsigned d = 0; d < 3; ++d)
+    {
+      index[d] = static_cast<long>(random.Uniform() * size[d]);
+    }
+    ImageType::PointType q;
+    image->TransformIndexToPhysicalPoint(index, q);
+    const double expected = model.EvaluateNoiseFree({ q[0], q[1], q[2] });
+    EXPECT_NEAR(image->GetPixel(index), expected, 1e-3) << index;
+    nearColon += expected < -500 && std::abs(q[0]) < 60 && std::abs(q[1]) < 60;
+  }
+  EXPECT_GT(nearColon, 30); // the sample did cross the colon
+}
+
+TEST(ColonPhantom, HULevelsAndPartialVolumeFollowTheEdgeModel)
+{
+  auto source = SmallSource(5, 0.0);
+  source->SetWallThickness(6.0); // thick enough for the wall's own value to show
+  source->Update();
+  const auto &      model = source->GetModel();
+  const ImageType * image = source->GetOutput();
+
+  // Outside air in a corner; lumen air on the centreline; fat beside the colon.
+  ImageType::IndexType corner{ { 0, 0, 0 } };
+  EXPECT_NEAR(image->GetPixel(corner), -1000.0, 1e-3);
+  const auto & line = model.GetCentreline();
+  const P3     middle = line[line.size() / 2];
+  EXPECT_NEAR(model.EvaluateNoiseFree(middle), -1000.0, 0.5);
+
+  // Blur of the edge model: s = sqrt(EdgeBlur^2 + |spacing|^2 / 36).
+  const double s = std::sqrt(0.36 + (0.77 * 0.77 * 2 + 1.6 * 1.6) / 36.0);
+  int          checked = 0;
+  for (int n = 0; n < 400 && checked < 12; ++n)
+  {
+    const double arc = model.GetLength() * (0.25 + 0.5 * n / 400.0);
+    const double theta = 2.39996 * n;
+    P3           inward;
+    const P3     wall = model.WallPoint(arc, theta, &inward);
+    if (!Undisturbed(model, arc, wall, 6.0))
+    {
+      continue;
+    }
+    ++checked;
+    // Air-tissue edge: half way at the surface, erfc(1/sqrt2)/2 = 0.1587 tissue one blur width inside the air.
+    EXPECT_NEAR(model.EvaluateNoiseFree(wall), -480.0, 8.0);
+    EXPECT_NEAR(model.EvaluateNoiseFree(Along(wall, inward, s)), -1000.0 + 0.1587 * 1040.0, 12.0);
+    EXPECT_NEAR(model.EvaluateNoiseFree(Along(wall, inward, -s)), -1000.0 + 0.8413 * 1040.0, 12.0);
+    // Wall tissue in its middle, fat outside it.
+    EXPECT_NEAR(model.EvaluateNoiseFree(Along(wall, inward, -3.0)), 40.0, 1.0);
+    EXPECT_NEAR(model.EvaluateNoiseFree(Along(wall, inward, -12.0)), -100.0, 1.0);
+    // Not binary: a profile across the edge at 0.2 mm steps passes through intermediate values.
+    int intermediate = 0;
+    for (double t = -2.0; t <= 2.0; t += 0.2)
+    {
+      const double v = model.EvaluateNoiseFree(Along(wall, inward, t));
+      intermediate += v > -950.0 && v < 0.0;
+    }
+    EXPECT_GE(intermediate, 5);
+    (void)image;
+  }
+  EXPECT_GE(checked, 8);
+}
+
+TEST(ColonPhantom, NoiseHasTheRequestedSpreadAndCorrelation)
+{
+  auto clean = SmallSource(4, 0.0);
+  clean->Update();
+  for (const double correlation : { 0.0, 1.0 })
+  {
+    auto noisy = SmallSource(4, 20.0);
+    noisy->SetNoiseCorrelation(correlation);
+    noisy->Update();
+    const float * a = noisy->GetOutput()->GetBufferPointer();
+    const float * b = clean->GetOutput()->GetBufferPointer();
+    const auto    n = noisy->GetOutput()->GetBufferedRegion().GetNumberOfPixels();
+    double        sum = 0, sum2 = 0, lag = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const double e = a[i] - b[i];
+      sum += e;
+      sum2 += e * e;
+      if (i + 1 < n)
+      {
+        lag += e * (a[i + 1] - b[i + 1]);
+      }
+    }
+    const double mean = sum / n;
+    const double sd = std::sqrt(sum2 / n - mean * mean);
+    EXPECT_NEAR(mean, 0.0, 0.1) << correlation;
+    EXPECT_NEAR(sd, 20.0, correlation > 0 ? 0.6 : 0.1) << correlation;
+    const double r = lag / n / (sd * sd);
+    if (correlation > 0)
+    {
+      // Gaussian of 1 mm at 0.77 mm pixels: neighbour correlation exp(-0.77^2 / 4) = 0.86.
+      EXPECT_NEAR(r, std::exp(-0.77 * 0.77 / 4.0), 0.05);
+    }
+    else
+    {
+      EXPECT_NEAR(r, 0.0, 0.01);
+    }
+  }
+}
+
+TEST(ColonPhantom, TruthAgreesWithTheVolume)
+{
+  int shapes[3] = { 0, 0, 0 };
+  int tagged = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed)
+  {
+    auto source = SmallSource(seed, 0.0);
+    source->Update();
+    const auto & model = source->GetModel();
+    ASSERT_EQ(model.GetPolyps().size(), 4u);
+    for (const auto & p : model.GetPolyps())
+    {
+      ++shapes[static_cast<int>(p.Shape)];
+      EXPECT_GE(p.Diameter, 3.0);
+      EXPECT_LE(p.Diameter, 15.0);
+      if (p.Shape == PolypShape::Flat)
+      {
+        EXPECT_LT(p.Height, 3.0);
+      }
+      if (p.Shape == PolypShape::Sessile)
+      {
+        EXPECT_NEAR(p.Height / (0.5 * p.Diameter), 1.0, 0.2 + 1e-9);
+      }
+      if (p.Shape == PolypShape::Pedunculated)
+      {
+        EXPECT_GT(p.Height, p.Diameter);
+      }
+      // The centre is tissue, in the image as well as in the model.
+      EXPECT_GT(model.EvaluateNoiseFree(p.Centre), -150.0) << "seed " << seed << " polyp " << p.Id;
+      EXPECT_GT(At(source->GetOutput(), p.Centre), -400.0) << "seed " << seed << " polyp " << p.Id;
+      // It stands in air: beyond its top along the axis, and (mostly) beside it.
+      const double top = p.Shape == PolypShape::Pedunculated ? 0.5 * p.Diameter : 0.5 * p.Height;
+      EXPECT_LT(model.EvaluateNoiseFree(Along(p.Centre, p.Axis, top + 3.0)), -900.0) << "polyp " << p.Id;
+      // Along the colon (where the wall is straight), just beyond its edge, at its centre's height.
+      const auto & line = model.GetCentreline();
+      std::size_t  nearest = 0;
+      for (std::size_t n = 0; n < line.size(); ++n)
+      {
+        nearest = Distance(line[n], p.Base) < Distance(line[nearest], p.Base) ? n : nearest;
+      }
+      const auto & a = line[nearest > 0 ? nearest - 1 : 0];
+      const auto & b = line[std::min(nearest + 1, line.size() - 1)];
+      P3           t{ b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+      const double length = std::hypot(t[0], t[1], t[2]);
+      for (auto & c : t)
+      {
+        c /= length;
+      }
+      for (const double side : { -1.0, 1.0 })
+      {
+        EXPECT_LT(model.EvaluateNoiseFree(Along(p.Centre, t, side * (0.5 * p.Diameter + 1.2))), -500.0)
+          << "seed " << seed << " polyp " << p.Id << " " << PolypShapeName(p.Shape);
+      }
+    }
+    for (const auto & m : model.GetMimics())
+    {
+      if (m.Kind == MimicKind::TaggedStoolBall || m.Kind == MimicKind::StoolBall)
+      {
+        tagged += m.Kind == MimicKind::TaggedStoolBall;
+        EXPECT_NEAR(model.EvaluateNoiseFree(m.Centre), m.HU, 0.05 * std::abs(m.HU) + 5.0);
+      }
+      if (m.Kind == MimicKind::TaggedStoolBall)
+      {
+        EXPECT_GE(m.HU, 300.0);
+        EXPECT_LE(m.HU, 600.0);
+      }
+      if (m.Kind == MimicKind::RectalTube)
+      {
+        EXPECT_NEAR(model.EvaluateNoiseFree(m.Centre), -1000.0, 1.0); // its hollow inside
+      }
+    }
+    // Folds every 20..40 mm, 3..8 mm high.
+    const auto & folds = model.GetFolds();
+    ASSERT_GE(folds.size(), 2u);
+    for (std::size_t n = 0; n < folds.size(); ++n)
+    {
+      EXPECT_GE(folds[n].Height, 3.0);
+      EXPECT_LE(folds[n].Height, 8.0);
+      EXPECT_GT(model.EvaluateNoiseFree(Along(folds[n].Crest, { 0, 0, 0 }, 0)), -1000.0 + 0.3 * 1040.0);
+      if (n > 0)
+      {
+        const double gap = folds[n].ArcLength - folds[n - 1].ArcLength;
+        EXPECT_GE(gap, 20.0);
+        EXPECT_LE(gap, 40.0);
+      }
+    }
+    const std::string json = model.TruthJson();
+    std::size_t       count = 0;
+    for (std::size_t at = json.find("\"shape\""); at != std::string::npos; at = json.find("\"shape\"", at + 1))
+    {
+      ++count;
+    }
+    EXPECT_EQ(count, model.GetPolyps().size());
+  }
+  EXPECT_GT(shapes[0], 0);
+  EXPECT_GT(shapes[1], 0);
+  EXPECT_GT(shapes[2], 0);
+  EXPECT_GT(tagged, 0);
+}
+
+TEST(ColonPhantom, BadParametersAreRefusedWithOneLine)
+{
+  auto check = [](SourceType::Pointer source, const char * words) {
+    try
+    {
+      source->Update();
+      ADD_FAILURE() << "no exception for " << words;
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      const std::string what = e.GetDescription();
+      EXPECT_NE(what.find(words), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  };
+  auto                 tooSmall = SmallSource(1, 20.0);
+  SourceType::SizeType size{ { 64, 64, 64 } };
+  tooSmall->SetSize(size);
+  check(tooSmall, "too small");
+  auto crowded = SmallSource(1, 20.0, 100);
+  check(crowded, "cannot place");
+  auto                    badSpacing = SmallSource(1, 20.0);
+  SourceType::SpacingType spacing;
+  spacing.Fill(0.0);
+  badSpacing->SetSpacing(spacing);
+  check(badSpacing, "spacing");
+  auto badNoise = SmallSource(1, -1.0);
+  check(badNoise, "noise");
+}

@@ -1,0 +1,580 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// DICOM in and out: the series writer's round trip, a series written by DCMTK's dump2dcm, and every
+// kind of bad folder (several series, non-CT, missing / duplicate slices, non-uniform spacing, gantry
+// tilt, truncated and non-DICOM files) read with a message and a decision, never a crash.
+#include "itkCTVolumeReader.h"
+#include "itkColonPhantomImageSource.h"
+#include "itkDicomSeriesWriter.h"
+#include "itkGDCMImageIO.h"
+#include "itkImageFileReader.h"
+#include "itkMetaDataObject.h"
+#include "itksys/Directory.hxx"
+#include "itksys/SystemTools.hxx"
+
+#include "gdcmAttribute.h"
+#include "gdcmReader.h"
+#include "gdcmWriter.h"
+
+#include "gtest/gtest.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+using namespace itk::LinesOfCurvature;
+
+namespace {
+using ImageType = CTImageType;
+
+std::string
+Scratch(const std::string & name)
+{
+  const std::string path = std::string(LOC_TEST_OUTPUT_DIR) + "/dicom-io/" + name;
+  itksys::SystemTools::RemoveADirectory(path);
+  itksys::SystemTools::MakeDirectory(itksys::SystemTools::GetFilenamePath(path));
+  return path;
+}
+
+/** A volume with fractional HU, an oblique orientation, odd spacing and origin. */
+ImageType::Pointer
+PatternVolume(unsigned nz = 12, bool rotated = true)
+{
+  auto                image = ImageType::New();
+  ImageType::SizeType size{ { 20, 16, nz } };
+  image->SetRegions(size);
+  ImageType::SpacingType spacing;
+  spacing[0] = 0.7;
+  spacing[1] = 0.8;
+  spacing[2] = 1.25;
+  image->SetSpacing(spacing);
+  ImageType::PointType origin;
+  origin[0] = -10.5;
+  origin[1] = 20.25;
+  origin[2] = 30.0;
+  image->SetOrigin(origin);
+  ImageType::DirectionType direction;
+  direction.SetIdentity();
+  if (rotated)
+  {
+    const double             a = 0.5; // radians about z, then the slice stack tilted about x by 0.3
+    const double             c = std::cos(a), s = std::sin(a), cb = std::cos(0.3), sb = std::sin(0.3);
+    ImageType::DirectionType rz, rx;
+    rz.SetIdentity();
+    rx.SetIdentity();
+    rz(0, 0) = c;
+    rz(0, 1) = -s;
+    rz(1, 0) = s;
+    rz(1, 1) = c;
+    rx(1, 1) = cb;
+    rx(1, 2) = -sb;
+    rx(2, 1) = sb;
+    rx(2, 2) = cb;
+    direction = rz * rx;
+  }
+  image->SetDirection(direction);
+  image->Allocate();
+  PortableRandom random(5);
+  float *        p = image->GetBufferPointer();
+  for (std::size_t n = 0; n < image->GetBufferedRegion().GetNumberOfPixels(); ++n)
+  {
+    p[n] = static_cast<float>(random.Uniform(-1024.0, 1500.0));
+  }
+  return image;
+}
+
+std::vector<std::string>
+Files(const std::string & folder)
+{
+  itksys::Directory d;
+  d.Load(folder);
+  std::vector<std::string> names;
+  for (unsigned long n = 0; n < d.GetNumberOfFiles(); ++n)
+  {
+    const std::string name = d.GetFile(n);
+    if (name != "." && name != "..")
+    {
+      names.push_back(folder + "/" + name);
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/** Replaces (or adds) a string-valued tag of a DICOM file in place. */
+void
+SetTag(const std::string & file, std::uint16_t group, std::uint16_t element, const std::string & value)
+{
+  gdcm::Reader reader;
+  reader.SetFileName(file.c_str());
+  ASSERT_TRUE(reader.Read()) << file;
+  gdcm::DataSet &   ds = reader.GetFile().GetDataSet();
+  gdcm::DataElement de(gdcm::Tag(group, element));
+  std::string       padded = value;
+  if (padded.size() % 2)
+  {
+    padded += ' ';
+  }
+  de.SetByteValue(padded.c_str(), static_cast<std::uint32_t>(padded.size()));
+  ds.Replace(de);
+  gdcm::Writer writer;
+  writer.SetFile(reader.GetFile());
+  writer.SetFileName(file.c_str());
+  ASSERT_TRUE(writer.Write()) << file;
+}
+
+std::string
+Position(const ImageType * image, double k, double shiftRow = 0.0)
+{
+  ImageType::PointType p;
+  for (unsigned r = 0; r < 3; ++r)
+  {
+    p[r] = image->GetOrigin()[r] + image->GetDirection()(r, 2) * k * image->GetSpacing()[2] +
+           image->GetDirection()(r, 0) * shiftRow;
+  }
+  char buffer[128];
+  std::snprintf(buffer, sizeof(buffer), "%.6f\\%.6f\\%.6f", p[0], p[1], p[2]);
+  return buffer;
+}
+
+float
+Voxel(const ImageType * image, long i, long j, long k)
+{
+  ImageType::IndexType index{ { i, j, k } };
+  return image->GetPixel(index);
+}
+
+/** Every voxel of slice k of `a` against slice kb of `b`: largest difference. */
+double
+SliceDifference(const ImageType * a, long k, const ImageType * b, long kb)
+{
+  double     worst = 0.0;
+  const auto size = a->GetLargestPossibleRegion().GetSize();
+  for (long j = 0; j < static_cast<long>(size[1]); ++j)
+  {
+    for (long i = 0; i < static_cast<long>(size[0]); ++i)
+    {
+      worst = std::max(worst, std::abs(static_cast<double>(Voxel(a, i, j, k)) - Voxel(b, i, j, kb)));
+    }
+  }
+  return worst;
+}
+
+ImageType::Pointer
+Read(const std::string & folder, std::string * log, const std::string & series = "")
+{
+  std::ostringstream out;
+  CTReadOptions      options;
+  options.Log = &out;
+  options.SeriesUID = series;
+  auto image = ReadCTVolume(folder, options);
+  *log = out.str();
+  return image;
+}
+
+std::string
+ReadError(const std::string & folder, const std::string & series = "")
+{
+  try
+  {
+    std::string log;
+    Read(folder, &log, series);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string what = e.GetDescription();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    return what;
+  }
+  ADD_FAILURE() << folder << ": read without an error";
+  return {};
+}
+
+bool
+Contains(const std::string & text, const std::string & words)
+{
+  return text.find(words) != std::string::npos;
+}
+
+/** A series of the pattern volume (rounded HU), written to `folder`; returns the rounded volume. */
+ImageType::Pointer
+WritePattern(const std::string & folder, DicomSeriesOptions options = {}, unsigned nz = 12, bool rotated = false)
+{
+  auto image = PatternVolume(nz, rotated);
+  WriteCTDicomSeries(image, folder, options);
+  for (std::size_t n = 0; n < image->GetBufferedRegion().GetNumberOfPixels(); ++n)
+  {
+    image->GetBufferPointer()[n] = std::round(image->GetBufferPointer()[n]);
+  }
+  return image;
+}
+} // namespace
+
+TEST(DicomIO, RoundTripKeepsVoxelsSpacingOriginAndDirection)
+{
+  const std::string folder = Scratch("roundtrip");
+  auto              image = PatternVolume(12, true);
+  const std::string series = WriteCTDicomSeries(image, folder);
+  ASSERT_EQ(Files(folder).size(), 12u);
+  std::string log;
+  auto        back = Read(folder, &log);
+  EXPECT_TRUE(log.empty()) << log;
+  ASSERT_EQ(back->GetLargestPossibleRegion().GetSize(), image->GetLargestPossibleRegion().GetSize());
+  for (unsigned d = 0; d < 3; ++d)
+  {
+    EXPECT_NEAR(back->GetSpacing()[d], image->GetSpacing()[d], 1e-4);
+    EXPECT_NEAR(back->GetOrigin()[d], image->GetOrigin()[d], 1e-4);
+    for (unsigned e = 0; e < 3; ++e)
+    {
+      EXPECT_NEAR(back->GetDirection()(d, e), image->GetDirection()(d, e), 1e-5);
+    }
+  }
+  double worst = 0.0;
+  for (std::size_t n = 0; n < image->GetBufferedRegion().GetNumberOfPixels(); ++n)
+  {
+    worst = std::max(worst, std::abs(static_cast<double>(back->GetBufferPointer()[n]) - image->GetBufferPointer()[n]));
+  }
+  EXPECT_LE(worst, 0.5 + 1e-4); // rounding to whole HU, the rescale's resolution
+
+  // The tags a viewer and a PACS need.
+  auto io = itk::GDCMImageIO::New();
+  io->SetFileName(Files(folder)[3]);
+  io->ReadImageInformation();
+  const auto & dict = io->GetMetaDataDictionary();
+  auto         tag = [&](const char * key) {
+    std::string value;
+    itk::ExposeMetaData<std::string>(dict, key, value);
+    while (!value.empty() && (value.back() == ' ' || value.back() == '\0'))
+    {
+      value.pop_back();
+    }
+    return value;
+  };
+  EXPECT_EQ(tag("0008|0060"), "CT");
+  EXPECT_EQ(tag("0008|0016"), "1.2.840.10008.5.1.4.1.1.2");
+  EXPECT_EQ(tag("0020|000e"), series);
+  EXPECT_FALSE(tag("0020|000d").empty());
+  EXPECT_FALSE(tag("0010|0020").empty());
+  EXPECT_FALSE(tag("0008|0018").empty());
+  EXPECT_EQ(tag("0020|0013"), "4");
+  EXPECT_EQ(tag("0028|1052"), "-1024");
+  EXPECT_EQ(tag("0028|1053"), "1");
+  EXPECT_NEAR(std::atof(tag("0018|0050").c_str()), 1.25, 1e-6);
+  EXPECT_FALSE(tag("0020|0037").empty());
+  EXPECT_FALSE(tag("0028|0030").empty());
+  auto io2 = itk::GDCMImageIO::New();
+  io2->SetFileName(Files(folder)[4]);
+  io2->ReadImageInformation();
+  std::string sop2;
+  itk::ExposeMetaData<std::string>(io2->GetMetaDataDictionary(), "0008|0018", sop2);
+  EXPECT_NE(sop2, tag("0008|0018"));
+
+  // Writing again replaces the folder and leaves no temporary behind.
+  WriteCTDicomSeries(image, folder);
+  EXPECT_EQ(Files(folder).size(), 12u);
+  for (const auto & f : Files(itksys::SystemTools::GetFilenamePath(folder)))
+  {
+    EXPECT_FALSE(Contains(f, ".tmp-")) << f;
+  }
+}
+
+TEST(DicomIO, PhantomRoundTrip)
+{
+  auto                                              source = itk::ColonPhantomImageSource<ImageType>::New();
+  itk::ColonPhantomImageSource<ImageType>::SizeType size{ { 184, 184, 150 } };
+  source->SetSize(size);
+  source->SetNumberOfPolyps(3);
+  source->Update();
+  const std::string folder = Scratch("phantom");
+  WriteCTDicomSeries(source->GetOutput(), folder);
+  std::string  log;
+  auto         back = Read(folder, &log);
+  const auto * image = source->GetOutput();
+  ASSERT_EQ(back->GetLargestPossibleRegion().GetSize(), image->GetLargestPossibleRegion().GetSize());
+  double worst = 0.0;
+  for (std::size_t n = 0; n < image->GetBufferedRegion().GetNumberOfPixels(); ++n)
+  {
+    worst = std::max(worst, std::abs(static_cast<double>(back->GetBufferPointer()[n]) - image->GetBufferPointer()[n]));
+  }
+  EXPECT_LE(worst, 0.5 + 1e-4);
+  for (unsigned d = 0; d < 3; ++d)
+  {
+    EXPECT_NEAR(back->GetOrigin()[d], image->GetOrigin()[d], 1e-4);
+    EXPECT_NEAR(back->GetSpacing()[d], image->GetSpacing()[d], 1e-4);
+  }
+}
+
+TEST(DicomIO, ReadsASeriesWrittenByDcmtk)
+{
+  // Five sagittal slices written by DCMTK's dump2dcm, files in reverse order of position, slope 2,
+  // intercept -1000: HU = 2 * stored - 1000.
+  const std::string folder = Scratch("dcmtk");
+  itksys::SystemTools::MakeDirectory(folder);
+  const unsigned rows = 3, columns = 4;
+  auto           stored = [](unsigned i, unsigned j, unsigned k) { return 100 + 10 * i + 50 * j + 200 * k; };
+  for (unsigned k = 0; k < 5; ++k)
+  {
+    std::ostringstream dump;
+    dump << "(0008,0016) UI =CTImageStorage\n(0008,0018) UI [1.2.826.0.1.3680043.9.7777.1." << k + 1
+         << "]\n(0008,0060) CS [CT]\n(0010,0010) PN [DCMTK^TEST]\n(0010,0020) LO [T1]\n"
+         << "(0020,000d) UI [1.2.826.0.1.3680043.9.7777.2]\n(0020,000e) UI [1.2.826.0.1.3680043.9.7777.3]\n"
+         << "(0020,0013) IS [" << 5 - k << "]\n"
+         << "(0020,0032) DS [" << 12.5 + 2.0 * k << "\\-30\\40]\n(0020,0037) DS [0\\1\\0\\0\\0\\-1]\n"
+         << "(0028,0002) US 1\n(0028,0004) CS [MONOCHROME2]\n(0028,0010) US " << rows << "\n(0028,0011) US " << columns
+         << "\n(0028,0030) DS [0.9\\0.6]\n(0018,0050) DS [2.0]\n"
+         << "(0028,0100) US 16\n(0028,0101) US 16\n(0028,0102) US 15\n(0028,0103) US 0\n"
+         << "(0028,1052) DS [-1000]\n(0028,1053) DS [2]\n(7fe0,0010) OW ";
+    for (unsigned j = 0; j < rows; ++j)
+    {
+      for (unsigned i = 0; i < columns; ++i)
+      {
+        char hex[8];
+        std::snprintf(hex, sizeof(hex), "%04x", stored(i, j, k));
+        dump << (i + j ? "\\" : "") << hex;
+      }
+    }
+    dump << "\n";
+    const std::string dumpFile = folder + "/slice.dump";
+    std::ofstream(dumpFile) << dump.str();
+    char name[32];
+    std::snprintf(name, sizeof(name), "/file%02u.dcm", 9 - k);
+    const std::string command = std::string(LOC_DUMP2DCM) + " +te " + dumpFile + " " + folder + name;
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    std::remove(dumpFile.c_str());
+  }
+  std::string log;
+  auto        image = Read(folder, &log);
+  EXPECT_TRUE(log.empty()) << log;
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  ASSERT_EQ(size[0], columns);
+  ASSERT_EQ(size[1], rows);
+  ASSERT_EQ(size[2], 5u);
+  EXPECT_NEAR(image->GetSpacing()[0], 0.6, 1e-6); // PixelSpacing is row spacing \ column spacing
+  EXPECT_NEAR(image->GetSpacing()[1], 0.9, 1e-6);
+  EXPECT_NEAR(image->GetSpacing()[2], 2.0, 1e-6); // from the positions
+  // Rows along +y, columns along -z: the normal is (1, 0, 0) x ... = row x column = (-1, 0, 0)?  No:
+  // (0,1,0) x (0,0,-1) = (-1, 0, 0), so the first slice is the one with the largest x.
+  EXPECT_NEAR(image->GetDirection()(0, 2), -1.0, 1e-9);
+  EXPECT_NEAR(image->GetDirection()(1, 0), 1.0, 1e-9);
+  EXPECT_NEAR(image->GetDirection()(2, 1), -1.0, 1e-9);
+  EXPECT_NEAR(image->GetOrigin()[0], 12.5 + 8.0, 1e-6);
+  EXPECT_NEAR(image->GetOrigin()[1], -30.0, 1e-6);
+  EXPECT_NEAR(image->GetOrigin()[2], 40.0, 1e-6);
+  for (unsigned k = 0; k < 5; ++k)
+  {
+    for (unsigned j = 0; j < rows; ++j)
+    {
+      for (unsigned i = 0; i < columns; ++i)
+      {
+        EXPECT_NEAR(Voxel(image, i, j, k), 2.0 * stored(i, j, 4 - k) - 1000.0, 1e-3);
+      }
+    }
+  }
+}
+
+TEST(DicomIO, SeveralSeriesPicksTheCTSeriesWithMostSlicesOrTheNamedOne)
+{
+  const std::string  folder = Scratch("several");
+  DicomSeriesOptions a, b;
+  a.SeriesInstanceUID = "1.2.826.0.1.3680043.9.7777.10";
+  b.SeriesInstanceUID = "1.2.826.0.1.3680043.9.7777.11";
+  b.StudyInstanceUID = a.StudyInstanceUID = "1.2.826.0.1.3680043.9.7777.12";
+  auto large = WritePattern(folder + "/a", a, 12);
+  auto small = WritePattern(folder + "/b", b, 6);
+  itksys::SystemTools::MakeDirectory(folder + "/mixed");
+  for (const auto * sub : { "/a", "/b" })
+  {
+    for (const auto & f : Files(folder + sub))
+    {
+      itksys::SystemTools::CopyFileAlways(f, folder + "/mixed/" + (sub + 1) + itksys::SystemTools::GetFilenameName(f));
+    }
+  }
+  std::string log;
+  auto        image = Read(folder + "/mixed", &log);
+  EXPECT_EQ(image->GetLargestPossibleRegion().GetSize(2), 12u);
+  EXPECT_TRUE(Contains(log, "2 series")) << log;
+  EXPECT_TRUE(Contains(log, b.SeriesInstanceUID)) << log;
+  EXPECT_LE(SliceDifference(image, 3, large, 3), 1e-3);
+
+  auto named = Read(folder + "/mixed", &log, b.SeriesInstanceUID);
+  EXPECT_EQ(named->GetLargestPossibleRegion().GetSize(2), 6u);
+  EXPECT_LE(SliceDifference(named, 2, small, 2), 1e-3);
+
+  const std::string error = ReadError(folder + "/mixed", "1.2.3.999");
+  EXPECT_TRUE(Contains(error, "no series 1.2.3.999")) << error;
+  EXPECT_TRUE(Contains(error, a.SeriesInstanceUID)) << error;
+}
+
+TEST(DicomIO, NonCTSeriesAreSkippedUnlessNamed)
+{
+  const std::string  folder = Scratch("nonct");
+  DicomSeriesOptions mr, ct;
+  mr.Modality = "MR";
+  mr.SeriesInstanceUID = "1.2.826.0.1.3680043.9.7777.20";
+  ct.SeriesInstanceUID = "1.2.826.0.1.3680043.9.7777.21";
+  WritePattern(folder + "/mr", mr, 12);
+  WritePattern(folder + "/ct", ct, 6);
+  itksys::SystemTools::MakeDirectory(folder + "/mixed");
+  for (const auto * sub : { "/mr", "/ct" })
+  {
+    for (const auto & f : Files(folder + sub))
+    {
+      itksys::SystemTools::CopyFileAlways(f, folder + "/mixed/" + (sub + 1) + itksys::SystemTools::GetFilenameName(f));
+    }
+  }
+  std::string log;
+  auto        image = Read(folder + "/mixed", &log);
+  EXPECT_EQ(image->GetLargestPossibleRegion().GetSize(2), 6u);
+  EXPECT_TRUE(Contains(log, "not CT")) << log;
+
+  const std::string error = ReadError(folder + "/mr");
+  EXPECT_TRUE(Contains(error, "no CT series")) << error;
+  EXPECT_TRUE(Contains(error, "MR")) << error;
+  auto forced = Read(folder + "/mr", &log, mr.SeriesInstanceUID);
+  EXPECT_EQ(forced->GetLargestPossibleRegion().GetSize(2), 12u);
+  EXPECT_TRUE(Contains(log, "not CT")) << log;
+}
+
+TEST(DicomIO, MissingSliceIsInterpolated)
+{
+  const std::string folder = Scratch("missing");
+  auto              original = WritePattern(folder);
+  std::remove(Files(folder)[5].c_str());
+  std::string log;
+  auto        image = Read(folder, &log);
+  ASSERT_EQ(image->GetLargestPossibleRegion().GetSize(2), 12u);
+  EXPECT_TRUE(Contains(log, "1 slice(s) missing")) << log;
+  EXPECT_NEAR(image->GetSpacing()[2], 1.25, 1e-6);
+  EXPECT_LE(SliceDifference(image, 4, original, 4), 1e-3);
+  EXPECT_LE(SliceDifference(image, 6, original, 6), 1e-3);
+  double worst = 0.0;
+  for (long j = 0; j < 16; ++j)
+  {
+    for (long i = 0; i < 20; ++i)
+    {
+      worst =
+        std::max(worst, std::abs(Voxel(image, i, j, 5) - 0.5 * (Voxel(original, i, j, 4) + Voxel(original, i, j, 6))));
+    }
+  }
+  EXPECT_LE(worst, 1e-2);
+}
+
+TEST(DicomIO, DuplicateSliceIsDropped)
+{
+  const std::string folder = Scratch("duplicate");
+  auto              original = WritePattern(folder);
+  itksys::SystemTools::CopyFileAlways(Files(folder)[3], folder + "/ZZcopy.dcm");
+  std::string log;
+  auto        image = Read(folder, &log);
+  ASSERT_EQ(image->GetLargestPossibleRegion().GetSize(2), 12u);
+  EXPECT_TRUE(Contains(log, "1 duplicate")) << log;
+  for (long k = 0; k < 12; ++k)
+  {
+    EXPECT_LE(SliceDifference(image, k, original, k), 1e-3) << k;
+  }
+}
+
+TEST(DicomIO, NonUniformSpacingIsResampled)
+{
+  const std::string folder = Scratch("nonuniform");
+  auto              original = WritePattern(folder);
+  const auto        files = Files(folder);
+  for (unsigned k = 8; k < 12; ++k)
+  {
+    SetTag(files[k], 0x0020, 0x0032, Position(original, k + 0.5)); // a step of 1.875 mm between 7 and 8
+  }
+  std::string log;
+  auto        image = Read(folder, &log);
+  EXPECT_TRUE(Contains(log, "spacing varies")) << log;
+  EXPECT_NEAR(image->GetSpacing()[2], 1.25, 1e-6);
+  ASSERT_EQ(image->GetLargestPossibleRegion().GetSize(2), 12u); // span 11.5 steps, rounded
+  EXPECT_LE(SliceDifference(image, 7, original, 7), 1e-3);
+  // Output slice 9 lies half-way between input slices 8 (at 8.5) and 9 (at 9.5).
+  double worst = 0.0;
+  for (long j = 0; j < 16; ++j)
+  {
+    for (long i = 0; i < 20; ++i)
+    {
+      worst =
+        std::max(worst, std::abs(Voxel(image, i, j, 9) - 0.5 * (Voxel(original, i, j, 8) + Voxel(original, i, j, 9))));
+    }
+  }
+  EXPECT_LE(worst, 1e-2);
+}
+
+TEST(DicomIO, GantryTiltIsCorrected)
+{
+  const std::string folder = Scratch("tilt");
+  auto              original = WritePattern(folder);
+  const auto        files = Files(folder);
+  // Each slice moved one pixel further along the rows: a tilted stack.
+  for (unsigned k = 0; k < 12; ++k)
+  {
+    SetTag(files[k], 0x0020, 0x0032, Position(original, k, k * original->GetSpacing()[0]));
+    SetTag(files[k], 0x0018, 0x1120, "29.25");
+  }
+  std::string log;
+  auto        image = Read(folder, &log);
+  EXPECT_TRUE(Contains(log, "gantry tilt")) << log;
+  EXPECT_TRUE(Contains(log, "resampled")) << log;
+  ASSERT_EQ(image->GetLargestPossibleRegion().GetSize(2), 12u);
+  for (long k = 0; k < 12; ++k)
+  {
+    for (long i = 0; i < 20; ++i)
+    {
+      const double expected = i >= k ? Voxel(original, i - k, 7, k) : -1024.0;
+      EXPECT_NEAR(Voxel(image, i, 7, k), expected, 1e-2) << i << " " << k;
+    }
+  }
+}
+
+TEST(DicomIO, TruncatedAndForeignFilesAreReported)
+{
+  const std::string folder = Scratch("truncated");
+  auto              original = WritePattern(folder);
+  const auto        files = Files(folder);
+  {
+    std::ifstream in(files[6], std::ios::binary);
+    std::string   bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream out(files[6], std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 6 / 10));
+  }
+  std::ofstream(folder + "/readme.txt") << "not an image\n";
+  std::string log;
+  auto        image = Read(folder, &log);
+  ASSERT_EQ(image->GetLargestPossibleRegion().GetSize(2), 12u);
+  EXPECT_TRUE(Contains(log, "not DICOM (readme.txt)")) << log;
+  EXPECT_TRUE(Contains(log, "damaged DICOM file(s) that cannot be parsed (truncated?: IM00007.dcm)")) << log;
+  EXPECT_TRUE(Contains(log, "missing")) << log;
+  EXPECT_LE(SliceDifference(image, 5, original, 5), 1e-3);
+}
+
+TEST(DicomIO, UnusableFoldersGiveOneLineErrors)
+{
+  const std::string empty = Scratch("empty");
+  itksys::SystemTools::MakeDirectory(empty);
+  EXPECT_TRUE(Contains(ReadError(empty), "no files"));
+
+  const std::string foreign = Scratch("foreign");
+  itksys::SystemTools::MakeDirectory(foreign);
+  std::ofstream(foreign + "/a.txt") << "hello\n";
+  std::ofstream(foreign + "/b.bin") << std::string(2000, '\x01');
+  EXPECT_TRUE(Contains(ReadError(foreign), "no DICOM files"));
+
+  const std::string single = Scratch("single");
+  WritePattern(single, {}, 1);
+  EXPECT_TRUE(Contains(ReadError(single), "at least 2"));
+
+  EXPECT_TRUE(Contains(ReadError(Scratch("does-not-exist")), "no such file"));
+}
