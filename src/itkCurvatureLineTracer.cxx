@@ -329,7 +329,9 @@ struct Candidate
   Point  P;
   double Search;
   bool   Initial;
-  bool   Fallback; ///< on a ring about a degenerate initial seed
+  bool   Fallback; ///< on a ring about an initial seed
+  /** d_v at the point the candidate was generated from (0 for initial and fallback candidates). */
+  double ParentSpacing;
 };
 
 /** State of one family's run. */
@@ -352,7 +354,7 @@ public:
     summary.Traced = true;
     for (const auto & s : initialSeeds)
     {
-      m_Queue.push_back({ s, m_P.InitialSeedSearch, true, false });
+      m_Queue.push_back({ s, m_P.InitialSeedSearch, true, false, 0.0 });
     }
     bool                 initialProjected = false;
     StreamlineStopReason lastDegenerate = StreamlineStopReason::None;
@@ -372,6 +374,17 @@ public:
       {
         ++summary.SeedsRejected;
         continue;
+      }
+      if (c.ParentSpacing > 0.0)
+      {
+        // Cheap pre-test before projecting: a candidate that lies within half its parent's spacing of
+        // another streamline (it landed on a neighbouring line) cannot become valid.
+        const double reach = 0.5 * (1.0 - m_P.SeparationTolerance) * c.ParentSpacing;
+        if (m_Grid.Query(c.P, reach, std::numeric_limits<unsigned int>::max(), 0.0, 0.0).OtherDistance < reach)
+        {
+          ++summary.SeedsRejected;
+          continue;
+        }
       }
       const auto projected = m_Evaluator.Project(c.P, m_P.IsoValue, m_P.ProjectionStep, c.Search);
       if (!projected.Success)
@@ -493,7 +506,7 @@ private:
         const Point  offset = { { std::cos(a) * u[0] + std::sin(a) * v[0],
                                   std::cos(a) * u[1] + std::sin(a) * v[1],
                                   std::cos(a) * u[2] + std::sin(a) * v[2] } };
-        m_Fallback.push_back({ Add(seed, offset, ring * step), m_P.InitialSeedSearch, true, true });
+        m_Fallback.push_back({ Add(seed, offset, ring * step), m_P.InitialSeedSearch, true, true, 0.0 });
       }
     }
   }
@@ -576,7 +589,9 @@ private:
   void
   QueueSeeds(const Point & p, const Point & t, const SurfaceGeometry & g)
   {
-    const double ds = m_Tracer.SeedSpacing(CurvatureLineTracer::ControllingCurvature(m_Family, g));
+    const double k = CurvatureLineTracer::ControllingCurvature(m_Family, g);
+    const double ds = m_Tracer.SeedSpacing(k);
+    const double dv = m_Tracer.ValidationDistance(k);
     // V1 = T x g and V2 = g x T (§4.2.3); g = -|g| N, so T x g is parallel to N x T.
     Point        v = Cross(ToPoint(g.Normal), t);
     const double n = Norm(v);
@@ -585,8 +600,8 @@ private:
       return;
     }
     v = { { v[0] / n, v[1] / n, v[2] / n } };
-    m_Queue.push_back({ Add(p, v, ds), m_P.ProjectionSearch, false, false });
-    m_Queue.push_back({ Add(p, v, -ds), m_P.ProjectionSearch, false, false });
+    m_Queue.push_back({ Add(p, v, ds), m_P.ProjectionSearch, false, false, dv });
+    m_Queue.push_back({ Add(p, v, -ds), m_P.ProjectionSearch, false, false, dv });
   }
 
   struct Half
