@@ -342,13 +342,14 @@ TEST(LinesOfCurvatureCandidates, GroupingBadInputs)
 // The detector on analytic scenes
 // ---------------------------------------------------------------------------------------------------
 
-TEST(LinesOfCurvatureCandidates, BumpsOfKnownPositionAndSizeAreFound)
+namespace {
+/** Checks that every bump of the scene has a candidate within its diameter of its centre, with a cap-like
+ * patch of about its size, and that no other candidate exists; returns the matched extent per bump. */
+std::vector<double>
+ExpectBumpsFound(const TubeScene & scene, const std::vector<loc::PolypCandidate> & candidates)
 {
-  const TubeScene scene = BumpyTube();
-  const auto      image = scene.Render(CentredGrid(70.0, 100.0));
-  const auto      candidates = Detect(image);
-
-  std::vector<int> matchOf(candidates.size(), -1);
+  std::vector<int>    matchOf(candidates.size(), -1);
+  std::vector<double> extentOf(scene.Bumps.size(), 0.0);
   for (std::size_t b = 0; b < scene.Bumps.size(); ++b)
   {
     const Point3 centre = scene.BumpCentre(scene.Bumps[b]);
@@ -362,7 +363,11 @@ TEST(LinesOfCurvatureCandidates, BumpsOfKnownPositionAndSizeAreFound)
         best = static_cast<int>(c);
       }
     }
-    ASSERT_GE(best, 0) << "bump " << b << " of " << d << " mm at z = " << centre[2] << " not found";
+    if (best < 0)
+    {
+      ADD_FAILURE() << "bump " << b << " of " << d << " mm at z = " << centre[2] << " not found";
+      continue;
+    }
     matchOf[best] = static_cast<int>(b);
     const auto & c = candidates[best];
     // The patch is the cap: its extent follows the bump's diameter and its shape is cap-like.
@@ -371,23 +376,46 @@ TEST(LinesOfCurvatureCandidates, BumpsOfKnownPositionAndSizeAreFound)
     EXPECT_GE(c.MeanShapeIndex, 0.85);
     EXPECT_GT(c.MeanCurvedness, 0.5 / d);
     EXPECT_LT(c.MeanCurvedness, 4.0 / d);
+    extentOf[b] = c.ExtentMM;
   }
   // Nothing else: the folds and the smooth wall give no candidate.
   for (std::size_t c = 0; c < candidates.size(); ++c)
   {
     EXPECT_GE(matchOf[c], 0) << "false candidate " << candidates[c].Id << " at z = " << candidates[c].Center[2];
   }
+  return extentOf;
+}
+} // namespace
+
+TEST(LinesOfCurvatureCandidates, BumpsOfKnownPositionAndSizeAreFound)
+{
+  const TubeScene scene = BumpyTube();
+  const auto      image = scene.Render(CentredGrid(70.0, 100.0));
+  const auto      extentOf = ExpectBumpsFound(scene, Detect(image));
   // Larger bumps give larger patches.
-  std::vector<double> extentOf(scene.Bumps.size(), 0.0);
-  for (std::size_t c = 0; c < candidates.size(); ++c)
-  {
-    if (matchOf[c] >= 0)
-    {
-      extentOf[matchOf[c]] = candidates[c].ExtentMM;
-    }
-  }
   EXPECT_GT(extentOf[0], extentOf[2]); // 10 mm > 8 mm
   EXPECT_GT(extentOf[2], extentOf[1]); // 8 mm > 6 mm
+}
+
+TEST(LinesOfCurvatureCandidates, CentresArePhysicalOnARotatedGrid)
+{
+  // The same scene on a grid turned by 30 degrees about z and shifted: the candidates stay on the bumps'
+  // physical centres.
+  const TubeScene scene = BumpyTube();
+  Grid            grid = CentredGrid(70.0, 100.0);
+  const double    c = std::cos(M_PI / 6.0), s = std::sin(M_PI / 6.0);
+  grid.Direction = { { c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0 } };
+  const Point3 shift{ { 0.3, -0.2, 0.5 } };
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    double rotated = 0.0;
+    for (unsigned int b = 0; b < 3; ++b)
+    {
+      rotated += grid.Direction[3 * a + b] * grid.Origin[b];
+    }
+    grid.Origin[a] = rotated + shift[a];
+  }
+  ExpectBumpsFound(scene, Detect(scene.Render(grid, 11)));
 }
 
 TEST(LinesOfCurvatureCandidates, SmoothTubeGivesNone)
