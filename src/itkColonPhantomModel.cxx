@@ -515,6 +515,11 @@ ColonPhantomModel::PlacePolyps(PortableRandom & random)
     o.Radius = TubeOuterRadius;
     o.Radius2 = TubeInnerRadius;
     o.HU = TubeHU;
+    for (unsigned d = 0; d < 3; ++d)
+    {
+      o.Lo[d] = std::min(o.C[d], o.E[d]) - TubeOuterRadius - 4.0 * m_Blur - 1.0;
+      o.Hi[d] = std::max(o.C[d], o.E[d]) + TubeOuterRadius + 4.0 * m_Blur + 1.0;
+    }
     m_Objects.push_back(o);
     PhantomMimic m;
     m.Kind = MimicKind::RectalTube;

@@ -299,7 +299,20 @@ TEST(ColonPhantom, TruthAgreesWithTheVolume)
       }
       if (m.Kind == MimicKind::RectalTube)
       {
-        EXPECT_NEAR(model.EvaluateNoiseFree(m.Centre), -1000.0, 1.0); // its hollow inside
+        // Hollow: air on its axis, its plastic wall (radii 2.5..4 mm) bright around it.
+        const P3 middle{ 0.5 * (m.Centre[0] + m.End[0]),
+                         0.5 * (m.Centre[1] + m.End[1]),
+                         0.5 * (m.Centre[2] + m.End[2]) };
+        EXPECT_NEAR(model.EvaluateNoiseFree(middle), -1000.0, 1.0);
+        P3           axis{ m.End[0] - m.Centre[0], m.End[1] - m.Centre[1], m.End[2] - m.Centre[2] };
+        P3           across{ axis[1], -axis[0], 0.0 };
+        const double norm = std::hypot(across[0], across[1]);
+        for (auto & c : across)
+        {
+          c /= norm;
+        }
+        EXPECT_GT(model.EvaluateNoiseFree(Along(middle, across, 3.25)), -400.0);
+        EXPECT_GT(model.EvaluateNoiseFree(Along(middle, across, -3.25)), -400.0);
       }
     }
     // Folds every 20..40 mm, 3..8 mm high.
