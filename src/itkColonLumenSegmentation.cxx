@@ -11,7 +11,9 @@
  *=========================================================================*/
 #include "itkColonLumenSegmentation.h"
 
+#include "itkBinaryDilateImageFilter.h"
 #include "itkBinaryThresholdImageFilter.h"
+#include "itkFlatStructuringElement.h"
 #include "itkConnectedComponentImageFilter.h"
 #include "itkRelabelComponentImageFilter.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
@@ -76,53 +78,30 @@ LabelRange(const CTImage * image, float lower, float upper, std::vector<unsigned
   return labels;
 }
 
-/** Dilates a byte mask in place by a box of per-axis radii (voxels), separably, with a running count
- * along each line. */
+/** Dilates a byte mask (on the grid of `reference`) in place by a box of per-axis radii (voxels), with
+ * ITK's BinaryDilateImageFilter. */
 void
-DilateBox(std::vector<unsigned char> & mask, const Size3 & size, const std::array<long, 3> & radius)
+DilateBox(std::vector<unsigned char> & mask, const CTImage * reference, const std::array<long, 3> & radius)
 {
-  const std::size_t          stride[3] = { 1, size[0], size[0] * size[1] };
-  std::vector<unsigned char> line;
+  using KernelType = FlatStructuringElement<3>;
+  using DilateType = BinaryDilateImageFilter<LumenMaskImageType, LumenMaskImageType, KernelType>;
+  auto image = LumenMaskImageType::New();
+  image->CopyInformation(reference);
+  image->SetRegions(reference->GetBufferedRegion());
+  image->GetPixelContainer()->SetImportPointer(mask.data(), mask.size(), false);
+  KernelType::RadiusType r;
   for (unsigned int a = 0; a < 3; ++a)
   {
-    const long r = radius[a];
-    const long n = static_cast<long>(size[a]);
-    if (r <= 0 || n <= 1)
-    {
-      continue;
-    }
-    line.resize(size[a]);
-    const unsigned int b = (a + 1) % 3, c = (a + 2) % 3;
-    for (std::size_t v = 0; v < size[c]; ++v)
-    {
-      for (std::size_t u = 0; u < size[b]; ++u)
-      {
-        const std::size_t first = u * stride[b] + v * stride[c];
-        for (long i = 0; i < n; ++i)
-        {
-          line[i] = mask[first + i * stride[a]];
-        }
-        // count = number of set voxels in the window [i - r, i + r].
-        long count = 0;
-        for (long i = 0; i < std::min(r, n); ++i)
-        {
-          count += line[i] ? 1 : 0;
-        }
-        for (long i = 0; i < n; ++i)
-        {
-          if (i + r < n)
-          {
-            count += line[i + r] ? 1 : 0;
-          }
-          if (i - r - 1 >= 0)
-          {
-            count -= line[i - r - 1] ? 1 : 0;
-          }
-          mask[first + i * stride[a]] = count > 0 ? 1 : 0;
-        }
-      }
-    }
+    r[a] = static_cast<SizeValueType>(std::max(0L, radius[a]));
   }
+  auto dilate = DilateType::New();
+  dilate->SetInput(image);
+  dilate->SetKernel(KernelType::Box(r));
+  dilate->SetForegroundValue(1);
+  dilate->SetBackgroundValue(0);
+  dilate->Update();
+  const unsigned char * out = dilate->GetOutput()->GetBufferPointer();
+  std::copy(out, out + mask.size(), mask.begin());
 }
 
 /** Per-axis radii in voxels covering `distance` mm. */
@@ -356,7 +335,7 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
   {
     const auto                 radii = RadiiFor(p.FluidContactDistance, spacing);
     std::vector<unsigned char> nearAir(m, m + numberOfVoxels);
-    DilateBox(nearAir, size, radii);
+    DilateBox(nearAir, image, radii);
     std::vector<unsigned long> fluidSizes;
     const float                fluidLower =
       std::nextafter(static_cast<float>(p.TaggedFluidThreshold), std::numeric_limits<float>::max());
@@ -377,7 +356,7 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
     }
     fluidLabels = nullptr;
     std::vector<unsigned char> nearFluid(fluid);
-    DilateBox(nearFluid, size, radii);
+    DilateBox(nearFluid, image, radii);
     for (std::size_t o = 0; o < numberOfVoxels; ++o)
     {
       if (!m[o] && (fluid[o] || (nearAir[o] && nearFluid[o])))
