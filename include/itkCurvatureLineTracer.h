@@ -14,6 +14,7 @@
 
 #include "LinesOfCurvatureExport.h"
 #include "itkIsoSurfaceEvaluator.h"
+#include "itkMultiThreaderBase.h"
 #include "itkStreamlineSet.h"
 
 #include <array>
@@ -183,6 +184,19 @@ private:
   const IsoSurfaceEvaluator &   m_Evaluator;
   CurvatureLineTracerParameters m_Parameters;
 };
+
+/** The streamlines of several patches, for instance every candidate of a scan, traced in parallel with
+ * ITK's multi-threader: one work item per (patch, family), each traced sequentially from the patch centre
+ * with `parameters` (PatchCenter replaced by the centre, PatchRadius by the radius).  The result is the
+ * same whatever the number of work units: result[patch][i] belongs to families[i].  `threader` may be
+ * null (then the global default multi-threader is used). */
+LinesOfCurvature_EXPORT std::vector<std::vector<CurvatureLineTracer::FamilyResult>>
+                        TracePatches(const IsoSurfaceEvaluator &                         evaluator,
+                                     const CurvatureLineTracerParameters &               parameters,
+                                     const std::vector<CurvatureLineTracer::PointType> & centres,
+                                     double                                              radius,
+                                     const std::vector<StreamlineFamily> &               families,
+                                     MultiThreaderBase *                                 threader = nullptr);
 
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -794,5 +794,45 @@ CurvatureLineTracer::TraceFamily(StreamlineFamily family, const std::vector<Poin
   return run.Run(initialSeeds);
 }
 
+std::vector<std::vector<CurvatureLineTracer::FamilyResult>>
+TracePatches(const IsoSurfaceEvaluator &                         evaluator,
+             const CurvatureLineTracerParameters &               parameters,
+             const std::vector<CurvatureLineTracer::PointType> & centres,
+             double                                              radius,
+             const std::vector<StreamlineFamily> &               families,
+             MultiThreaderBase *                                 threader)
+{
+  std::vector<CurvatureLineTracer> tracers;
+  tracers.reserve(centres.size());
+  for (const auto & c : centres)
+  {
+    CurvatureLineTracerParameters p = parameters;
+    p.UsePatch = true;
+    p.PatchCenter = c;
+    p.PatchRadius = radius;
+    p.InitialSeedSearch = radius;
+    tracers.emplace_back(evaluator, p); // validates
+  }
+  std::vector<std::vector<CurvatureLineTracer::FamilyResult>> results(
+    centres.size(), std::vector<CurvatureLineTracer::FamilyResult>(families.size()));
+  MultiThreaderBase::Pointer own;
+  if (threader == nullptr)
+  {
+    own = MultiThreaderBase::New();
+    threader = own.GetPointer();
+  }
+  const std::size_t n = centres.size() * families.size();
+  threader->ParallelizeArray(
+    0,
+    n,
+    [&](SizeValueType item) {
+      const std::size_t patch = item / families.size();
+      const std::size_t family = item % families.size();
+      results[patch][family] = tracers[patch].TraceFamily(families[family], { centres[patch] });
+    },
+    nullptr);
+  return results;
+}
+
 } // end namespace LinesOfCurvature
 } // end namespace itk

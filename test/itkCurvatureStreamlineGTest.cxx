@@ -310,6 +310,71 @@ TEST(CurvatureStreamlineSource, IdenticalWhateverTheThreadCount)
   }
 }
 
+// Many patches at once (one derivative field, work items per patch and family): the same lines as one
+// patch at a time, whatever the number of work units.
+TEST(CurvatureLineTracer, ManyPatchesInParallelMatchOneAtATime)
+{
+  const TorusScene              scene;
+  const GaussianDerivativeField field(scene.image->GetBufferPointer(), scene.geometry, 1.0);
+  const IsoSurfaceEvaluator     evaluator(field);
+  auto                          p = CurvatureLineTracerParameters::Defaults(scene.geometry.VoxelDiagonal());
+  p.IsoValue = TorusScene::Iso;
+  const std::vector<CurvatureLineTracer::PointType> centres = { TorusScene::Surface(0.0, 0.5),
+                                                                TorusScene::Surface(1.5, 2.0),
+                                                                TorusScene::Surface(3.0, -1.0),
+                                                                TorusScene::Surface(4.5, 3.1) };
+  const std::vector<StreamlineFamily>               families = { StreamlineFamily::Maximum, StreamlineFamily::Minimum };
+  std::vector<std::vector<std::vector<Streamline>>> runs;
+  for (const unsigned int workUnits : { 1u, 2u, 8u })
+  {
+    auto threader = itk::MultiThreaderBase::New();
+    threader->SetNumberOfWorkUnits(workUnits);
+    const auto results = TracePatches(evaluator, p, centres, 10.0, families, threader);
+    ASSERT_EQ(results.size(), centres.size());
+    std::vector<std::vector<Streamline>> flat;
+    for (const auto & patch : results)
+    {
+      for (const auto & family : patch)
+      {
+        EXPECT_FALSE(family.Streamlines.empty());
+        flat.push_back(family.Streamlines);
+      }
+    }
+    runs.push_back(flat);
+  }
+  // One at a time, in this thread.
+  std::vector<std::vector<Streamline>> sequential;
+  for (const auto & c : centres)
+  {
+    auto q = p;
+    q.PatchCenter = c;
+    q.PatchRadius = 10.0;
+    q.InitialSeedSearch = 10.0;
+    const CurvatureLineTracer tracer(evaluator, q);
+    for (const auto family : families)
+    {
+      sequential.push_back(tracer.TraceFamily(family, { c }).Streamlines);
+    }
+  }
+  runs.push_back(sequential);
+  for (std::size_t r = 1; r < runs.size(); ++r)
+  {
+    ASSERT_EQ(runs[r].size(), runs[0].size());
+    for (std::size_t i = 0; i < runs[0].size(); ++i)
+    {
+      ASSERT_EQ(runs[r][i].size(), runs[0][i].size());
+      for (std::size_t j = 0; j < runs[0][i].size(); ++j)
+      {
+        ASSERT_EQ(runs[r][i][j].Points.size(), runs[0][i][j].Points.size());
+        for (std::size_t k = 0; k < runs[0][i][j].Points.size(); ++k)
+        {
+          ASSERT_EQ(runs[r][i][j].Points[k].Position, runs[0][i][j].Points[k].Position);
+        }
+      }
+    }
+  }
+}
+
 // At an umbilic point the principal directions are undefined: a sphere gives a finite output whose
 // summary says the lines stopped (or never started) at umbilic points.
 TEST(CurvatureStreamlineSource, SphereIsUmbilicFiniteWithStopReason)

@@ -207,6 +207,46 @@ main(int argc, char * argv[])
                 sumBoth / n,
                 sumWarm / n);
   }
-  std::printf("Paper, Table 1 (iso-surface, 2.6 GHz Pentium 4): 41.2 streamlines, 1072 points, 3.78 s per patch.\n");
+  // All patches at once through TracePatches (work items per patch and family, one shared field).
+  std::vector<Point3> centres;
+  for (const auto & patch : patches)
+  {
+    centres.push_back(patch.Centre);
+  }
+  for (const unsigned int workUnits : { 1u, 2u })
+  {
+    std::vector<double> times;
+    std::size_t         lines = 0;
+    for (int r = 0; r < repetitions; ++r)
+    {
+      auto threader = itk::MultiThreaderBase::New();
+      threader->SetNumberOfWorkUnits(workUnits);
+      const auto                    t0 = Clock::now();
+      const GaussianDerivativeField field(image->GetBufferPointer(), geometry, 2.0);
+      const IsoSurfaceEvaluator     evaluator(field, InterpolationMode::Linear);
+      const auto                    results = TracePatches(evaluator,
+                                        CurvatureLineTracerParameters::Defaults(geometry.VoxelDiagonal()),
+                                        centres,
+                                        16.0,
+                                        { StreamlineFamily::Maximum, StreamlineFamily::Minimum },
+                                        threader);
+      times.push_back(Milliseconds(t0, Clock::now()));
+      lines = 0;
+      for (const auto & patch : results)
+      {
+        for (const auto & family : patch)
+        {
+          lines += family.Streamlines.size();
+        }
+      }
+    }
+    std::printf("TracePatches, euler + linear, %zu patches x 2 families, %u work unit(s): %.1f ms in all (cold), "
+                "%zu streamlines\n",
+                centres.size(),
+                workUnits,
+                Median(times),
+                lines);
+  }
+  std::printf("\nPaper, Table 1 (iso-surface, 2.6 GHz Pentium 4): 41.2 streamlines, 1072 points, 3.78 s per patch.\n");
   return 0;
 }
