@@ -16,6 +16,7 @@
 #include "itkProcessObject.h"
 #include "itkStreamlineSet.h"
 
+#include <sstream>
 #include <vector>
 
 namespace itk {
@@ -194,6 +195,17 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  /** Throws an ExceptionObject whose description is just the one-line message made of `parts` (no class
+   * and address prefix: the command line prints it as it is). */
+  template <typename... TParts>
+  [[noreturn]] static void
+  Fail(const TParts &... parts)
+  {
+    std::ostringstream message;
+    (message << ... << parts);
+    throw ExceptionObject(__FILE__, __LINE__, message.str(), "CurvatureStreamlineSource::GenerateData");
+  }
+
   double                 m_IsoValue{ -650.0 };
   double                 m_Sigma{ 2.0 };
   FamilySelectionType    m_Families{ FamilySelectionType::Both };

@@ -19,6 +19,7 @@
 #include "itkVolumeGeometryFromImage.h"
 
 #include <cmath>
+#include <sstream>
 
 namespace itk {
 
@@ -78,26 +79,26 @@ CurvatureStreamlineSource<TInputImage>::GenerateData()
   const InputImageType * input = this->GetInput();
   if (input == nullptr)
   {
-    itkExceptionMacro("no input image");
+    Fail("no input image");
   }
   if (!(m_Radius > 0.0) || !std::isfinite(m_Radius))
   {
-    itkExceptionMacro("patch radius must be > 0 mm (got " << m_Radius << ")");
+    Fail("patch radius must be > 0 mm (got ", m_Radius, ")");
   }
   if (!(m_Sigma > 0.0) || !std::isfinite(m_Sigma))
   {
-    itkExceptionMacro("sigma must be > 0 mm (got " << m_Sigma << ")");
+    Fail("sigma must be > 0 mm (got ", m_Sigma, ")");
   }
   if (!m_CenterSet && m_SeedPoints.empty())
   {
-    itkExceptionMacro("set a patch centre or seed points");
+    Fail("set a patch centre or seed points");
   }
   const VolumeGeometry geometry = MakeVolumeGeometry(input);
   for (unsigned int a = 0; a < 3; ++a)
   {
     if (geometry.Size[a] < 2)
     {
-      itkExceptionMacro("the image must have at least 2 voxels along every axis");
+      Fail("the image must have at least 2 voxels along every axis");
     }
   }
   if (m_CenterSet)
@@ -114,7 +115,7 @@ CurvatureStreamlineSource<TInputImage>::GenerateData()
     }
     if (std::sqrt(outside2) >= m_Radius)
     {
-      itkExceptionMacro("the patch (centre " << m_Center << ", radius " << m_Radius << " mm) lies outside the image");
+      Fail("the patch (centre ", m_Center, ", radius ", m_Radius, " mm) lies outside the image");
     }
   }
 

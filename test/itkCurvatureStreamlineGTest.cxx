@@ -482,6 +482,35 @@ TEST(CurvatureStreamlineSource, SessilePolypNeckHasClosedMaximumLine)
   EXPECT_TRUE(bestClosed || bestGap < 2.0);
 }
 
+// Given seeds and no patch: the lines run over the whole image; a cross-section circle through the seed.
+TEST(CurvatureStreamlineSource, SeedPointsWithoutPatch)
+{
+  const TorusScene scene;
+  auto             source = SourceType::New();
+  source->SetInput(scene.image);
+  source->SetIsoValue(TorusScene::Iso);
+  source->SetSigma(1.0);
+  source->SetFamilies(StreamlineFamilySelection::Maximum);
+  source->SetIntegrator(IntegratorType::RungeKutta4);
+  source->SetInterpolation(InterpolationMode::Cubic);
+  source->SetMaximumStreamlines(1);
+  const Point3          s = TorusScene::Surface(2.0, -2.5);
+  SourceType::PointType seed;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    seed[a] = s[a] + 0.4; // off the surface: projected first
+  }
+  source->SetSeedPoints({ seed });
+  source->Update();
+  const auto & lines = source->GetOutput()->GetStreamlines();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_TRUE(lines[0].Closed);
+  EXPECT_NEAR(lines[0].Length, 2 * Pi * 8.0, 0.1);
+  EXPECT_LT(std::abs(scene.torus.Phi(lines[0].Seed)), 0.01);
+  EXPECT_EQ(lines[0].Points[lines[0].SeedIndex].Position, lines[0].Seed);
+  EXPECT_FALSE(source->GetTracerParameters().UsePatch);
+}
+
 TEST(StreamlineWriters, CsvVtpAndMeshHoldEveryPoint)
 {
   const TorusScene scene;
