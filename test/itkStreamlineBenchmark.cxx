@@ -39,11 +39,11 @@ Milliseconds(Clock::time_point a, Clock::time_point b)
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+/** The fastest of the repetitions: the machine is shared, so the minimum is the best estimate of the cost. */
 double
-Median(std::vector<double> v)
+Best(const std::vector<double> & v)
 {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
 }
 
 struct Patch
@@ -121,10 +121,10 @@ Measure(const ImageType *      image,
   }
   for (unsigned int f = 0; f < 2; ++f)
   {
-    row.ColdMs[f] = Median(cold[f]);
-    row.WarmMs[f] = Median(warm[f]);
+    row.ColdMs[f] = Best(cold[f]);
+    row.WarmMs[f] = Best(warm[f]);
   }
-  row.BothColdMs = Median(both);
+  row.BothColdMs = Best(both);
   return row;
 }
 } // namespace
@@ -152,7 +152,7 @@ main(int argc, char * argv[])
   patches.push_back({ "wall between polyps", { { phantom.TubeRadius + 0.5, 0.0, 18.0 } } });
 
   std::printf("Sessile-polyp phantom: tube radius %.0f mm, %zu x %zu x %zu voxels of 0.77 x 0.77 x 1.6 mm, noise %.0f "
-              "HU; sigma 2 mm, iso -650 HU, patch radius 16 mm, defaults from D = %.3f mm; median of %d runs, one "
+              "HU; sigma 2 mm, iso -650 HU, patch radius 16 mm, defaults from D = %.3f mm; best of %d runs, one "
               "core.\n\n",
               phantom.TubeRadius,
               geometry.Size[0],
@@ -244,7 +244,7 @@ main(int argc, char * argv[])
                 "%zu streamlines\n",
                 centres.size(),
                 workUnits,
-                Median(times),
+                Best(times),
                 lines);
   }
   std::printf("\nPaper, Table 1 (iso-surface, 2.6 GHz Pentium 4): 41.2 streamlines, 1072 points, 3.78 s per patch.\n");
