@@ -4,6 +4,7 @@
 add_library(PolypCadCli STATIC
   polyp-cad/CommandLine.cxx
   polyp-cad/VolumeOptions.cxx
+  polyp-cad/Progress.cxx
   )
 target_include_directories(PolypCadCli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/polyp-cad)
 target_link_libraries(PolypCadCli PUBLIC LinesOfCurvature)
@@ -12,8 +13,10 @@ add_executable(polyp-cad
   polyp-cad/main.cxx
   polyp-cad/CommandCurvature.cxx
   polyp-cad/CommandPhantom.cxx
-  polyp-cad/CommandCandidates.cxx
   polyp-cad/CommandStreamlines.cxx
+  polyp-cad/CommandCandidates.cxx
+  polyp-cad/CommandDetect.cxx
+  polyp-cad/CommandStudy.cxx
   )
 target_link_libraries(polyp-cad PRIVATE PolypCadCli LinesOfCurvature)
 install(TARGETS polyp-cad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

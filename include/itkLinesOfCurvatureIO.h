@@ -32,6 +32,24 @@ LinesOfCurvature_EXPORT std::vector<std::array<double, 3>>
 LinesOfCurvature_EXPORT std::vector<std::array<double, 3>>
                         ParsePointsCsv(const std::string & text, const std::string & sourceName);
 
+/** A CSV file with a header: column names and rows of text fields (no quoting: the module's own files). */
+struct CsvTable
+{
+  std::vector<std::string>              Columns;
+  std::vector<std::vector<std::string>> Rows;
+  /** Index of a column; throws "<source>: no column 'name'" when absent. */
+  std::size_t
+  Column(const std::string & name, const std::string & source) const;
+};
+
+/** Reads a CSV table; throws with file and line on a row whose field count differs from the header's. */
+LinesOfCurvature_EXPORT CsvTable
+ReadCsvTable(const std::string & fileName);
+
+/** A finite number from a CSV field; throws with the context on anything else. */
+LinesOfCurvature_EXPORT double
+ParseCsvNumber(const std::string & field, const std::string & context);
+
 /** \class AtomicFileWriter
  * \brief Writes a file under a temporary name beside the target and renames it into place on Commit():
  * a reader never sees a half-written file, and a failed or interrupted run leaves the old file (or no
@@ -57,6 +75,42 @@ public:
     return m_Target;
   }
   /** Renames the temporary onto the target; throws when that fails. */
+  void
+  Commit();
+
+private:
+  std::string m_Target;
+  std::string m_Temporary;
+  bool        m_Committed{ false };
+};
+
+/** \class AtomicOutputFolder
+ * \brief An output folder that appears whole or not at all: files are written into a temporary folder
+ * beside the target (".<name>.tmp.<pid>"), and Commit() moves it into place, replacing an existing target
+ * only then.  The destructor removes an uncommitted temporary folder (an interrupted or failed run leaves
+ * the old result, or nothing). */
+class LinesOfCurvature_EXPORT AtomicOutputFolder
+{
+public:
+  /** Creates the temporary folder; throws when the parent folder does not exist or is not writable. */
+  explicit AtomicOutputFolder(std::string target);
+  ~AtomicOutputFolder();
+  AtomicOutputFolder(const AtomicOutputFolder &) = delete;
+  AtomicOutputFolder &
+  operator=(const AtomicOutputFolder &) = delete;
+
+  /** The temporary folder; `name` inside it. */
+  const std::string &
+  GetTemporaryPath() const
+  {
+    return m_Temporary;
+  }
+  std::string
+  File(const std::string & name) const
+  {
+    return m_Temporary + "/" + name;
+  }
+  /** Moves the folder into place (an existing target is replaced); throws when that fails. */
   void
   Commit();
 

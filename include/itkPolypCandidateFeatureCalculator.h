@@ -36,6 +36,9 @@ struct PolypCandidateFeatures
   /** Its arc length (mm), and the distance (mm) of its centroid from the candidate centre. */
   double ArcLength{ 0.0 };
   double CentroidOffset{ 0.0 };
+  /** Mean k1 and k2 (1/mm) along it: how sharp the neck is across and along the line. */
+  double MeanK1{ 0.0 };
+  double MeanK2{ 0.0 };
   /** Index (into the streamline set) of that streamline, -1 when none is selected. */
   long BestStreamline{ -1 };
   /** Indices of the selected streamlines, most hyperbolic points first. */
@@ -48,6 +51,10 @@ struct PolypCandidateFeatures
   double Curvedness{ 0.0 };
   double VolumeMM3{ 0.0 };
   double ExtentMM{ 0.0 };
+  /** Mean and standard deviation of the input (HU) in the candidate's tissue just under the surface (set by
+   * the CAD pipeline, not by the calculator): tagged stool is far brighter than tissue. */
+  double InteriorMeanHU{ 0.0 };
+  double InteriorStdHU{ 0.0 };
 };
 } // end namespace LinesOfCurvature
 

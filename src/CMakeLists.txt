@@ -14,6 +14,8 @@ set(LinesOfCurvature_SRCS
   itkLinesOfCurvatureJson.cxx
   itkLogisticModel.cxx
   itkPolypCandidateFeatureCalculator.cxx
+  itkPolypCadPipeline.cxx
+  itkPolypStudy.cxx
   itkCurvatureLineTracer.cxx
   itkStreamlineWriters.cxx
   )
@@ -22,3 +24,9 @@ itk_module_add_library(LinesOfCurvature ${LinesOfCurvature_SRCS})
 # GDCM's own headers (series scanner, UID generator) for the DICOM reader and writer; private.
 target_include_directories(LinesOfCurvature SYSTEM PRIVATE ${ITKGDCM_INCLUDE_DIRS})
 target_link_libraries(LinesOfCurvature PRIVATE ${ITKGDCM_LIBRARIES})
+
+# The scoring model shipped with the module, compiled in (replaceable at run time with --model).
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/itkDefaultPolypModel.json LOC_DEFAULT_MODEL_JSON)
+configure_file(itkDefaultPolypModel.h.in ${CMAKE_CURRENT_BINARY_DIR}/itkDefaultPolypModel.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/itkDefaultPolypModel.json)
+target_include_directories(LinesOfCurvature PRIVATE ${CMAKE_CURRENT_BINARY_DIR})

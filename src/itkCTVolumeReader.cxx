@@ -141,14 +141,9 @@ private:
 };
 
 CTImageType::Pointer
-ReadDicomFolder(const std::string & folder, const CTReadOptions & options)
+ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::vector<std::string> & notes)
 {
-  auto log = [&](const std::string & message) {
-    if (options.Log != nullptr)
-    {
-      *options.Log << folder << ": " << message << std::endl;
-    }
-  };
+  auto      log = [&](const std::string & message) { notes.push_back(message); };
   QuietGdcm quiet;
 
   itksys::Directory directory;
@@ -637,24 +632,51 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options)
 CTImageType::Pointer
 ReadCTVolume(const std::string & path, const CTReadOptions & options)
 {
+  // Every failure is one line: ITK's prefixes and line breaks removed, the path in front, and the
+  // decisions taken before the failure appended.
+  auto fail = [&path](std::string what, const std::vector<std::string> & notes) {
+    const std::string prefix = "ITK ERROR: ";
+    for (std::size_t at = what.find(prefix); at != std::string::npos; at = what.find(prefix))
+    {
+      what.erase(at, prefix.size());
+    }
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    while (!what.empty() && what.back() == ' ')
+    {
+      what.pop_back();
+    }
+    if (what.find(path) == std::string::npos)
+    {
+      what = path + ": " + what;
+    }
+    for (std::size_t n = 0; n < notes.size(); ++n)
+    {
+      what += (n == 0 ? " (" : "; ") + notes[n] + (n + 1 == notes.size() ? ")" : "");
+    }
+    throw ExceptionObject(__FILE__, __LINE__, what, ITK_LOCATION);
+  };
+  std::vector<std::string> notes;
   if (!itksys::SystemTools::FileExists(path))
   {
-    itkGenericExceptionMacro(<< path << ": no such file or folder");
+    fail(path + ": no such file or folder", notes);
   }
+  CTImageType::Pointer image;
   try
   {
-    if (itksys::SystemTools::FileIsDirectory(path))
-    {
-      return ReadDicomFolder(path, options);
-    }
-    return ReadFile(path);
+    image = itksys::SystemTools::FileIsDirectory(path) ? ReadDicomFolder(path, options, notes) : ReadFile(path);
   }
   catch (const ExceptionObject & e)
   {
-    // Keep ITK's location noise out of the one-line message.
-    std::string what = e.GetDescription();
-    itkGenericExceptionMacro(<< (what.find(path) == std::string::npos ? path + ": " : std::string()) << what);
+    fail(e.GetDescription(), notes);
   }
+  if (options.Log != nullptr)
+  {
+    for (const auto & note : notes)
+    {
+      *options.Log << path << ": " << note << std::endl;
+    }
+  }
+  return image;
 }
 
 } // end namespace LinesOfCurvature

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -133,6 +134,74 @@ ReadPointsCsv(const std::string & fileName)
   return ParsePointsCsv(text.str(), fileName);
 }
 
+std::size_t
+CsvTable::Column(const std::string & name, const std::string & source) const
+{
+  for (std::size_t c = 0; c < Columns.size(); ++c)
+  {
+    if (Columns[c] == name)
+    {
+      return c;
+    }
+  }
+  itkGenericExceptionMacro(<< source << ": no column '" << name << "'");
+}
+
+CsvTable
+ReadCsvTable(const std::string & fileName)
+{
+  std::ifstream in(fileName, std::ios::binary);
+  if (!in)
+  {
+    itkGenericExceptionMacro(<< fileName << ": cannot open (" << std::strerror(errno) << ")");
+  }
+  CsvTable    table;
+  std::string line;
+  std::size_t lineNumber = 0;
+  while (std::getline(in, line))
+  {
+    ++lineNumber;
+    if (!line.empty() && line.back() == '\r')
+    {
+      line.pop_back();
+    }
+    if (line.empty())
+    {
+      continue;
+    }
+    auto fields = SplitFields(line);
+    if (table.Columns.empty())
+    {
+      table.Columns = std::move(fields);
+      continue;
+    }
+    if (fields.size() != table.Columns.size())
+    {
+      itkGenericExceptionMacro(<< fileName << ":" << lineNumber << ": " << fields.size() << " fields, the header has "
+                               << table.Columns.size());
+    }
+    table.Rows.push_back(std::move(fields));
+  }
+  if (table.Columns.empty())
+  {
+    itkGenericExceptionMacro(<< fileName << ": empty file (expected a header line)");
+  }
+  return table;
+}
+
+double
+ParseCsvNumber(const std::string & field, const std::string & context)
+{
+  char * end = nullptr;
+  errno = 0;
+  const double v = std::strtod(field.c_str(), &end);
+  if (field.empty() || end == field.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+  {
+    itkGenericExceptionMacro(<< context << ": \"" << field << "\" is not a finite number");
+  }
+  return v;
+}
+
 AtomicFileWriter::AtomicFileWriter(std::string target)
     : m_Target(std::move(target))
 {
@@ -164,6 +233,75 @@ AtomicFileWriter::Commit()
     itkGenericExceptionMacro(<< m_Target << ": cannot write (" << reason << ")");
   }
   m_Committed = true;
+}
+
+AtomicOutputFolder::AtomicOutputFolder(std::string target)
+    : m_Target(std::move(target))
+{
+  namespace fs = std::filesystem;
+  while (m_Target.size() > 1 && m_Target.back() == '/')
+  {
+    m_Target.pop_back();
+  }
+  const fs::path  path(m_Target);
+  const fs::path  parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  std::error_code error;
+  if (!fs::is_directory(parent, error))
+  {
+    itkGenericExceptionMacro(<< m_Target << ": the parent folder " << parent.string() << " does not exist");
+  }
+  if (fs::exists(path, error) && !fs::is_directory(path, error))
+  {
+    itkGenericExceptionMacro(<< m_Target << ": exists and is not a folder");
+  }
+  m_Temporary = (parent / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
+  fs::remove_all(m_Temporary, error);
+  if (!fs::create_directory(m_Temporary, error))
+  {
+    itkGenericExceptionMacro(<< m_Target << ": cannot create a folder beside it (" << error.message() << ")");
+  }
+}
+
+AtomicOutputFolder::~AtomicOutputFolder()
+{
+  if (!m_Committed)
+  {
+    std::error_code error;
+    std::filesystem::remove_all(m_Temporary, error);
+  }
+}
+
+void
+AtomicOutputFolder::Commit()
+{
+  namespace fs = std::filesystem;
+  std::error_code error;
+  std::string     old;
+  if (fs::exists(m_Target, error))
+  {
+    old = m_Temporary + ".old";
+    fs::remove_all(old, error);
+    fs::rename(m_Target, old, error);
+    if (error)
+    {
+      itkGenericExceptionMacro(<< m_Target << ": cannot replace the existing folder (" << error.message() << ")");
+    }
+  }
+  fs::rename(m_Temporary, m_Target, error);
+  if (error)
+  {
+    if (!old.empty())
+    {
+      std::error_code restore;
+      fs::rename(old, m_Target, restore);
+    }
+    itkGenericExceptionMacro(<< m_Target << ": cannot move the result into place (" << error.message() << ")");
+  }
+  m_Committed = true;
+  if (!old.empty())
+  {
+    fs::remove_all(old, error);
+  }
 }
 
 void

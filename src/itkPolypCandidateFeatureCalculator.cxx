@@ -107,6 +107,13 @@ PolypCandidateFeatureCalculator::Compute()
       f.MeanRadius = MeanRadius(points);
       f.HyperbolicPercentage = r.Percentage;
       f.ArcLength = s.Length > 0.0 ? s.Length : ArcLength(points);
+      f.MeanK1 = 0.0;
+      f.MeanK2 = 0.0;
+      for (const auto & p : s.Points)
+      {
+        f.MeanK1 += p.K1 / static_cast<double>(s.Points.size());
+        f.MeanK2 += p.K2 / static_cast<double>(s.Points.size());
+      }
       f.Closed = s.Closed || IsClosed(points, m_ClosureDistance, m_ClosureArcLength);
       Point3 c{ { 0.0, 0.0, 0.0 } };
       for (const auto & p : points)

@@ -78,8 +78,18 @@ WriteAtomically(const std::string & fileName, const std::function<void(std::ostr
 } // namespace
 
 void
-WriteStreamlinesVTP(std::ostream & out, const std::vector<Streamline> & streamlines)
+WriteStreamlinesVTP(std::ostream &                           out,
+                    const std::vector<Streamline> &          streamlines,
+                    const std::vector<StreamlineCellArray> & extra)
 {
+  for (const auto & e : extra)
+  {
+    if (e.Values.size() != streamlines.size())
+    {
+      itkGenericExceptionMacro(<< "WriteStreamlinesVTP: cell array '" << e.Name << "' has " << e.Values.size()
+                               << " values for " << streamlines.size() << " streamlines");
+    }
+  }
   // Flat views of the points and of each line's connectivity.
   std::vector<const StreamlinePoint *> points;
   std::vector<std::size_t>             connectivity;
@@ -136,6 +146,12 @@ WriteStreamlinesVTP(std::ostream & out, const std::vector<Streamline> & streamli
   DataArray(out, "Int32", "forward_stop", 1, nLines, [&](std::ostream & o, std::size_t i) {
     o << static_cast<int>(cell(i).ForwardStop);
   });
+  for (const auto & e : extra)
+  {
+    DataArray(out, "Float64", e.Name.c_str(), 1, nLines, [&](std::ostream & o, std::size_t i) {
+      o << Number(e.Values[lineIndex[i]]);
+    });
+  }
   out << "      </CellData>\n";
   out << "      <Points>\n";
   DataArray(out, "Float64", "Points", 3, points.size(), [&](std::ostream & o, std::size_t i) {
@@ -152,6 +168,87 @@ WriteStreamlinesVTP(std::ostream & out, const std::vector<Streamline> & streamli
   out << "    </Piece>\n"
       << "  </PolyData>\n"
       << "</VTKFile>\n";
+}
+
+void
+WriteStreamlinesVTK(std::ostream & out, const std::vector<Streamline> & streamlines)
+{
+  std::vector<const Streamline *> lines;
+  std::size_t                     nPoints = 0, size = 0;
+  for (const auto & line : streamlines)
+  {
+    if (line.Points.empty())
+    {
+      continue;
+    }
+    lines.push_back(&line);
+    nPoints += line.Points.size();
+    size += 1 + line.Points.size() + (line.Closed ? 1 : 0);
+  }
+  out << "# vtk DataFile Version 4.2\n"
+      << "LinesOfCurvature streamlines (physical LPS mm)\n"
+      << "ASCII\n"
+      << "DATASET POLYDATA\n"
+      << "POINTS " << nPoints << " double\n";
+  for (const auto * line : lines)
+  {
+    for (const auto & p : line->Points)
+    {
+      out << Number(p.Position[0]) << " " << Number(p.Position[1]) << " " << Number(p.Position[2]) << "\n";
+    }
+  }
+  out << "LINES " << lines.size() << " " << size << "\n";
+  std::size_t first = 0;
+  for (const auto * line : lines)
+  {
+    const std::size_t n = line->Points.size();
+    out << n + (line->Closed ? 1 : 0);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      out << " " << first + i;
+    }
+    if (line->Closed)
+    {
+      out << " " << first;
+    }
+    out << "\n";
+    first += n;
+  }
+  out << "POINT_DATA " << nPoints << "\n"
+      << "NORMALS Normals double\n";
+  for (const auto * line : lines)
+  {
+    for (const auto & p : line->Points)
+    {
+      out << Number(p.Normal[0]) << " " << Number(p.Normal[1]) << " " << Number(p.Normal[2]) << "\n";
+    }
+  }
+  for (const int which : { 1, 2 })
+  {
+    out << "SCALARS k" << which << " double 1\nLOOKUP_TABLE default\n";
+    for (const auto * line : lines)
+    {
+      for (const auto & p : line->Points)
+      {
+        out << Number(which == 1 ? p.K1 : p.K2) << "\n";
+      }
+    }
+  }
+  out << "CELL_DATA " << lines.size() << "\n";
+  auto cellArray = [&](const char * name, const char * type, auto value) {
+    out << "SCALARS " << name << " " << type << " 1\nLOOKUP_TABLE default\n";
+    for (const auto * line : lines)
+    {
+      out << value(*line) << "\n";
+    }
+  };
+  cellArray("line", "int", [&](const Streamline & l) { return static_cast<long>(&l - streamlines.data()); });
+  cellArray("family", "int", [](const Streamline & l) { return static_cast<int>(l.Family); });
+  cellArray("closed", "int", [](const Streamline & l) { return l.Closed ? 1 : 0; });
+  cellArray("length", "double", [](const Streamline & l) { return Number(l.Length); });
+  cellArray("closure_gap", "double", [](const Streamline & l) { return Number(l.ClosureGap); });
+  cellArray("backward_stop", "int", [](const Streamline & l) { return static_cast<int>(l.BackwardStop); });
+  cellArray("forward_stop", "int", [](const Streamline & l) { return static_cast<int>(l.ForwardStop); });
 }
 
 void
@@ -184,9 +281,17 @@ WriteStreamlinesCSV(std::ostream & out, const std::vector<Streamline> & streamli
 }
 
 void
-WriteStreamlinesVTPFile(const std::string & fileName, const std::vector<Streamline> & streamlines)
+WriteStreamlinesVTPFile(const std::string &                      fileName,
+                        const std::vector<Streamline> &          streamlines,
+                        const std::vector<StreamlineCellArray> & extra)
 {
-  WriteAtomically(fileName, [&](std::ostream & out) { WriteStreamlinesVTP(out, streamlines); });
+  WriteAtomically(fileName, [&](std::ostream & out) { WriteStreamlinesVTP(out, streamlines, extra); });
+}
+
+void
+WriteStreamlinesVTKFile(const std::string & fileName, const std::vector<Streamline> & streamlines)
+{
+  WriteAtomically(fileName, [&](std::ostream & out) { WriteStreamlinesVTK(out, streamlines); });
 }
 
 void

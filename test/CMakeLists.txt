@@ -31,6 +31,10 @@ target_compile_definitions(LinesOfCurvaturePhantomGTestDriver PRIVATE
   LOC_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}" LOC_DUMP2DCM="${LOC_DUMP2DCM}")
 add_executable(itkColonPhantomBenchmark itkColonPhantomBenchmark.cxx)
 target_link_libraries(itkColonPhantomBenchmark ${LinesOfCurvature-Test_LIBRARIES})
+if(TARGET polyp-cad)
+  itk_add_test(NAME polypCadPhantomCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/phantom.sh $<TARGET_FILE:polyp-cad> ${CMAKE_CURRENT_BINARY_DIR}/cli-phantom)
+endif()
 
 # Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
 add_executable(itkPrincipalCurvatureBenchmark itkPrincipalCurvatureBenchmark.cxx)

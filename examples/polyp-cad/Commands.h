@@ -40,9 +40,13 @@ RunCurvature(const std::vector<std::string> & arguments);
 int
 RunPhantom(const std::vector<std::string> & arguments);
 int
+RunStreamlines(const std::vector<std::string> & arguments);
+int
 RunCandidates(const std::vector<std::string> & arguments);
 int
-RunStreamlines(const std::vector<std::string> & arguments);
+RunDetect(const std::vector<std::string> & arguments);
+int
+RunStudy(const std::vector<std::string> & arguments);
 
 /** Declares --image IMG, --dicom DIR and --series UID on a command. */
 void

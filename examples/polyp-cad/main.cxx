@@ -24,6 +24,8 @@ Commands()
     { "streamlines", RunStreamlines, "lines of curvature on the iso-surface in a patch (VTK .vtp, CSV, JSON summary)" },
     { "phantom", RunPhantom, "a synthetic CT colonography scan with known polyps (DICOM or NRRD) and its truth" },
     { "candidates", RunCandidates, "colon lumen and polyp candidates by shape index and curvedness (CSV)" },
+    { "detect", RunDetect, "the whole CAD on one scan: candidates, lines of curvature, features, scores, marks" },
+    { "study", RunStudy, "the paper's 6.1 evaluation and FROC over a cohort of scans with ground truth" },
   };
   return table;
 }

@@ -1,0 +1,315 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// polyp-cad detect: the whole CAD run on one scan, written as an output folder that appears whole.
+#include "Commands.h"
+#include "DetectSupport.h"
+#include "Progress.h"
+#include "itkLinesOfCurvatureIO.h"
+#include "itkLinesOfCurvatureJson.h"
+#include "itkMetaDataObject.h"
+#include "itkPolypCadPipeline.h"
+#include "itkStreamlineWriters.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+namespace polypcad {
+
+namespace {
+using namespace itk::LinesOfCurvature;
+
+std::string
+DicomTag(const itk::MetaDataDictionary & dictionary, const char * tag)
+{
+  std::string value;
+  itk::ExposeMetaData<std::string>(dictionary, tag, value);
+  const auto last = value.find_last_not_of(" \0", std::string::npos, 2);
+  return last == std::string::npos ? std::string() : value.substr(0, last + 1);
+}
+
+JsonValue
+Number(double v)
+{
+  return JsonValue::MakeNumber(v);
+}
+
+std::string
+CandidatesCsv(const PolypCadResult & result)
+{
+  // Identity and position, then every named feature of the scoring model, then the decision.
+  std::ostringstream out;
+  out << "id,x,y,z,voxels";
+  for (const auto & name : CandidateFeatureNames())
+  {
+    out << "," << name;
+  }
+  out << ",streamlines_min,score,mark\n";
+  char number[64];
+  auto put = [&](double v) {
+    std::snprintf(number, sizeof(number), ",%.6g", v);
+    out << number;
+  };
+  for (const auto & c : result.Candidates)
+  {
+    out << c.Candidate.Id;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      std::snprintf(number, sizeof(number), ",%.3f", c.Candidate.Center[a]);
+      out << number;
+    }
+    out << "," << c.Candidate.Voxels;
+    const auto values = CandidateFeatureValues(c.Features);
+    for (const auto & name : CandidateFeatureNames())
+    {
+      put(values.at(name));
+    }
+    std::size_t minimum = 0;
+    for (const auto & s : c.Streamlines)
+    {
+      minimum += s.Family == StreamlineFamily::Minimum ? 1 : 0;
+    }
+    out << "," << minimum;
+    put(c.Score);
+    out << "," << (c.Mark ? 1 : 0) << "\n";
+  }
+  return out.str();
+}
+
+/** The diameter reported with a mark: twice the mean radius of the neck line when one was selected, else
+ * the candidate patch's extent. */
+double
+MarkDiameter(const PolypCadCandidate & c)
+{
+  return c.Features.BestStreamline >= 0 ? 2.0 * c.Features.MeanRadius : c.Candidate.ExtentMM;
+}
+} // namespace
+
+void
+AddDetectOptions(CommandLine & cli)
+{
+  cli.AddOption("threads", "N", "worker threads (results do not depend on it; default: all cores)");
+  cli.AddOption(
+    "scoring", "logistic|features", "logistic model over all features, or the paper's two features", "logistic");
+  cli.AddOption("model", "MODEL.json", "scoring model (default: the model built into the program)");
+  cli.AddOption("threshold",
+                "T",
+                "mark threshold: probability (logistic, default 0.5) or winding angle in rad "
+                "(features, default 5.0)");
+  cli.AddOption("sigma", "MM", "Gaussian scale of all derivatives", "2.0");
+  cli.AddOption("iso", "HU", "iso-value of the colon wall", "-650");
+  cli.AddOption("interpolation", "linear|cubic", "interpolation while tracing", "linear");
+  cli.AddOption("integrator", "euler|rk2|rk4", "streamline integrator", "euler");
+  cli.AddFlag("quiet", "no progress on standard error");
+}
+
+DetectSettings
+ReadDetectOptions(const CommandLine & cli)
+{
+  DetectSettings       settings;
+  PolypCadParameters & parameters = settings.Parameters;
+  parameters.Sigma = cli.GetDouble("sigma", 0.1, 20.0);
+  parameters.IsoValue = cli.GetDouble("iso");
+  parameters.Interpolation = cli.GetChoice("interpolation", { "linear", "cubic" }) == "cubic"
+                               ? InterpolationMode::Cubic
+                               : InterpolationMode::Linear;
+  const std::string integrator = cli.GetChoice("integrator", { "euler", "rk2", "rk4" });
+  settings.Integrator = integrator == "rk4"   ? IntegratorType::RungeKutta4
+                        : integrator == "rk2" ? IntegratorType::RungeKutta2
+                                              : IntegratorType::Euler;
+  parameters.Scoring =
+    cli.GetChoice("scoring", { "logistic", "features" }) == "features" ? ScoringMode::Features : ScoringMode::Logistic;
+  if (cli.Has("threshold"))
+  {
+    (parameters.Scoring == ScoringMode::Features ? parameters.WindingThreshold : parameters.ProbabilityThreshold) =
+      cli.GetDouble("threshold", 0.0, 1000.0);
+  }
+  if (cli.Has("threads"))
+  {
+    parameters.Threads = static_cast<unsigned int>(cli.GetInteger("threads", 1, 256));
+  }
+  settings.ModelSource = "built-in";
+  if (parameters.Scoring == ScoringMode::Logistic)
+  {
+    if (cli.Has("model"))
+    {
+      settings.ModelSource = cli.Get("model");
+      parameters.Model = LogisticModel::FromJson(ReadJsonFile(settings.ModelSource), settings.ModelSource);
+    }
+    else
+    {
+      parameters.Model = DefaultPolypModel();
+    }
+  }
+  settings.Quiet = cli.Has("quiet");
+  return settings;
+}
+
+PolypCadResult
+RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::string & task)
+{
+  // The tracer's defaults follow the scan's voxel size; only the integrator is chosen on the command line.
+  const double diagonal =
+    std::sqrt(image->GetSpacing()[0] * image->GetSpacing()[0] + image->GetSpacing()[1] * image->GetSpacing()[1] +
+              image->GetSpacing()[2] * image->GetSpacing()[2]);
+  settings.Parameters.Tracer = CurvatureLineTracerParameters::Defaults(diagonal);
+  settings.Parameters.TracerDefaults = false;
+  settings.Parameters.Tracer.Integrator = settings.Integrator;
+  ProgressBar    bar(task, settings.Quiet);
+  PolypCadResult result =
+    RunPolypCad(image, settings.Parameters, [&bar](const std::string & stage, double f) { bar.Update(stage, f); });
+  bar.Finish();
+  return result;
+}
+
+void
+WriteDetectFolder(AtomicOutputFolder &   folder,
+                  const PolypCadResult & result,
+                  const CTImageType *    image,
+                  const DetectSettings & settings,
+                  const std::string &    source)
+{
+  const PolypCadParameters & parameters = settings.Parameters;
+  WriteTextFileAtomically(folder.File("candidates.csv"), CandidatesCsv(result));
+  // marks.json
+  const auto & dictionary = image->GetMetaDataDictionary();
+  JsonValue    marks = JsonValue::MakeObject();
+  marks.Set("patient_id", JsonValue::MakeString(DicomTag(dictionary, "0010|0020")));
+  marks.Set("study_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000d")));
+  marks.Set("series_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000e")));
+  marks.Set("source", JsonValue::MakeString(source));
+  marks.Set("scoring", JsonValue::MakeString(ScoringModeName(parameters.Scoring)));
+  JsonValue list = JsonValue::MakeArray();
+  for (const auto & c : result.Candidates)
+  {
+    if (!c.Mark)
+    {
+      continue;
+    }
+    JsonValue m = JsonValue::MakeObject();
+    m.Set("id", Number(c.Candidate.Id));
+    JsonValue position = JsonValue::MakeArray();
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      position.Append(Number(std::round(c.Candidate.Center[a] * 1000.0) / 1000.0));
+    }
+    m.Set("position", position);
+    m.Set("diameter_mm", Number(std::round(MarkDiameter(c) * 100.0) / 100.0));
+    m.Set("score", Number(c.Score));
+    list.Append(m);
+  }
+  marks.Set("marks", list);
+  WriteTextFileAtomically(folder.File("marks.json"), marks.Write());
+
+  // streamlines.vtp: every candidate's lines, with the candidate id and the selection as cell data.
+  {
+    std::vector<Streamline> all;
+    StreamlineCellArray     candidateIds{ "candidate", {} }, selected{ "selected", {} };
+    for (const auto & c : result.Candidates)
+    {
+      for (std::size_t s = 0; s < c.Streamlines.size(); ++s)
+      {
+        all.push_back(c.Streamlines[s]);
+        candidateIds.Values.push_back(static_cast<double>(c.Candidate.Id));
+        bool isSelected = false;
+        for (std::size_t index : c.Features.Selected)
+        {
+          isSelected = isSelected || index == s;
+        }
+        selected.Values.push_back(isSelected ? (static_cast<long>(s) == c.Features.BestStreamline ? 2.0 : 1.0) : 0.0);
+      }
+    }
+    WriteStreamlinesVTPFile(folder.File("streamlines.vtp"), all, { candidateIds, selected });
+  }
+
+  // summary.json
+  JsonValue summary = JsonValue::MakeObject();
+  JsonValue p = JsonValue::MakeObject();
+  p.Set("sigma_mm", Number(parameters.Sigma));
+  p.Set("iso_hu", Number(parameters.IsoValue));
+  p.Set("patch_radius_mm", Number(parameters.Tracer.PatchRadius));
+  p.Set("integrator", JsonValue::MakeString(IntegratorTypeName(parameters.Tracer.Integrator)));
+  p.Set("interpolation", JsonValue::MakeString(InterpolationModeName(parameters.Interpolation)));
+  p.Set("selected_streamlines_n", Number(parameters.NumberOfSelected));
+  p.Set("minimum_hyperbolic_percentage", Number(parameters.MinimumHyperbolicPercentage));
+  p.Set("scoring", JsonValue::MakeString(ScoringModeName(parameters.Scoring)));
+  if (parameters.Scoring == ScoringMode::Logistic)
+  {
+    p.Set("model", JsonValue::MakeString(settings.ModelSource));
+    p.Set("probability_threshold", Number(parameters.ProbabilityThreshold));
+  }
+  else
+  {
+    p.Set("winding_threshold_rad", Number(parameters.WindingThreshold));
+    p.Set("mean_radius_range_mm", [&] {
+      JsonValue r = JsonValue::MakeArray();
+      r.Append(Number(parameters.MinimumMeanRadius));
+      r.Append(Number(parameters.MaximumMeanRadius));
+      return r;
+    }());
+  }
+  summary.Set("parameters", p);
+  JsonValue counts = JsonValue::MakeObject();
+  counts.Set("lumen_voxels", Number(static_cast<double>(result.Lumen.LumenVoxels)));
+  counts.Set("candidates", Number(static_cast<double>(result.Candidates.size())));
+  counts.Set("marks", Number(static_cast<double>(result.NumberOfMarks)));
+  std::size_t lines = 0, points = 0;
+  for (const auto & c : result.Candidates)
+  {
+    lines += c.Streamlines.size();
+    for (const auto & s : c.Streamlines)
+    {
+      points += s.Points.size();
+    }
+  }
+  counts.Set("streamlines", Number(static_cast<double>(lines)));
+  counts.Set("streamline_points", Number(static_cast<double>(points)));
+  summary.Set("counts", counts);
+  JsonValue seconds = JsonValue::MakeObject();
+  seconds.Set("lumen", Number(result.Timings.Lumen));
+  seconds.Set("candidates", Number(result.Timings.Candidates));
+  seconds.Set("streamlines_and_features", Number(result.Timings.Streamlines));
+  seconds.Set("total", Number(result.Timings.Total));
+  summary.Set("seconds", seconds);
+  WriteTextFileAtomically(folder.File("summary.json"), summary.Write());
+}
+
+int
+RunDetect(const std::vector<std::string> & arguments)
+{
+  CommandLine cli("detect",
+                  "Computer-aided detection on one CT colonography scan: lumen, candidates (shape index and\n"
+                  "curvedness), lines of curvature on each candidate's 16 mm patch, features (paper 5), score, marks.\n"
+                  "Writes OUTDIR/candidates.csv, marks.json, streamlines.vtp and summary.json; the folder appears\n"
+                  "only when the run succeeds (an existing one is replaced then).");
+  AddVolumeOptions(cli);
+  cli.AddOption("out", "OUTDIR", "output folder");
+  AddDetectOptions(cli);
+  if (!cli.Parse(arguments))
+  {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  const std::string  outDir = cli.Require("out");
+  DetectSettings     settings = ReadDetectOptions(cli);
+  AtomicOutputFolder folder(outDir); // fails early when the parent is missing
+  const auto         image = ReadVolume(cli);
+  const auto         result = RunDetectOn(image, settings, "detect");
+  WriteDetectFolder(folder, result, image, settings, cli.Has("image") ? cli.Get("image") : cli.Get("dicom"));
+  folder.Commit();
+  std::cout << "{\"candidates\": " << result.Candidates.size() << ", \"marks\": " << result.NumberOfMarks
+            << ", \"seconds\": " << result.Timings.Total << ", \"out\": \"" << outDir << "\"}" << std::endl;
+  return 0;
+}
+
+} // namespace polypcad

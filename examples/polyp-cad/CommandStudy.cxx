@@ -1,0 +1,257 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// polyp-cad study: the paper's §6.1 evaluation (and FROC) over a cohort of scans with ground truth.
+#include "Commands.h"
+#include "DetectSupport.h"
+#include "itkLinesOfCurvatureJson.h"
+#include "itkLogisticModel.h"
+#include "itkPolypStudy.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace polypcad {
+
+namespace {
+using namespace itk::LinesOfCurvature;
+namespace fs = std::filesystem;
+
+/** A scan of the cohort: a sub-folder with truth.json and the volume (dicom/ or volume.nrrd / .nii.gz / .mha). */
+struct CohortScan
+{
+  std::string Name;
+  std::string Folder;
+  std::string Volume;
+};
+
+std::vector<CohortScan>
+ListCohort(const std::string & cohort)
+{
+  std::error_code error;
+  if (!fs::is_directory(cohort, error))
+  {
+    throw std::runtime_error(cohort + ": no such cohort folder");
+  }
+  std::vector<CohortScan> scans;
+  for (const auto & entry : fs::directory_iterator(cohort, error))
+  {
+    if (!entry.is_directory() || !fs::exists(entry.path() / "truth.json"))
+    {
+      continue;
+    }
+    CohortScan scan;
+    scan.Name = entry.path().filename().string();
+    scan.Folder = entry.path().string();
+    for (const char * candidate : { "dicom", "volume.nrrd", "volume.nii.gz", "volume.mha" })
+    {
+      if (fs::exists(entry.path() / candidate))
+      {
+        scan.Volume = (entry.path() / candidate).string();
+        break;
+      }
+    }
+    if (scan.Volume.empty())
+    {
+      throw std::runtime_error(scan.Folder + ": has truth.json but no dicom/ folder or volume.nrrd");
+    }
+    scans.push_back(scan);
+  }
+  std::sort(scans.begin(), scans.end(), [](const CohortScan & a, const CohortScan & b) { return a.Name < b.Name; });
+  if (scans.empty())
+  {
+    throw std::runtime_error(cohort + ": no scan folders with a truth.json");
+  }
+  return scans;
+}
+
+/** Candidates of a detect folder's candidates.csv, with the features the study needs. */
+std::vector<StudyCandidate>
+ReadDetectCandidates(const std::string & file, std::size_t scan, const ScanTruth & truth)
+{
+  const CsvTable              table = ReadCsvTable(file);
+  std::vector<StudyCandidate> out;
+  const std::size_t           x = table.Column("x", file), y = table.Column("y", file), z = table.Column("z", file);
+  const std::size_t           score = table.Column("score", file);
+  for (std::size_t r = 0; r < table.Rows.size(); ++r)
+  {
+    const auto &      row = table.Rows[r];
+    const std::string where = file + ": row " + std::to_string(r + 2);
+    StudyCandidate    c;
+    c.Scan = scan;
+    c.Score = ParseCsvNumber(row[score], where);
+    for (const auto & name : CandidateFeatureNames())
+    {
+      c.Features[name] = ParseCsvNumber(row[table.Column(name, file)], where);
+    }
+    c.Polyp = MatchPolyp(
+      { { ParseCsvNumber(row[x], where), ParseCsvNumber(row[y], where), ParseCsvNumber(row[z], where) } }, truth);
+    out.push_back(c);
+  }
+  return out;
+}
+
+std::string
+LabelledCsv(const std::vector<StudyCandidate> & candidates, const std::vector<CohortScan> & scans)
+{
+  std::ostringstream out;
+  out << "scan,x,y,z";
+  for (const auto & name : CandidateFeatureNames())
+  {
+    out << "," << name;
+  }
+  out << ",score,polyp,label\n";
+  for (const auto & c : candidates)
+  {
+    out << scans[c.Scan].Name << "," << c.Centre[0] << "," << c.Centre[1] << "," << c.Centre[2];
+    for (const auto & name : CandidateFeatureNames())
+    {
+      const auto f = c.Features.find(name);
+      out << "," << (f == c.Features.end() ? 0.0 : f->second);
+    }
+    out << "," << c.Score << "," << c.Polyp << "," << (c.Polyp >= 0 ? 1 : 0) << "\n";
+  }
+  return out.str();
+}
+
+std::string
+FrocCsv(const std::vector<FrocPoint> & curve)
+{
+  std::ostringstream out;
+  out << "threshold,false_positives_per_scan,sensitivity\n";
+  for (const auto & p : curve)
+  {
+    if (std::isfinite(p.Threshold))
+    {
+      out << p.Threshold << "," << p.FalsePositivesPerScan << "," << p.Sensitivity << "\n";
+    }
+  }
+  return out.str();
+}
+} // namespace
+
+int
+RunStudy(const std::vector<std::string> & arguments)
+{
+  CommandLine cli(
+    "study",
+    "Evaluates the CAD on a cohort: every sub-folder of --cohort holding truth.json and a volume (dicom/ or\n"
+    "volume.nrrd) is one scan. Runs detect on each (or reads <scan>/detect/candidates.csv when present),\n"
+    "labels candidates (centre within the polyp's diameter of its centre), and writes the winding-angle\n"
+    "medians and IQR of true and false positives with the Wilcoxon rank-sum test (paper 6.1), ROC AUC per\n"
+    "feature and FROC curves for polyps >= 6 mm and >= 10 mm. With --cross-validate the logistic score is\n"
+    "replaced by out-of-fold predictions (folds by scan); --train-model writes a model fitted on all scans.");
+  cli.AddOption("cohort", "DIR", "cohort folder");
+  cli.AddOption("out", "OUTDIR", "output folder (appears whole when the study succeeds)");
+  cli.AddFlag("rerun", "run detect even where a scan has a detect/ folder");
+  cli.AddFlag("cross-validate", "score candidates by cross-validated logistic regression over all features");
+  cli.AddOption("folds", "K", "folds of the cross-validation (by scan)", "5");
+  cli.AddOption("train-model", "MODEL.json", "fit the logistic model on all candidates and write it here");
+  AddDetectOptions(cli);
+  if (!cli.Parse(arguments))
+  {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  const std::string cohort = cli.Require("cohort");
+  const std::string outDir = cli.Require("out");
+  DetectSettings    settings = ReadDetectOptions(cli);
+  const auto        scans = ListCohort(cohort);
+  const long        folds = cli.GetInteger("folds", 2, 100);
+
+  AtomicOutputFolder          folder(outDir);
+  std::vector<ScanTruth>      truths;
+  std::vector<StudyCandidate> candidates;
+  fs::create_directory(folder.File("detect"));
+  for (std::size_t s = 0; s < scans.size(); ++s)
+  {
+    const auto & scan = scans[s];
+    truths.push_back(ReadScanTruth(scan.Folder + "/truth.json"));
+    const std::string existing = scan.Folder + "/detect/candidates.csv";
+    if (!cli.Has("rerun") && fs::exists(existing))
+    {
+      auto read = ReadDetectCandidates(existing, s, truths.back());
+      candidates.insert(candidates.end(), read.begin(), read.end());
+      continue;
+    }
+    CTReadOptions options;
+    options.Log = &std::cerr;
+    const auto image = ReadCTVolume(scan.Volume, options);
+    CheckTruthMatchesScan(truths.back(), image, scan.Folder + "/truth.json");
+    const auto result = RunDetectOn(
+      image, settings, "study " + std::to_string(s + 1) + "/" + std::to_string(scans.size()) + " " + scan.Name);
+    {
+      // Each scan's detect output inside the study folder (committed with it).
+      AtomicOutputFolder scanFolder(folder.File("detect/" + scan.Name));
+      WriteDetectFolder(scanFolder, result, image, settings, scan.Volume);
+      scanFolder.Commit();
+    }
+    for (const auto & c : result.Candidates)
+    {
+      StudyCandidate sc;
+      sc.Scan = s;
+      sc.Features = CandidateFeatureValues(c.Features);
+      sc.Score = c.Score;
+      sc.Centre = c.Candidate.Center;
+      sc.Polyp = MatchPolyp(c.Candidate.Center, truths.back());
+      candidates.push_back(sc);
+    }
+  }
+
+  // Logistic regression over all features: cross-validated scores and / or the model fitted on everything.
+  std::vector<std::vector<double>> rows;
+  std::vector<int>                 labels;
+  std::vector<std::size_t>         groups;
+  for (const auto & c : candidates)
+  {
+    std::vector<double> row;
+    for (const auto & name : CandidateFeatureNames())
+    {
+      row.push_back(c.Features.at(name));
+    }
+    rows.push_back(row);
+    labels.push_back(c.Polyp >= 0 ? 1 : 0);
+    groups.push_back(c.Scan);
+  }
+  if (cli.Has("cross-validate"))
+  {
+    const auto cv =
+      CrossValidatedPredictions(CandidateFeatureNames(), rows, labels, groups, static_cast<unsigned int>(folds));
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+    {
+      candidates[i].Score = cv[i];
+    }
+  }
+  if (cli.Has("train-model"))
+  {
+    const auto model = LogisticModel::Train(CandidateFeatureNames(), rows, labels);
+    WriteTextFileAtomically(cli.Get("train-model"), model.ToJson().Write());
+  }
+
+  const StudyReport report = ComputeStudy(candidates, truths);
+  JsonValue         json = StudyReportJson(report);
+  json.Set("scoring",
+           JsonValue::MakeString(cli.Has("cross-validate") ? "logistic, cross-validated by scan"
+                                                           : ScoringModeName(settings.Parameters.Scoring)));
+  WriteTextFileAtomically(folder.File("study.json"), json.Write());
+  WriteTextFileAtomically(folder.File("table.txt"), StudyReportTable(report));
+  WriteTextFileAtomically(folder.File("candidates.csv"), LabelledCsv(candidates, scans));
+  WriteTextFileAtomically(folder.File("froc_6mm.csv"), FrocCsv(report.Froc6));
+  WriteTextFileAtomically(folder.File("froc_10mm.csv"), FrocCsv(report.Froc10));
+  folder.Commit();
+  std::cout << StudyReportTable(report);
+  return 0;
+}
+
+} // namespace polypcad

@@ -1,0 +1,53 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#ifndef PolypCadDetectSupport_h
+#define PolypCadDetectSupport_h
+
+// What `detect` and `study` share: the CAD options, one run on a volume, and the detect output folder.
+#include "CommandLine.h"
+#include "itkCTVolumeReader.h"
+#include "itkLinesOfCurvatureIO.h"
+#include "itkPolypCadPipeline.h"
+
+#include <string>
+
+namespace polypcad {
+
+struct DetectSettings
+{
+  itk::LinesOfCurvature::PolypCadParameters Parameters;
+  itk::LinesOfCurvature::IntegratorType     Integrator{ itk::LinesOfCurvature::IntegratorType::Euler };
+  std::string                               ModelSource;
+  bool                                      Quiet{ false };
+};
+
+/** --threads, --scoring, --model, --threshold, --sigma, --iso, --interpolation, --integrator, --quiet. */
+void
+AddDetectOptions(CommandLine & cli);
+DetectSettings
+ReadDetectOptions(const CommandLine & cli);
+
+/** The CAD run on a volume, with a progress bar named `task`. */
+itk::LinesOfCurvature::PolypCadResult
+RunDetectOn(const itk::LinesOfCurvature::CTImageType * image, DetectSettings & settings, const std::string & task);
+
+/** candidates.csv, marks.json, streamlines.vtp and summary.json into the (uncommitted) folder. */
+void
+WriteDetectFolder(itk::LinesOfCurvature::AtomicOutputFolder &   folder,
+                  const itk::LinesOfCurvature::PolypCadResult & result,
+                  const itk::LinesOfCurvature::CTImageType *    image,
+                  const DetectSettings &                        settings,
+                  const std::string &                           source);
+
+} // namespace polypcad
+
+#endif

@@ -1,0 +1,127 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#ifndef itkPolypCadPipeline_h
+#define itkPolypCadPipeline_h
+
+#include "LinesOfCurvatureExport.h"
+#include "itkColonLumenSegmentation.h"
+#include "itkCurvatureLineTracer.h"
+#include "itkLogisticModel.h"
+#include "itkPolypCandidateFeatureCalculator.h"
+#include "itkPolypCandidateRegions.h"
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+/** How candidates are scored (paper §6.1 and beyond). */
+enum class ScoringMode : std::uint8_t
+{
+  /** The paper's two features (Fig. 11): score = winding angle when the mean radius lies within
+   * [MinimumMeanRadius, MaximumMeanRadius], else 0; a mark when the score reaches WindingThreshold. */
+  Features = 0,
+  /** A logistic regression over all candidate features (LogisticModel); a mark when the probability
+   * reaches ProbabilityThreshold. */
+  Logistic = 1
+};
+LinesOfCurvature_EXPORT const char *
+ScoringModeName(ScoringMode mode);
+
+/** Every parameter of the CAD run, with the defaults of DESIGN.md and the paper. */
+struct LinesOfCurvature_EXPORT PolypCadParameters
+{
+  LumenSegmentationParameters Lumen;
+  /** Gaussian scale (mm) of all derivatives: pre-detection and tracing.  Default 2.0 (§4.2.1). */
+  double Sigma{ 2.0 };
+  /** Iso-value of the colon wall (HU).  Default -650. */
+  double IsoValue{ -650.0 };
+  /** Streamline tracing (patch radius 16 mm, integrator, seeding, ...): tracer defaults for the scan's
+   * voxel diagonal unless set; IsoValue and PatchCenter are filled in per candidate. */
+  bool                          TracerDefaults{ true };
+  CurvatureLineTracerParameters Tracer;
+  InterpolationMode             Interpolation{ InterpolationMode::Linear };
+  /** Feature selection (§5.1): N and the minimum HP. */
+  unsigned int NumberOfSelected{ 3 };
+  double       MinimumHyperbolicPercentage{ 50.0 };
+  /** Scoring. */
+  ScoringMode   Scoring{ ScoringMode::Logistic };
+  double        WindingThreshold{ 5.0 };   ///< rad, Features mode
+  double        MinimumMeanRadius{ 1.5 };  ///< mm, Features mode
+  double        MaximumMeanRadius{ 10.0 }; ///< mm, Features mode
+  LogisticModel Model;                     ///< Logistic mode; DefaultPolypModel() unless replaced
+  double        ProbabilityThreshold{ 0.5 };
+  /** Work units for the candidates (0: ITK's default, all cores). Results do not depend on it. */
+  unsigned int Threads{ 0 };
+};
+
+/** The model shipped with the module (trained on phantom cohorts, see README), as parsed JSON text. */
+LinesOfCurvature_EXPORT LogisticModel
+DefaultPolypModel();
+
+/** The named features of a candidate as the scoring model sees them. */
+LinesOfCurvature_EXPORT std::map<std::string, double>
+                        CandidateFeatureValues(const PolypCandidateFeatures & features);
+
+/** The names CandidateFeatureValues provides, in a fixed order. */
+LinesOfCurvature_EXPORT const std::vector<std::string> &
+                              CandidateFeatureNames();
+
+/** One scored candidate. */
+struct PolypCadCandidate
+{
+  PolypCandidate          Candidate;
+  PolypCandidateFeatures  Features;
+  double                  Score{ 0.0 };
+  bool                    Mark{ false };
+  std::vector<Streamline> Streamlines; ///< both families of the candidate's patch
+  StreamlineFamilySummary MaximumSummary;
+  StreamlineFamilySummary MinimumSummary;
+};
+
+/** Seconds spent per stage. */
+struct PolypCadTimings
+{
+  double Lumen{ 0.0 };
+  double Candidates{ 0.0 };
+  double Streamlines{ 0.0 };
+  double Total{ 0.0 };
+};
+
+struct PolypCadResult
+{
+  LumenSegmentationResult        Lumen;
+  std::vector<PolypCadCandidate> Candidates;
+  PolypCadTimings                Timings;
+  std::size_t                    NumberOfMarks{ 0 };
+};
+
+/** Progress: stage name and fraction done of the whole run, in [0, 1]; called from the calling thread
+ * between stages and from worker threads (serialised) while candidates are processed. */
+using PolypCadProgress = std::function<void(const std::string & stage, double fraction)>;
+
+/** The whole CAD run on a CT volume (HU, LPS mm): lumen segmentation, candidate pre-detection by shape
+ * index and curvedness, lines of curvature of both families on each candidate's patch (§4.2), features
+ * (§5), score and mark.  Candidates are processed in parallel and results are identical whatever the
+ * number of threads.  Throws itk::ExceptionObject with a one-line message when no colon lumen is found. */
+LinesOfCurvature_EXPORT PolypCadResult
+RunPolypCad(const Image<float, 3> *    image,
+            const PolypCadParameters & parameters,
+            const PolypCadProgress &   progress = {});
+
+} // end namespace LinesOfCurvature
+} // end namespace itk
+
+#endif

@@ -1,0 +1,117 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#ifndef itkPolypStudy_h
+#define itkPolypStudy_h
+
+#include "LinesOfCurvatureExport.h"
+#include "itkCohortStatistics.h"
+#include "itkImage.h"
+#include "itkLinesOfCurvatureJson.h"
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+/** A polyp of a scan's ground truth. */
+struct TruthPolyp
+{
+  long                  Id{ 0 };
+  std::string           Shape;
+  std::array<double, 3> Centre{ { 0.0, 0.0, 0.0 } }; ///< mm, LPS
+  double                Diameter{ 0.0 };             ///< mm
+};
+
+/** A scan's ground truth (truth.json as `polyp-cad phantom` writes it; only "polyps" is required; "size",
+ * "spacing" and "origin", when present, are checked against the scan). */
+struct ScanTruth
+{
+  std::vector<TruthPolyp> Polyps;
+  bool                    HasGrid{ false };
+  std::array<double, 3>   Size{ { 0, 0, 0 } };
+  std::array<double, 3>   Spacing{ { 0, 0, 0 } };
+  std::array<double, 3>   Origin{ { 0, 0, 0 } };
+};
+
+/** Reads truth.json; throws a one-line message naming the file and the member on any problem. */
+LinesOfCurvature_EXPORT ScanTruth
+ReadScanTruth(const std::string & fileName);
+LinesOfCurvature_EXPORT ScanTruth
+ParseScanTruth(const JsonValue & json, const std::string & context);
+
+/** Throws when the truth's grid (if it has one) differs from the scan's, or a polyp centre lies outside the
+ * scan. */
+LinesOfCurvature_EXPORT void
+CheckTruthMatchesScan(const ScanTruth & truth, const Image<float, 3> * image, const std::string & context);
+
+/** The polyp a candidate centre detects: the nearest polyp whose centre lies within its diameter of the
+ * candidate centre (the usual CTC CAD criterion), or -1. */
+LinesOfCurvature_EXPORT long
+MatchPolyp(const std::array<double, 3> & centre, const ScanTruth & truth);
+
+/** One candidate of a cohort, labelled. */
+struct StudyCandidate
+{
+  std::size_t                   Scan{ 0 };
+  std::array<double, 3>         Centre{ { 0.0, 0.0, 0.0 } }; ///< mm, LPS
+  std::map<std::string, double> Features;                    ///< as CandidateFeatureValues names them
+  double                        Score{ 0.0 };
+  long                          Polyp{ -1 }; ///< index into the scan's truth polyps, -1 when false positive
+};
+
+/** The cohort figures of paper §6.1 and of today's CAD evaluation. */
+struct StudyReport
+{
+  std::size_t                   Scans{ 0 };
+  std::size_t                   Candidates{ 0 };
+  std::size_t                   TruePositives{ 0 }; ///< candidates matching a polyp
+  std::size_t                   Polyps{ 0 };
+  std::size_t                   Polyps6{ 0 };  ///< polyps >= 6 mm
+  std::size_t                   Polyps10{ 0 }; ///< polyps >= 10 mm
+  MedianIQR                     WindingTrue;   ///< winding angle of true-positive candidates
+  MedianIQR                     WindingFalse;
+  RankSumResult                 Wilcoxon;   ///< true vs false winding angles
+  std::map<std::string, double> FeatureAuc; ///< ROC AUC of each feature (true vs false candidates)
+  double                        ScoreAuc{ 0.0 };
+  std::vector<FrocPoint>        Froc6;
+  std::vector<FrocPoint>        Froc10;
+  FrocPoint                     At3PerScan6; ///< best sensitivity (>= 6 mm) at <= 3 false positives per scan
+  FrocPoint                     At3PerScan10;
+  /** Candidate-level pre-detection sensitivity: polyps >= 6 mm with at least one candidate. */
+  double PreDetectionSensitivity6{ 0.0 };
+};
+
+/** Computes the report; `truths[s]` is scan s's truth. */
+LinesOfCurvature_EXPORT StudyReport
+ComputeStudy(const std::vector<StudyCandidate> & candidates, const std::vector<ScanTruth> & truths);
+
+/** The FROC of one size limit: candidates on smaller polyps are neither found nor false. */
+LinesOfCurvature_EXPORT std::vector<FrocPoint>
+                        StudyFroc(const std::vector<StudyCandidate> & candidates,
+                                  const std::vector<ScanTruth> &      truths,
+                                  double                              minimumDiameter);
+
+/** The report as JSON, with the paper's figures beside it. */
+LinesOfCurvature_EXPORT JsonValue
+StudyReportJson(const StudyReport & report);
+
+/** The report as a plain-text table (the paper's §6.1 figures beside the measured ones). */
+LinesOfCurvature_EXPORT std::string
+                        StudyReportTable(const StudyReport & report);
+
+} // end namespace LinesOfCurvature
+} // end namespace itk
+
+#endif

@@ -1,0 +1,269 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkPolypCadPipeline.h"
+#include "itkPolypCandidateDetector.h"
+#include "itkGaussianDerivativeField.h"
+#include "itkIsoSurfaceEvaluator.h"
+#include "itkVolumeGeometryFromImage.h"
+#include "itkMultiThreaderBase.h"
+#include "itkDefaultPolypModel.h"
+
+#include <chrono>
+#include <mutex>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+const char *
+ScoringModeName(ScoringMode mode)
+{
+  return mode == ScoringMode::Features ? "features" : "logistic";
+}
+
+LogisticModel
+DefaultPolypModel()
+{
+  static const LogisticModel model =
+    LogisticModel::FromJson(ParseJson(DefaultPolypModelJson, "built-in model"), "built-in model");
+  return model;
+}
+
+const std::vector<std::string> &
+CandidateFeatureNames()
+{
+  static const std::vector<std::string> names = { "winding_angle",
+                                                  "mean_radius_mm",
+                                                  "hyperbolic_percentage",
+                                                  "closed",
+                                                  "selected_streamlines",
+                                                  "streamlines",
+                                                  "centroid_offset_mm",
+                                                  "mean_si",
+                                                  "mean_cv",
+                                                  "volume_mm3",
+                                                  "extent_mm" };
+  return names;
+}
+
+std::map<std::string, double>
+CandidateFeatureValues(const PolypCandidateFeatures & f)
+{
+  return { { "winding_angle", f.MaximumWindingAngle },
+           { "mean_radius_mm", f.MeanRadius },
+           { "hyperbolic_percentage", f.HyperbolicPercentage },
+           { "closed", f.Closed ? 1.0 : 0.0 },
+           { "selected_streamlines", static_cast<double>(f.Selected.size()) },
+           { "streamlines", static_cast<double>(f.NumberOfFamilyStreamlines) },
+           { "centroid_offset_mm", f.CentroidOffset },
+           { "line_mean_k1", f.MeanK1 },
+           { "line_mean_k2", f.MeanK2 },
+           { "interior_mean_hu", f.InteriorMeanHU },
+           { "interior_std_hu", f.InteriorStdHU },
+           { "mean_si", f.ShapeIndex },
+           { "mean_cv", f.Curvedness },
+           { "volume_mm3", f.VolumeMM3 },
+           { "extent_mm", f.ExtentMM } };
+}
+
+namespace {
+double
+Since(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/** The model's feature row for a candidate; throws when the model names a feature that does not exist. */
+std::vector<double>
+ModelRow(const LogisticModel & model, const PolypCandidateFeatures & features)
+{
+  const auto          values = CandidateFeatureValues(features);
+  std::vector<double> row;
+  for (const auto & name : model.Features)
+  {
+    const auto v = values.find(name);
+    if (v == values.end())
+    {
+      itkGenericExceptionMacro(<< "the scoring model uses an unknown feature '" << name << "'");
+    }
+    row.push_back(v->second);
+  }
+  return row;
+}
+/** Mean and standard deviation of the input (the evaluator's surface source must be the input) along the inward normal,
+ * 0.5 to 3 mm under the surface, at the candidate centre and at four points 1.5 mm around it in the tangent plane (25
+ * samples). */
+void
+InteriorIntensity(const IsoSurfaceEvaluator &   evaluator,
+                  const std::array<double, 3> & centre,
+                  PolypCandidateFeatures &      f)
+{
+  const SurfaceGeometry g = evaluator.Evaluate(centre);
+  if (g.Status == GeometryStatus::Outside || g.Status == GeometryStatus::Flat)
+  {
+    return;
+  }
+  std::vector<double> values;
+  for (int side = 0; side < 5; ++side)
+  {
+    const double u = side == 1 ? 1.5 : side == 2 ? -1.5 : 0.0;
+    const double v = side == 3 ? 1.5 : side == 4 ? -1.5 : 0.0;
+    for (int step = 0; step < 5; ++step)
+    {
+      const double          depth = 0.5 + 0.625 * step;
+      std::array<double, 3> p{};
+      for (unsigned int a = 0; a < 3; ++a)
+      {
+        p[a] = centre[a] + u * g.E1[a] + v * g.E2[a] - depth * g.Normal[a];
+      }
+      if (evaluator.IsInside(p))
+      {
+        values.push_back(evaluator.Value(p)); // the input's own (unsmoothed) values
+      }
+    }
+  }
+  if (values.empty())
+  {
+    return;
+  }
+  double sum = 0.0, sum2 = 0.0;
+  for (double v : values)
+  {
+    sum += v;
+    sum2 += v * v;
+  }
+  f.InteriorMeanHU = sum / values.size();
+  f.InteriorStdHU = std::sqrt(std::max(0.0, sum2 / values.size() - f.InteriorMeanHU * f.InteriorMeanHU));
+}
+} // namespace
+
+PolypCadResult
+RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters, const PolypCadProgress & progress)
+{
+  const auto     start = std::chrono::steady_clock::now();
+  PolypCadResult result;
+  auto           report = [&](const std::string & stage, double fraction) {
+    if (progress)
+    {
+      progress(stage, fraction);
+    }
+  };
+  if (parameters.Scoring == ScoringMode::Logistic)
+  {
+    ModelRow(parameters.Model, PolypCandidateFeatures{}); // fail early on a model that does not fit
+  }
+
+  // 1. Lumen.
+  report("lumen", 0.0);
+  auto t0 = std::chrono::steady_clock::now();
+  result.Lumen = SegmentColonLumen(image, parameters.Lumen);
+  result.Timings.Lumen = Since(t0);
+  if (result.Lumen.LumenVoxels == 0)
+  {
+    itkGenericExceptionMacro(<< "no colon lumen found (no air body of colon size inside the body): "
+                             << DescribeLumenSegmentation(result.Lumen));
+  }
+
+  // 2. Candidates.
+  report("candidates", 0.1);
+  t0 = std::chrono::steady_clock::now();
+  using DetectorType = PolypCandidateDetector<Image<float, 3>>;
+  auto detector = DetectorType::New();
+  detector->SetInput(image);
+  detector->SetLumenMask(result.Lumen.Mask);
+  detector->SetSigma(parameters.Sigma);
+  detector->SetIsoValue(parameters.IsoValue);
+  if (parameters.Threads > 0)
+  {
+    detector->SetNumberOfWorkUnits(parameters.Threads);
+  }
+  detector->Update();
+  const auto candidates = detector->GetCandidates();
+  detector = nullptr;
+  result.Timings.Candidates = Since(t0);
+
+  // 3. Lines of curvature and features per candidate, in parallel over candidates.
+  report("streamlines", 0.3);
+  t0 = std::chrono::steady_clock::now();
+  const VolumeGeometry          geometry = MakeVolumeGeometry(image);
+  GaussianDerivativeField       field(image->GetBufferPointer(), geometry, parameters.Sigma);
+  IsoSurfaceEvaluator           evaluator(field, parameters.Interpolation);
+  CurvatureLineTracerParameters tracing =
+    parameters.TracerDefaults ? CurvatureLineTracerParameters::Defaults(geometry.VoxelDiagonal()) : parameters.Tracer;
+  tracing.IsoValue = parameters.IsoValue;
+  tracing.UsePatch = true;
+
+  result.Candidates.resize(candidates.size());
+  std::mutex  progressMutex;
+  std::size_t done = 0;
+  auto        threader = MultiThreaderBase::New();
+  if (parameters.Threads > 0)
+  {
+    threader->SetNumberOfWorkUnits(parameters.Threads);
+  }
+  threader->ParallelizeArray(
+    0,
+    candidates.size(),
+    [&](SizeValueType c) {
+      PolypCadCandidate & out = result.Candidates[c];
+      out.Candidate = candidates[c];
+      CurvatureLineTracerParameters local = tracing;
+      local.PatchCenter = out.Candidate.Center;
+      const CurvatureLineTracer tracer(evaluator, local);
+      auto                      maximum = tracer.TraceFamily(StreamlineFamily::Maximum, { out.Candidate.Center });
+      auto                      minimum = tracer.TraceFamily(StreamlineFamily::Minimum, { out.Candidate.Center });
+      out.MaximumSummary = maximum.Summary;
+      out.MinimumSummary = minimum.Summary;
+      out.Streamlines = std::move(maximum.Streamlines);
+      out.Streamlines.insert(out.Streamlines.end(), minimum.Streamlines.begin(), minimum.Streamlines.end());
+
+      auto set = StreamlineSet::New();
+      set->SetStreamlines(out.Streamlines);
+      auto calculator = PolypCandidateFeatureCalculator::New();
+      calculator->SetStreamlineSet(set);
+      calculator->SetCandidateCenter(out.Candidate.Center);
+      calculator->SetPreDetection(
+        out.Candidate.MeanShapeIndex, out.Candidate.MeanCurvedness, out.Candidate.VolumeMM3, out.Candidate.ExtentMM);
+      calculator->SetNumberOfSelected(parameters.NumberOfSelected);
+      calculator->SetMinimumHyperbolicPercentage(parameters.MinimumHyperbolicPercentage);
+      calculator->Compute();
+      out.Features = calculator->GetFeatures();
+      InteriorIntensity(evaluator, out.Candidate.Center, out.Features);
+
+      if (parameters.Scoring == ScoringMode::Features)
+      {
+        const bool inRange = out.Features.MeanRadius >= parameters.MinimumMeanRadius &&
+                             out.Features.MeanRadius <= parameters.MaximumMeanRadius;
+        out.Score = inRange ? out.Features.MaximumWindingAngle : 0.0;
+        out.Mark = out.Score >= parameters.WindingThreshold;
+      }
+      else
+      {
+        out.Score = parameters.Model.Predict(ModelRow(parameters.Model, out.Features));
+        out.Mark = out.Score >= parameters.ProbabilityThreshold;
+      }
+      std::lock_guard<std::mutex> lock(progressMutex);
+      ++done;
+      report("streamlines", 0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(candidates.size()));
+    },
+    nullptr);
+  result.Timings.Streamlines = Since(t0);
+  for (const auto & c : result.Candidates)
+  {
+    result.NumberOfMarks += c.Mark ? 1 : 0;
+  }
+  result.Timings.Total = Since(start);
+  report("done", 1.0);
+  return result;
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk

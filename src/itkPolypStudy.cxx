@@ -1,0 +1,365 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkPolypStudy.h"
+#include "itkMacro.h"
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <sstream>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+namespace {
+std::array<double, 3>
+Triple(const JsonValue & v, const std::string & context)
+{
+  const auto & a = v.AsArray(context);
+  if (a.size() != 3)
+  {
+    itkGenericExceptionMacro(<< context << ": expected 3 numbers, found " << a.size());
+  }
+  std::array<double, 3> t{};
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    t[i] = a[i].AsNumber(context);
+  }
+  return t;
+}
+} // namespace
+
+ScanTruth
+ParseScanTruth(const JsonValue & json, const std::string & context)
+{
+  ScanTruth    truth;
+  const auto & polyps = json.Get("polyps", context).AsArray(context + ": polyps");
+  for (std::size_t i = 0; i < polyps.size(); ++i)
+  {
+    const std::string where = context + ": polyps[" + std::to_string(i) + "]";
+    TruthPolyp        p;
+    p.Id = polyps[i].Has("id") ? static_cast<long>(polyps[i].Get("id", where).AsNumber(where + ".id")) : long(i + 1);
+    p.Shape = polyps[i].Has("shape") ? polyps[i].Get("shape", where).AsString(where + ".shape") : std::string();
+    p.Centre = Triple(polyps[i].Get("centre", where), where + ".centre");
+    p.Diameter = polyps[i].Get("diameter", where).AsNumber(where + ".diameter");
+    if (!(p.Diameter > 0.0) || !std::isfinite(p.Diameter))
+    {
+      itkGenericExceptionMacro(<< where << ".diameter: must be a positive number of mm");
+    }
+    truth.Polyps.push_back(p);
+  }
+  if (json.Has("size") && json.Has("spacing") && json.Has("origin"))
+  {
+    truth.HasGrid = true;
+    truth.Size = Triple(json.Get("size", context), context + ": size");
+    truth.Spacing = Triple(json.Get("spacing", context), context + ": spacing");
+    truth.Origin = Triple(json.Get("origin", context), context + ": origin");
+  }
+  return truth;
+}
+
+ScanTruth
+ReadScanTruth(const std::string & fileName)
+{
+  return ParseScanTruth(ReadJsonFile(fileName), fileName);
+}
+
+void
+CheckTruthMatchesScan(const ScanTruth & truth, const Image<float, 3> * image, const std::string & context)
+{
+  const auto region = image->GetLargestPossibleRegion();
+  if (truth.HasGrid)
+  {
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      const bool sizeDiffers = std::abs(truth.Size[a] - static_cast<double>(region.GetSize(a))) > 0.5;
+      const bool spacingDiffers = std::abs(truth.Spacing[a] - image->GetSpacing()[a]) > 1e-3 * truth.Spacing[a];
+      const bool originDiffers = std::abs(truth.Origin[a] - image->GetOrigin()[a]) > 0.01;
+      if (sizeDiffers || spacingDiffers || originDiffers)
+      {
+        itkGenericExceptionMacro(<< context << ": does not match the scan ("
+                                 << (sizeDiffers      ? "size"
+                                     : spacingDiffers ? "spacing"
+                                                      : "origin")
+                                 << " differs along axis " << a << ")");
+      }
+    }
+  }
+  for (const auto & p : truth.Polyps)
+  {
+    Image<float, 3>::PointType point;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      point[a] = p.Centre[a];
+    }
+    Image<float, 3>::IndexType index;
+    if (!image->TransformPhysicalPointToIndex(point, index))
+    {
+      itkGenericExceptionMacro(<< context << ": polyp " << p.Id << " lies outside the scan");
+    }
+  }
+}
+
+long
+MatchPolyp(const std::array<double, 3> & centre, const ScanTruth & truth)
+{
+  long   best = -1;
+  double bestDistance = 0.0;
+  for (std::size_t i = 0; i < truth.Polyps.size(); ++i)
+  {
+    const auto & p = truth.Polyps[i];
+    const double d = std::sqrt((centre[0] - p.Centre[0]) * (centre[0] - p.Centre[0]) +
+                               (centre[1] - p.Centre[1]) * (centre[1] - p.Centre[1]) +
+                               (centre[2] - p.Centre[2]) * (centre[2] - p.Centre[2]));
+    if (d <= p.Diameter && (best < 0 || d < bestDistance))
+    {
+      best = static_cast<long>(i);
+      bestDistance = d;
+    }
+  }
+  return best;
+}
+
+std::vector<FrocPoint>
+StudyFroc(const std::vector<StudyCandidate> & candidates, const std::vector<ScanTruth> & truths, double minimumDiameter)
+{
+  // Re-index each scan's counted polyps 0..n-1; candidates on smaller polyps are ignored (-2).
+  std::vector<std::vector<long>> index(truths.size());
+  std::vector<std::size_t>       counted(truths.size(), 0);
+  for (std::size_t s = 0; s < truths.size(); ++s)
+  {
+    for (const auto & p : truths[s].Polyps)
+    {
+      index[s].push_back(p.Diameter >= minimumDiameter ? static_cast<long>(counted[s]++) : -2);
+    }
+  }
+  std::vector<ScoredCandidate> scored;
+  for (const auto & c : candidates)
+  {
+    ScoredCandidate sc;
+    sc.Scan = c.Scan;
+    sc.Score = c.Score;
+    sc.Polyp = c.Polyp < 0 ? -1 : index[c.Scan][c.Polyp];
+    scored.push_back(sc);
+  }
+  return FrocCurve(scored, counted);
+}
+
+StudyReport
+ComputeStudy(const std::vector<StudyCandidate> & candidates, const std::vector<ScanTruth> & truths)
+{
+  StudyReport r;
+  r.Scans = truths.size();
+  r.Candidates = candidates.size();
+  for (const auto & t : truths)
+  {
+    for (const auto & p : t.Polyps)
+    {
+      ++r.Polyps;
+      r.Polyps6 += p.Diameter >= 6.0 ? 1 : 0;
+      r.Polyps10 += p.Diameter >= 10.0 ? 1 : 0;
+    }
+  }
+  std::vector<double>                        windingTrue, windingFalse, scoreTrue, scoreFalse;
+  std::map<std::string, std::vector<double>> featureTrue, featureFalse;
+  std::set<std::pair<std::size_t, long>>     detected6;
+  for (const auto & c : candidates)
+  {
+    if (c.Scan >= truths.size())
+    {
+      itkGenericExceptionMacro(<< "study: candidate of scan " << c.Scan << " beyond the " << truths.size() << " scans");
+    }
+    const bool positive = c.Polyp >= 0;
+    r.TruePositives += positive ? 1 : 0;
+    const auto w = c.Features.find("winding_angle");
+    if (w != c.Features.end())
+    {
+      (positive ? windingTrue : windingFalse).push_back(w->second);
+    }
+    (positive ? scoreTrue : scoreFalse).push_back(c.Score);
+    for (const auto & f : c.Features)
+    {
+      (positive ? featureTrue : featureFalse)[f.first].push_back(f.second);
+    }
+    if (positive && truths[c.Scan].Polyps[c.Polyp].Diameter >= 6.0)
+    {
+      detected6.insert({ c.Scan, c.Polyp });
+    }
+  }
+  r.WindingTrue = ComputeMedianIQR(windingTrue);
+  r.WindingFalse = ComputeMedianIQR(windingFalse);
+  if (!windingTrue.empty() && !windingFalse.empty())
+  {
+    r.Wilcoxon = WilcoxonRankSum(windingTrue, windingFalse);
+    r.ScoreAuc = RocAuc(scoreTrue, scoreFalse);
+    for (const auto & f : featureTrue)
+    {
+      const auto negatives = featureFalse.find(f.first);
+      if (negatives != featureFalse.end() && !negatives->second.empty())
+      {
+        r.FeatureAuc[f.first] = RocAuc(f.second, negatives->second);
+      }
+    }
+  }
+  r.PreDetectionSensitivity6 = r.Polyps6 == 0 ? 0.0 : static_cast<double>(detected6.size()) / r.Polyps6;
+  r.Froc6 = StudyFroc(candidates, truths, 6.0);
+  r.Froc10 = StudyFroc(candidates, truths, 10.0);
+  r.At3PerScan6 = SensitivityAt(r.Froc6, 3.0);
+  r.At3PerScan10 = SensitivityAt(r.Froc10, 3.0);
+  return r;
+}
+
+namespace {
+JsonValue
+Num(double v)
+{
+  return JsonValue::MakeNumber(v);
+}
+JsonValue
+Stats(const MedianIQR & m)
+{
+  JsonValue j = JsonValue::MakeObject();
+  j.Set("n", Num(static_cast<double>(m.Count)));
+  j.Set("median", Num(m.Median));
+  j.Set("q1", Num(m.Q1));
+  j.Set("q3", Num(m.Q3));
+  return j;
+}
+JsonValue
+Curve(const std::vector<FrocPoint> & curve)
+{
+  JsonValue a = JsonValue::MakeArray();
+  for (const auto & p : curve)
+  {
+    if (!std::isfinite(p.Threshold))
+    {
+      continue;
+    }
+    JsonValue q = JsonValue::MakeObject();
+    q.Set("threshold", Num(p.Threshold));
+    q.Set("false_positives_per_scan", Num(p.FalsePositivesPerScan));
+    q.Set("sensitivity", Num(p.Sensitivity));
+    a.Append(q);
+  }
+  return a;
+}
+} // namespace
+
+JsonValue
+StudyReportJson(const StudyReport & r)
+{
+  JsonValue j = JsonValue::MakeObject();
+  j.Set("scans", Num(static_cast<double>(r.Scans)));
+  j.Set("candidates", Num(static_cast<double>(r.Candidates)));
+  j.Set("true_positive_candidates", Num(static_cast<double>(r.TruePositives)));
+  j.Set("polyps", Num(static_cast<double>(r.Polyps)));
+  j.Set("polyps_6mm", Num(static_cast<double>(r.Polyps6)));
+  j.Set("polyps_10mm", Num(static_cast<double>(r.Polyps10)));
+  j.Set("pre_detection_sensitivity_6mm", Num(r.PreDetectionSensitivity6));
+  j.Set("winding_true", Stats(r.WindingTrue));
+  j.Set("winding_false", Stats(r.WindingFalse));
+  JsonValue w = JsonValue::MakeObject();
+  w.Set("U", Num(r.Wilcoxon.U));
+  w.Set("z", Num(r.Wilcoxon.Z));
+  w.Set("p", Num(r.Wilcoxon.PValue));
+  w.Set("exact", JsonValue::MakeBoolean(r.Wilcoxon.Exact));
+  j.Set("wilcoxon", w);
+  JsonValue auc = JsonValue::MakeObject();
+  for (const auto & f : r.FeatureAuc)
+  {
+    auc.Set(f.first, Num(f.second));
+  }
+  j.Set("feature_auc", auc);
+  j.Set("score_auc", Num(r.ScoreAuc));
+  JsonValue at3 = JsonValue::MakeObject();
+  at3.Set("sensitivity_6mm", Num(r.At3PerScan6.Sensitivity));
+  at3.Set("false_positives_per_scan_6mm", Num(r.At3PerScan6.FalsePositivesPerScan));
+  at3.Set("sensitivity_10mm", Num(r.At3PerScan10.Sensitivity));
+  at3.Set("false_positives_per_scan_10mm", Num(r.At3PerScan10.FalsePositivesPerScan));
+  j.Set("at_3_false_positives_per_scan", at3);
+  j.Set("froc_6mm", Curve(r.Froc6));
+  j.Set("froc_10mm", Curve(r.Froc10));
+  JsonValue paper = JsonValue::MakeObject();
+  paper.Set("scans", Num(5));
+  paper.Set("candidates", Num(331));
+  paper.Set("true_positive_candidates", Num(50));
+  paper.Set("winding_true", Stats({ 7.817, 6.770, 9.288, 50 }));
+  paper.Set("winding_false", Stats({ 2.954, 1.995, 3.749, 281 }));
+  paper.Set("wilcoxon_p", JsonValue::MakeString("< 0.001"));
+  j.Set("paper", paper);
+  return j;
+}
+
+std::string
+StudyReportTable(const StudyReport & r)
+{
+  char               line[256];
+  std::ostringstream out;
+  out << "                                   this cohort                 paper (Zhao et al. 2006, 6.1)\n";
+  std::snprintf(line,
+                sizeof(line),
+                "scans / candidates / true        %4zu / %4zu / %4zu          5 / 331 / 50\n",
+                r.Scans,
+                r.Candidates,
+                r.TruePositives);
+  out << line;
+  std::snprintf(line,
+                sizeof(line),
+                "winding angle, true positives    %.3f (%.3f-%.3f)       7.817 (6.770-9.288)\n",
+                r.WindingTrue.Median,
+                r.WindingTrue.Q1,
+                r.WindingTrue.Q3);
+  out << line;
+  std::snprintf(line,
+                sizeof(line),
+                "winding angle, false positives   %.3f (%.3f-%.3f)       2.954 (1.995-3.749)\n",
+                r.WindingFalse.Median,
+                r.WindingFalse.Q1,
+                r.WindingFalse.Q3);
+  out << line;
+  std::snprintf(line,
+                sizeof(line),
+                "Wilcoxon rank-sum p (%s)     %-10.3g                 < 0.001\n",
+                r.Wilcoxon.Exact ? "exact " : "normal",
+                r.Wilcoxon.PValue);
+  out << line;
+  std::snprintf(line,
+                sizeof(line),
+                "pre-detection sensitivity >= 6 mm  %.1f %% of %zu polyps\n",
+                100.0 * r.PreDetectionSensitivity6,
+                r.Polyps6);
+  out << line;
+  std::snprintf(line,
+                sizeof(line),
+                "sensitivity >= 6 mm at <= 3 FP/scan   %.1f %% (%.2f FP/scan)\n",
+                100.0 * r.At3PerScan6.Sensitivity,
+                r.At3PerScan6.FalsePositivesPerScan);
+  out << line;
+  std::snprintf(line,
+                sizeof(line),
+                "sensitivity >= 10 mm at <= 3 FP/scan  %.1f %% of %zu polyps (%.2f FP/scan)\n",
+                100.0 * r.At3PerScan10.Sensitivity,
+                r.Polyps10,
+                r.At3PerScan10.FalsePositivesPerScan);
+  out << line;
+  std::snprintf(line, sizeof(line), "score ROC AUC (candidates)            %.3f\n", r.ScoreAuc);
+  out << line;
+  for (const auto & f : r.FeatureAuc)
+  {
+    std::snprintf(line, sizeof(line), "  AUC %-28s  %.3f\n", f.first.c_str(), f.second);
+    out << line;
+  }
+  return out.str();
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk

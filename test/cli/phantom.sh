@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# polyp-cad phantom from the command line: DICOM and NRRD output with truth.json, the same scan for a
+# seed, the DICOM series read back by another command, and bad inputs (one-line message, non-zero exit).
+# usage: phantom.sh POLYP_CAD WORKDIR
+set -u
+cad=$1 work=$2
+rm -rf "$work" && mkdir -p "$work" && cd "$work"
+pass=0 fail=0
+check() { # name, condition (0 = ok)
+  if [ "$2" -eq 0 ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi
+}
+expect_error() { # name, expected exit code, expected message fragment, command...
+  local name=$1 code=$2 fragment=$3; shift 3
+  "$@" > out.txt 2> err.txt; local rc=$?
+  local lines; lines=$(wc -l < err.txt)
+  [ "$rc" -eq "$code" ] && grep -q -- "$fragment" err.txt && [ "$lines" -eq 1 ]
+  local ok=$?
+  [ $ok -eq 0 ] || { echo "  exit $rc, stderr: $(cat err.txt)"; }
+  check "$name" $ok
+}
+small="--size 184,184,150 --polyps 3"
+
+"$cad" phantom --out d1 --seed 5 $small 2> log.txt; check "dicom runs" $?
+check "one file per slice" "$([ "$(ls d1/dicom | wc -l)" -eq 150 ]; echo $?)"
+check "truth lists 3 polyps" "$([ "$(grep -o '"shape"' d1/truth.json | wc -l)" -eq 3 ]; echo $?)"
+check "truth lists mimics" "$(grep -q '"kind": "tagged_stool"' d1/truth.json; echo $?)"
+"$cad" phantom --out d2 --seed 5 $small --format nrrd 2> /dev/null; check "nrrd runs" $?
+"$cad" phantom --out d3 --seed 5 $small --format nrrd 2> /dev/null
+check "same seed, same volume" "$(cmp -s d2/volume.nrrd d3/volume.nrrd; echo $?)"
+check "same seed, same truth" "$(cmp -s d1/truth.json d2/truth.json; echo $?)"
+"$cad" phantom --out d4 --seed 6 $small --format nrrd 2> /dev/null
+check "another seed, another volume" "$(! cmp -s d2/volume.nrrd d4/volume.nrrd; echo $?)"
+
+# The series is read by another command (--dicom) at the polyps' centres.
+python3 -c "
+import json
+t = json.load(open('d1/truth.json'))
+print('x,y,z')
+for p in t['polyps']: print(','.join(str(c) for c in p['centre']))" > centres.csv
+"$cad" curvature --dicom d1/dicom --points centres.csv --out curv.csv 2> curv.err; check "curvature --dicom runs" $?
+check "no reader messages on a clean series" "$([ ! -s curv.err ]; echo $?)"
+check "an answer per polyp" "$([ "$(tail -n +2 curv.csv | grep -c ',ok$\|,umbilic$')" -eq 3 ]; echo $?)"
+
+# Writing again replaces the series, leaving no temporary folder.
+"$cad" phantom --out d1 --seed 7 $small 2> /dev/null; check "rewrite runs" $?
+check "still one file per slice" "$([ "$(ls d1/dicom | wc -l)" -eq 150 ]; echo $?)"
+check "no temporary left" "$(! ls -d d1/dicom.tmp-* > /dev/null 2>&1; echo $?)"
+
+expect_error "no --out" 2 "out" "$cad" phantom $small
+expect_error "bad size" 2 "size" "$cad" phantom --out x --size 4,4
+expect_error "bad spacing" 2 "spacing" "$cad" phantom --out x --spacing 0,0.7,1
+expect_error "bad format" 2 "dicom|nrrd" "$cad" phantom --out x --format jpeg
+expect_error "too many polyps" 2 "polyps" "$cad" phantom --out x --polyps 1000
+expect_error "negative noise" 2 "noise" "$cad" phantom --out x --noise -3
+expect_error "volume too small" 1 "too small" "$cad" phantom --out x --size 64,64,64
+expect_error "crowded" 1 "cannot place" "$cad" phantom --out x --size 184,184,150 --polyps 90
+touch afile
+expect_error "out is a file" 1 "cannot create" "$cad" phantom --out afile $small
+mkdir -p junk && echo hello > junk/notes.txt
+expect_error "folder without DICOM" 1 "no DICOM files" "$cad" curvature --dicom junk --points centres.csv
+
+echo "phantom.sh: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
