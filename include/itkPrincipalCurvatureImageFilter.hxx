@@ -60,7 +60,7 @@ template <typename TInputImage, typename TOutputImage>
 void
 PrincipalCurvatureImageFilter<TInputImage, TOutputImage>::SetMaskImage(const MaskImageType * mask)
 {
-  this->SetNamedInput("MaskImage", const_cast<MaskImageType *>(mask));
+  this->ProcessObject::SetInput("MaskImage", const_cast<MaskImageType *>(mask));
 }
 
 template <typename TInputImage, typename TOutputImage>

@@ -335,3 +335,35 @@ TEST(PrincipalCurvatureImageFilter, IdenticalWhateverTheThreadCount)
     EXPECT_EQ(results[0], results[2]) << (narrow ? "narrow band" : "full volume");
   }
 }
+
+TEST(PrincipalCurvatureImageFilter, MaskRestrictsTheNarrowBand)
+{
+  Grid g;
+  g.Size = { { 32, 32, 32 } };
+  g.Origin = { { -15.5, -15.5, -15.5 } };
+  auto image = Render(Sphere({ { 0, 0, 0 } }, 8.0), g);
+  // A mask of one slab of voxels (z index 20..22) only.
+  auto mask = FilterType::MaskImageType::New();
+  mask->CopyInformation(image);
+  mask->SetRegions(image->GetLargestPossibleRegion());
+  mask->Allocate();
+  mask->FillBuffer(0);
+  for (itk::SizeValueType o = 0; o < 32 * 32 * 32; ++o)
+  {
+    const auto index = image->ComputeIndex(o);
+    mask->GetBufferPointer()[o] = index[2] >= 20 && index[2] <= 22 ? 1 : 0;
+  }
+  auto filter = FilterType::New();
+  filter->SetInput(image);
+  filter->SetSigma(1.0);
+  filter->SetUseNarrowBand(true);
+  filter->SetMaskImage(mask);
+  filter->Update();
+  EXPECT_EQ(filter->GetMaskImage(), mask.GetPointer());
+  EXPECT_EQ(filter->GetNumberOfComputedVoxels(), 3u * 32u * 32u);
+  const ImageType::IndexType onSurface = { { 16, 16, 24 } }; // z = 8.5 mm: on the sphere's pole, outside the mask
+  const ImageType::IndexType inMask = { { 16, 22, 21 } };
+  EXPECT_EQ(filter->GetStatusOutput()->GetPixel(onSurface), 1); // outside the band
+  EXPECT_NE(filter->GetStatusOutput()->GetPixel(inMask), 1);
+  EXPECT_GT(filter->GetOutput()->GetPixel(inMask)[0], 0.05f);
+}
