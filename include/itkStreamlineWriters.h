@@ -42,7 +42,7 @@ WriteStreamlinesVTP(std::ostream &                           out,
                     const std::vector<StreamlineCellArray> & extra = {});
 
 /** The same polylines and arrays as a legacy VTK polydata file (.vtk, ASCII, version 4.2 layout) for tools
- * that prefer it; cell arrays as integer or double SCALARS. */
+ * that prefer it: NORMALS, and the other point and cell arrays as FIELD data. */
 LinesOfCurvature_EXPORT void
 WriteStreamlinesVTK(std::ostream & out, const std::vector<Streamline> & streamlines);
 

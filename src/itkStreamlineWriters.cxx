@@ -223,9 +223,11 @@ WriteStreamlinesVTK(std::ostream & out, const std::vector<Streamline> & streamli
       out << Number(p.Normal[0]) << " " << Number(p.Normal[1]) << " " << Number(p.Normal[2]) << "\n";
     }
   }
+  // Every other array as FIELD data, which legacy readers always load (several SCALARS would need a flag).
+  out << "FIELD PointArrays 2\n";
   for (const int which : { 1, 2 })
   {
-    out << "SCALARS k" << which << " double 1\nLOOKUP_TABLE default\n";
+    out << "k" << which << " 1 " << nPoints << " double\n";
     for (const auto * line : lines)
     {
       for (const auto & p : line->Points)
@@ -234,9 +236,10 @@ WriteStreamlinesVTK(std::ostream & out, const std::vector<Streamline> & streamli
       }
     }
   }
-  out << "CELL_DATA " << lines.size() << "\n";
+  out << "CELL_DATA " << lines.size() << "\n"
+      << "FIELD CellArrays 7\n";
   auto cellArray = [&](const char * name, const char * type, auto value) {
-    out << "SCALARS " << name << " " << type << " 1\nLOOKUP_TABLE default\n";
+    out << name << " 1 " << lines.size() << " " << type << "\n";
     for (const auto * line : lines)
     {
       out << value(*line) << "\n";

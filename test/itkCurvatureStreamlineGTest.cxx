@@ -545,6 +545,24 @@ TEST(StreamlineWriters, CsvVtpAndMeshHoldEveryPoint)
            << "\"";
   EXPECT_NE(text.str().find(expected.str()), std::string::npos);
   EXPECT_NE(text.str().find("</VTKFile>"), std::string::npos);
+  WriteStreamlinesVTKFile(dir + "/streamlines-test.vtk", set->GetStreamlines());
+  std::ifstream legacy(dir + "/streamlines-test.vtk");
+  std::string   word;
+  std::size_t   legacyPoints = 0, legacyLines = 0, legacySize = 0;
+  while (legacy >> word)
+  {
+    if (word == "POINTS")
+    {
+      legacy >> legacyPoints;
+    }
+    else if (word == "LINES")
+    {
+      legacy >> legacyLines >> legacySize;
+    }
+  }
+  EXPECT_EQ(legacyPoints, points);
+  EXPECT_EQ(legacyLines, set->GetStreamlines().size());
+  EXPECT_EQ(legacySize, legacyLines + segments + set->GetStreamlines().size()); // count + ids per line
   const auto mesh = set->ToMesh();
   EXPECT_EQ(mesh->GetNumberOfPoints(), points);
   EXPECT_EQ(mesh->GetNumberOfCells(), segments);

@@ -41,7 +41,7 @@ RunStreamlines(const std::vector<std::string> & arguments)
                 "curvature|even[:MM]",
                 "curvature-controlled spacing (paper) or one fixed separation (default 2 mm)",
                 "curvature");
-  cli.AddOption("out", "LINES.vtp", "VTK XML polydata output (ParaView, 3D Slicer)");
+  cli.AddOption("out", "LINES.vtp", "VTK polydata output for ParaView and 3D Slicer: XML (.vtp) or legacy (.vtk)");
   cli.AddOption("csv", "LINES.csv", "CSV output: line,family,closed,x,y,z,nx,ny,nz,k1,k2");
   if (!cli.Parse(arguments))
   {
@@ -81,6 +81,15 @@ RunStreamlines(const std::vector<std::string> & arguments)
   else if (spacing != "curvature")
   {
     throw UsageError("--spacing: expected curvature, even or even:MM, got '" + spacing + "'");
+  }
+  const std::string out = cli.Get("out");
+  const auto        endsWith = [&](const char * suffix) {
+    const std::string s(suffix);
+    return out.size() > s.size() && out.compare(out.size() - s.size(), s.size(), s) == 0;
+  };
+  if (!out.empty() && !endsWith(".vtp") && !endsWith(".vtk"))
+  {
+    throw UsageError("--out: expected a file name ending in .vtp or .vtk, got '" + out + "'");
   }
   const auto image = ReadVolume(cli);
 
@@ -139,9 +148,13 @@ RunStreamlines(const std::vector<std::string> & arguments)
     std::cerr << "polyp-cad streamlines: error: no streamlines: " << emptyReason << std::endl;
     return 1;
   }
-  if (cli.Has("out"))
+  if (endsWith(".vtk"))
   {
-    WriteStreamlinesVTPFile(cli.Get("out"), set->GetStreamlines());
+    WriteStreamlinesVTKFile(out, set->GetStreamlines());
+  }
+  else if (!out.empty())
+  {
+    WriteStreamlinesVTPFile(out, set->GetStreamlines());
   }
   if (cli.Has("csv"))
   {

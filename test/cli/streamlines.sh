@@ -38,6 +38,9 @@ awk -F, 'NR > 1 { rho = sqrt($4 * $4 + $5 * $5); d = sqrt((rho - 20)^2 + $6^2) -
 check "points on the true surface, k1 = 1/8" $?
 check "vtp counts" "$(grep -q "NumberOfPoints=\"$((maxPoints + minPoints))\" NumberOfVerts=\"0\" NumberOfLines=\"$((maxLines + minLines))\"" lines.vtp; echo $?)"
 check "vtp complete" "$(tail -1 lines.vtp | grep -qx '</VTKFile>'; echo $?)"
+"$cad" streamlines --image torus.nrrd --center 28,0,0 --sigma 1 --iso -500 --out lines.vtk > /dev/null
+check "legacy vtk" "$(grep -qx "POINTS $((maxPoints + minPoints)) double" lines.vtk && grep -q "^LINES $((maxLines + minLines)) " lines.vtk; echo $?)"
+expect_error "unknown output format" 2 ".vtp or .vtk" "$cad" streamlines --image torus.nrrd --center 28,0,0 --out lines.obj
 
 # The tube's cross-section circles (max family) close with RK4 + cubic.
 "$cad" streamlines --image torus.nrrd --center 28,0,0 --sigma 1 --iso -500 --family max --integrator rk4 \
