@@ -12,12 +12,14 @@
 // The colon phantom: deterministic for a seed whatever the threading, HU levels and partial volume
 // against the erfc edge model, noise statistics, and a truth that agrees with the volume.
 #include "itkColonPhantomImageSource.h"
+#include "itkCommand.h"
 
 #include "gtest/gtest.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 #include <vector>
 
 using namespace itk::LinesOfCurvature;
@@ -372,4 +374,63 @@ TEST(ColonPhantom, BadParametersAreRefusedWithOneLine)
   check(badSpacing, "spacing");
   auto badNoise = SmallSource(1, -1.0);
   check(badNoise, "noise");
+}
+
+TEST(ColonPhantom, IntegerOutputProgressAndPrintSelf)
+{
+  auto floats = SmallSource(2, 20.0);
+  floats->Update();
+  using ShortSource = itk::ColonPhantomImageSource<itk::Image<short, 3>>;
+  auto                  shorts = ShortSource::New();
+  ShortSource::SizeType size{ { 184, 184, 150 } };
+  shorts->SetSize(size);
+  shorts->SetSeed(2);
+  shorts->SetNumberOfPolyps(4);
+  double last = -1.0;
+  int    events = 0;
+  auto   observer = itk::CStyleCommand::New();
+  struct Progress
+  {
+    ShortSource * Source;
+    double *      Last;
+    int *         Events;
+  } state{ shorts.GetPointer(), &last, &events };
+  observer->SetClientData(&state);
+  observer->SetCallback([](itk::Object *, const itk::EventObject &, void * data) {
+    auto * s = static_cast<Progress *>(data);
+    *s->Last = s->Source->GetProgress();
+    ++*s->Events;
+  });
+  shorts->AddObserver(itk::ProgressEvent(), observer);
+  shorts->Update();
+  EXPECT_GE(events, 2);
+  EXPECT_DOUBLE_EQ(last, 1.0);
+  const float * f = floats->GetOutput()->GetBufferPointer();
+  const short * s = shorts->GetOutput()->GetBufferPointer();
+  for (std::size_t n = 0; n < floats->GetOutput()->GetBufferedRegion().GetNumberOfPixels(); n += 97)
+  {
+    ASSERT_EQ(s[n], static_cast<short>(std::round(f[n]))) << n;
+  }
+  std::ostringstream printed;
+  shorts->Print(printed);
+  for (const char * name : { "Seed: 2",
+                             "NumberOfPolyps: 4",
+                             "Size",
+                             "Spacing",
+                             "NoiseSigma: 20",
+                             "NoiseCorrelation",
+                             "EdgeBlur",
+                             "MinimumPolypDiameter",
+                             "MaximumPolypDiameter",
+                             "NumberOfStoolBalls",
+                             "NumberOfBumps",
+                             "RectalTube",
+                             "AirHU",
+                             "FatHU",
+                             "SoftTissueHU",
+                             "PolypHU",
+                             "WallThickness" })
+  {
+    EXPECT_NE(printed.str().find(name), std::string::npos) << name;
+  }
 }

@@ -17,6 +17,7 @@
 #include "itkDicomSeriesWriter.h"
 #include "itkGDCMImageIO.h"
 #include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
 #include "itkMetaDataObject.h"
 #include "itksys/Directory.hxx"
 #include "itksys/SystemTools.hxx"
@@ -577,4 +578,39 @@ TEST(DicomIO, UnusableFoldersGiveOneLineErrors)
   EXPECT_TRUE(Contains(ReadError(single), "at least 2"));
 
   EXPECT_TRUE(Contains(ReadError(Scratch("does-not-exist")), "no such file"));
+}
+
+TEST(DicomIO, MultiFrameFileIsReadAsAVolume)
+{
+  const std::string folder = Scratch("multiframe");
+  itksys::SystemTools::MakeDirectory(folder);
+  auto image = PatternVolume(6, false);
+  for (std::size_t n = 0; n < image->GetBufferedRegion().GetNumberOfPixels(); ++n)
+  {
+    image->GetBufferPointer()[n] = std::round(image->GetBufferPointer()[n]);
+  }
+  using ShortImage = itk::Image<short, 3>;
+  auto stored = ShortImage::New();
+  stored->CopyInformation(image);
+  stored->SetRegions(image->GetLargestPossibleRegion());
+  stored->Allocate();
+  for (std::size_t n = 0; n < image->GetBufferedRegion().GetNumberOfPixels(); ++n)
+  {
+    stored->GetBufferPointer()[n] = static_cast<short>(image->GetBufferPointer()[n]);
+  }
+  itk::EncapsulateMetaData<std::string>(stored->GetMetaDataDictionary(), "0008|0060", "CT");
+  itk::EncapsulateMetaData<std::string>(stored->GetMetaDataDictionary(), "0028|0004", "MONOCHROME2");
+  auto writer = itk::ImageFileWriter<ShortImage>::New();
+  writer->SetInput(stored);
+  writer->SetImageIO(itk::GDCMImageIO::New());
+  writer->SetFileName(folder + "/volume.dcm");
+  writer->Update();
+  std::string log;
+  auto        back = Read(folder, &log);
+  EXPECT_TRUE(Contains(log, "multi-frame")) << log;
+  ASSERT_EQ(back->GetLargestPossibleRegion().GetSize(2), 6u);
+  for (long k = 0; k < 6; ++k)
+  {
+    EXPECT_LE(SliceDifference(back, k, image, k), 1e-3) << k;
+  }
 }
