@@ -124,7 +124,7 @@ struct LinesOfCurvature_EXPORT CurvatureLineTracerParameters
  * Seeding: the initial seeds (patch centre or given points) are projected onto the surface and taken
  * first.  A polyp's cap is nearly umbilic, so a line started there may stop after a few steps and leave
  * no usable seeds; therefore fallback candidates on rings of radius MaximumSpacing, 2 MaximumSpacing, ...
- * (up to the patch radius, about MaximumSpacing apart along each ring, in the tangent plane of the
+ * (up to the patch radius or 8 MaximumSpacing, about MaximumSpacing apart along each ring, in the tangent plane of the
  * projected initial seed) are kept aside and taken, in order, whenever the queue below runs empty.  At every point of a
  * traced line two candidate seeds are queued at +-d_s along T x g, with d_s = StepFormulas::SeedSpacing(k, eps1,
  * MaximumSpacing); when a candidate leaves the queue (first in, first out) it is projected and taken only if it lies in

@@ -475,7 +475,7 @@ private:
   }
 
   /** Fallback candidates on rings about an initial seed: radii MaximumSpacing, 2 MaximumSpacing, ... up
-   * to the patch radius (or 8 rings without a patch), about MaximumSpacing apart along each ring, in the
+   * to the patch radius or 8 MaximumSpacing, whichever is less, about MaximumSpacing apart along each ring, in the
    * plane normal to the gradient there. */
   void
   QueueRings(const Point & seed)
@@ -495,9 +495,11 @@ private:
     u = { { u[0] / un, u[1] / un, u[2] / un } };
     const Point  v = Cross(n, u);
     const double step = m_P.MaximumSpacing;
-    const double reach = m_P.UsePatch ? m_P.PatchRadius : 8.0 * step;
+    // The fallback is for the neighbourhood of the seed (a nearly umbilic cap); farther out the ordinary
+    // seeding takes over.  Each ring point is searched for at most about its ring radius off the surface.
+    const double reach = std::min(8.0 * step, m_P.UsePatch ? m_P.PatchRadius : 8.0 * step);
     const double pi = 3.14159265358979323846;
-    for (unsigned int ring = 1; ring <= 64 && ring * step <= reach; ++ring)
+    for (unsigned int ring = 1; ring * step <= reach; ++ring)
     {
       const unsigned int count = std::max(8u, static_cast<unsigned int>(std::ceil(2.0 * pi * ring)));
       for (unsigned int i = 0; i < count; ++i)
@@ -506,7 +508,8 @@ private:
         const Point  offset = { { std::cos(a) * u[0] + std::sin(a) * v[0],
                                   std::cos(a) * u[1] + std::sin(a) * v[1],
                                   std::cos(a) * u[2] + std::sin(a) * v[2] } };
-        m_Fallback.push_back({ Add(seed, offset, ring * step), m_P.InitialSeedSearch, true, true, 0.0 });
+        const double search = std::min(m_P.InitialSeedSearch, std::max(m_P.ProjectionSearch, ring * step));
+        m_Fallback.push_back({ Add(seed, offset, ring * step), search, true, true, 0.0 });
       }
     }
   }

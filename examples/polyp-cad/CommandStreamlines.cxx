@@ -133,6 +133,10 @@ RunStreamlines(const std::vector<std::string> & arguments)
     entry.Set("streamlines", JsonValue::MakeNumber(static_cast<double>(set->GetNumberOfStreamlines(f))));
     entry.Set("points", JsonValue::MakeNumber(static_cast<double>(set->GetNumberOfPoints(f))));
     entry.Set("closed", JsonValue::MakeNumber(static_cast<double>(set->GetNumberOfClosedStreamlines(f))));
+    if (summary.ReachedMaximumStreamlines)
+    {
+      entry.Set("reached_maximum_streamlines", JsonValue::MakeBoolean(true));
+    }
     if (!summary.EmptyReason.empty())
     {
       entry.Set("empty_reason", JsonValue::MakeString(summary.EmptyReason));
