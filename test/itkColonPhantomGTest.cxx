@@ -13,6 +13,8 @@
 // against the erfc edge model, noise statistics, and a truth that agrees with the volume.
 #include "itkColonPhantomImageSource.h"
 #include "itkCommand.h"
+#include "itkLinesOfCurvatureJson.h"
+#include "itkPolypStudy.h"
 
 #include "gtest/gtest.h"
 
@@ -433,4 +435,24 @@ TEST(ColonPhantom, IntegerOutputProgressAndPrintSelf)
   {
     EXPECT_NE(printed.str().find(name), std::string::npos) << name;
   }
+}
+
+TEST(ColonPhantom, TruthJsonIsReadBackByTheStudyReader)
+{
+  auto source = SmallSource(9, 20.0);
+  source->Update();
+  const auto &    model = source->GetModel();
+  const ScanTruth truth = ParseScanTruth(ParseJson(model.TruthJson(), "truth.json"), "truth.json");
+  ASSERT_EQ(truth.Polyps.size(), model.GetPolyps().size());
+  for (std::size_t n = 0; n < truth.Polyps.size(); ++n)
+  {
+    const auto & p = model.GetPolyps()[n];
+    EXPECT_EQ(truth.Polyps[n].Shape, PolypShapeName(p.Shape));
+    EXPECT_NEAR(truth.Polyps[n].Diameter, p.Diameter, 1e-4);
+    EXPECT_LT(Distance(truth.Polyps[n].Centre, p.Centre), 1e-3);
+  }
+  EXPECT_TRUE(truth.HasGrid);
+  EXPECT_NO_THROW(CheckTruthMatchesScan(truth, source->GetOutput(), "truth.json"));
+  const auto json = ParseJson(model.TruthJson(), "truth.json");
+  EXPECT_EQ(json.Get("mimics", "truth").AsArray("mimics").size(), model.GetMimics().size());
 }
