@@ -511,6 +511,24 @@ TEST(CurvatureStreamlineSource, SeedPointsWithoutPatch)
   EXPECT_FALSE(source->GetTracerParameters().UsePatch);
 }
 
+// The output is a pipeline data object: updating it runs the source, a changed parameter runs it again.
+TEST(CurvatureStreamlineSource, OutputUpdatesThroughThePipeline)
+{
+  const TorusScene            scene;
+  auto                        source = TorusPatchSource(scene, SeedingMode::CurvatureControlled);
+  itk::StreamlineSet::Pointer output = source->GetOutput();
+  output->Update();
+  const std::size_t both = output->GetStreamlines().size();
+  EXPECT_GT(output->GetNumberOfStreamlines(StreamlineFamily::Minimum), 0u);
+  source->SetFamilies(StreamlineFamilySelection::Maximum);
+  output->Update();
+  EXPECT_EQ(output->GetNumberOfStreamlines(StreamlineFamily::Minimum), 0u);
+  EXPECT_LT(output->GetStreamlines().size(), both);
+  EXPECT_FALSE(output->GetSummary(StreamlineFamily::Minimum).Traced);
+  const auto mesh = output->ToMesh();
+  EXPECT_EQ(mesh->GetNumberOfPoints(), output->GetNumberOfPoints(StreamlineFamily::Maximum));
+}
+
 TEST(StreamlineWriters, CsvVtpAndMeshHoldEveryPoint)
 {
   const TorusScene scene;
