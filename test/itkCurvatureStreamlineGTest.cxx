@@ -511,6 +511,55 @@ TEST(CurvatureStreamlineSource, SeedPointsWithoutPatch)
   EXPECT_FALSE(source->GetTracerParameters().UsePatch);
 }
 
+// Any scalar pixel type: a short-integer copy of the torus gives the same lines as the float volume.
+TEST(CurvatureStreamlineSource, IntegerPixelsGiveTheSameLines)
+{
+  const TorusScene scene;
+  using ShortImage = itk::Image<short, 3>;
+  auto copy = ShortImage::New();
+  copy->CopyInformation(scene.image);
+  copy->SetRegions(scene.image->GetLargestPossibleRegion());
+  copy->Allocate();
+  const std::size_t n = scene.image->GetLargestPossibleRegion().GetNumberOfPixels();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    copy->GetBufferPointer()[i] = static_cast<short>(std::lround(scene.image->GetBufferPointer()[i]));
+  }
+  auto rounded = ImageType::New(); // the float volume rounded the same way
+  rounded->CopyInformation(scene.image);
+  rounded->SetRegions(scene.image->GetLargestPossibleRegion());
+  rounded->Allocate();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    rounded->GetBufferPointer()[i] = copy->GetBufferPointer()[i];
+  }
+  auto integer = itk::CurvatureStreamlineSource<ShortImage>::New();
+  integer->SetInput(copy);
+  integer->SetIsoValue(TorusScene::Iso);
+  itk::CurvatureStreamlineSource<ShortImage>::PointType centre;
+  const Point3                                          c = TorusScene::Surface(0.0, 0.5);
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    centre[a] = c[a];
+  }
+  integer->SetCenter(centre);
+  integer->Update();
+  auto floating = SourceType::New();
+  floating->SetInput(rounded);
+  floating->SetIsoValue(TorusScene::Iso);
+  floating->SetCenter(centre);
+  floating->Update();
+  const auto & a = integer->GetOutput()->GetStreamlines();
+  const auto & b = floating->GetOutput()->GetStreamlines();
+  ASSERT_GT(a.size(), 0u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    ASSERT_EQ(a[i].Points.size(), b[i].Points.size());
+    EXPECT_EQ(a[i].Points.back().Position, b[i].Points.back().Position);
+  }
+}
+
 // The output is a pipeline data object: updating it runs the source, a changed parameter runs it again.
 TEST(CurvatureStreamlineSource, OutputUpdatesThroughThePipeline)
 {
