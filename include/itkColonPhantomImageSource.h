@@ -49,6 +49,8 @@ namespace itk {
  * - NumberOfBumps: 0..100, default 3.
  * - RectalTube: default true.
  * - AirHU -1000, FatHU -100, SoftTissueHU 40, PolypHU 50 (defaults); WallThickness 0.5..10 mm, default 2.5.
+ * - FluidDepth: tagged fluid pooled on the dependent (posterior) wall, 0..40 mm, default 0 (none);
+ *   FluidHU default 450.
  *
  * \ingroup LinesOfCurvature
  */
@@ -109,6 +111,10 @@ public:
   itkGetConstMacro(PolypHU, double);
   itkSetMacro(WallThickness, double);
   itkGetConstMacro(WallThickness, double);
+  itkSetMacro(FluidDepth, double);
+  itkGetConstMacro(FluidDepth, double);
+  itkSetMacro(FluidHU, double);
+  itkGetConstMacro(FluidHU, double);
 
   /** The parameters as the model takes them. */
   LinesOfCurvature::ColonPhantomParameters
@@ -152,6 +158,8 @@ private:
   double        m_SoftTissueHU{ 40.0 };
   double        m_PolypHU{ 50.0 };
   double        m_WallThickness{ 2.5 };
+  double        m_FluidDepth{ 0.0 };
+  double        m_FluidHU{ 450.0 };
 
   std::shared_ptr<const LinesOfCurvature::ColonPhantomModel> m_Model;
   ModifiedTimeType                                           m_ModelTime{ 0 };

@@ -60,6 +60,8 @@ ColonPhantomImageSource<TOutputImage>::GetParameters() const
   p.SoftTissueHU = m_SoftTissueHU;
   p.PolypHU = m_PolypHU;
   p.WallThickness = m_WallThickness;
+  p.FluidDepth = m_FluidDepth;
+  p.FluidHU = m_FluidHU;
   return p;
 }
 
@@ -155,6 +157,8 @@ ColonPhantomImageSource<TOutputImage>::PrintSelf(std::ostream & os, Indent inden
   os << indent << "SoftTissueHU: " << m_SoftTissueHU << std::endl;
   os << indent << "PolypHU: " << m_PolypHU << std::endl;
   os << indent << "WallThickness: " << m_WallThickness << std::endl;
+  os << indent << "FluidDepth: " << m_FluidDepth << std::endl;
+  os << indent << "FluidHU: " << m_FluidHU << std::endl;
   os << indent << "Model: " << (m_Model ? "built" : "not built") << std::endl;
 }
 

@@ -133,6 +133,8 @@ struct ColonPhantomParameters
   double                  SoftTissueHU{ 40.0 };
   double                  PolypHU{ 50.0 };
   double                  WallThickness{ 2.5 };
+  double                  FluidDepth{ 0.0 }; ///< depth of tagged fluid pooled on the dependent wall, mm; 0 = none
+  double                  FluidHU{ 450.0 };  ///< attenuation of the tagged fluid
 };
 
 /** \class ColonPhantomModel
@@ -149,6 +151,9 @@ struct ColonPhantomParameters
  * least 5 mm) sit on the wall between folds.  Mimics: stool balls on the posterior (dependent) wall, some
  * tagged; low wall bumps; the fold ends; a closed rectal-tube-like hollow cylinder near the rectal
  * (inferior) end.  These are the polyps and false candidates that the pre-detection of paper §6.1 meets.
+ * Optionally (FluidDepth > 0) tagged fluid (FluidHU) fills the lumen below a horizontal air-fluid level
+ * FluidDepth above the colon's most posterior (dependent, +y) wall point, as oral contrast pools in a
+ * supine patient; polyps and mimics below the level stand in fluid instead of air.
  *
  * Every edge is partial-volume: a voxel takes the fraction of each object its blurred footprint covers,
  * computed from the signed distance d to the object's surface as erfc(d / (sqrt(2) s)) / 2 with
@@ -208,6 +213,12 @@ public:
   /** Lumen radius (without folds) at arc length s, mm. */
   double
   LumenRadius(double s) const;
+  /** The y (LPS, posterior) of the air-fluid level; fluid lies at larger y.  Without fluid: +infinity. */
+  double
+  GetFluidLevel() const
+  {
+    return m_FluidLevel;
+  }
   /** Length of the centreline, mm. */
   double
   GetLength() const
@@ -231,9 +242,10 @@ public:
    * `{"generator", "seed", "size":[nx,ny,nz], "spacing":[..], "origin":[..], "direction":[9 numbers],
    * "noise_hu", "hu":{"air","fat","soft_tissue","polyp"}, "lumen_radius_mm":[min,max],
    * "polyps":[{"id","shape":"sessile|pedunculated|flat","centre":[x,y,z],"diameter","height","base":[..],
-   * "axis":[..]}], "mimics":[{"id","kind":"stool|tagged_stool|fold_end|bump|rectal_tube","centre":[..],
-   * "diameter","hu"(,"end":[..] for the tube)}], "folds":[{"arc_length","height","half_width","angle",
-   * "half_span","crest":[..]}], "centreline":[[x,y,z], ... every 5 mm]}`. */
+   * "axis":[..],"submerged"}], "fluid_level_y" (null without fluid),
+   * "mimics":[{"id","kind":"stool|tagged_stool|fold_end|bump|rectal_tube","centre":[..], "diameter","hu"(,"end":[..]
+   * for the tube)}], "folds":[{"arc_length","height","half_width","angle", "half_span","crest":[..]}],
+   * "centreline":[[x,y,z], ... every 5 mm]}`. */
   std::string
   TruthJson() const;
   /** Writes TruthJson() atomically. */
@@ -308,6 +320,7 @@ private:
   std::vector<float>                 m_FractionTable;
   std::vector<double>                m_NoiseKernelX, m_NoiseKernelY;
   std::uint64_t                      m_NoiseSeed{ 0 };
+  double                             m_FluidLevel{ 1e300 };
 };
 
 } // end namespace LinesOfCurvature

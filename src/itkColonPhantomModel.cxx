@@ -250,6 +250,10 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomParameters & parameters)
   {
     itkGenericExceptionMacro(<< "phantom wall thickness must be 0.5..10 mm, got " << p.WallThickness);
   }
+  if (!(p.FluidDepth >= 0.0 && p.FluidDepth <= 40.0))
+  {
+    itkGenericExceptionMacro(<< "phantom fluid depth must be 0..40 mm, got " << p.FluidDepth);
+  }
   if (p.NumberOfPolyps > 100 || p.NumberOfStoolBalls > 100 || p.NumberOfBumps > 100)
   {
     itkGenericExceptionMacro(<< "phantom: at most 100 polyps, stool balls and bumps each");
@@ -295,6 +299,18 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomParameters & parameters)
   PlacePolyps(random);
   PlaceMimics(random);
   BuildBlocks();
+  if (p.FluidDepth > 0.0)
+  {
+    // The most posterior point of the lumen wall, sampled along the centreline.
+    double lowest = -1e300;
+    for (std::size_t i = 0; i < m_Centre.size(); ++i)
+    {
+      const double r = LumenRadius(m_Arc[i]);
+      const double ty = m_Tangent[i][1];
+      lowest = std::max(lowest, m_Centre[i][1] + r * std::sqrt(std::max(0.0, 1.0 - ty * ty)));
+    }
+    m_FluidLevel = lowest - p.FluidDepth;
+  }
 }
 
 double
@@ -921,7 +937,12 @@ ColonPhantomModel::ValueAt(const std::array<double, 3> & p, bool nearColon, std:
   const double folds = t.Cap ? 0.0 : FoldSum(t.S, t.Theta, &dds, &ddtheta);
   const double rt = std::max(t.R, 1.0);
   const double slope = std::sqrt(1.0 + dds * dds + (ddtheta / rt) * (ddtheta / rt));
-  v += Fraction((t.R - (radius - folds)) / slope) * (par.AirHU - v);
+  const double lumen = Fraction((t.R - (radius - folds)) / slope);
+  v += lumen * (par.AirHU - v);
+  if (p[1] > m_FluidLevel - TableRange * m_Blur)
+  {
+    v += lumen * Fraction(m_FluidLevel - p[1]) * (par.FluidHU - v);
+  }
   const double clip = t.R - radius - 0.5 * par.WallThickness; // objects stay in the lumen and inner wall
   for (const auto & o : m_Objects)
   {
@@ -932,7 +953,7 @@ ColonPhantomModel::ValueAt(const std::array<double, 3> & p, bool nearColon, std:
     if (o.Type == 3)
     {
       v += Fraction(CapsuleDistance(p, o.C, o.E, o.Radius)) * (o.HU - v);
-      v += Fraction(CapsuleDistance(p, o.C, o.E, o.Radius2)) * (par.AirHU - v);
+      v += Fraction(CapsuleDistance(p, o.C, o.E, o.Radius2)) * (par.AirHU - v); // closed: air inside even in fluid
     }
     else
     {
@@ -1043,9 +1064,11 @@ ColonPhantomModel::TruthJson() const
     const auto & q = m_Polyps[n];
     s += std::string(n ? ",\n" : "\n") + "    {\"id\": " + std::to_string(q.Id) + ", \"shape\": \"" +
          PolypShapeName(q.Shape) + "\", \"centre\": " + Triple(q.Centre) + ", \"diameter\": " + Number(q.Diameter) +
-         ", \"height\": " + Number(q.Height) + ", \"base\": " + Triple(q.Base) + ", \"axis\": " + Triple(q.Axis) + "}";
+         ", \"height\": " + Number(q.Height) + ", \"base\": " + Triple(q.Base) + ", \"axis\": " + Triple(q.Axis) +
+         ", \"submerged\": " + (q.Centre[1] > m_FluidLevel ? "true" : "false") + "}";
   }
-  s += "\n  ],\n  \"mimics\": [";
+  s += "\n  ],\n  \"fluid_level_y\": " + (p.FluidDepth > 0.0 ? Number(m_FluidLevel) : std::string("null")) +
+       ",\n  \"fluid_hu\": " + Number(p.FluidHU) + ",\n  \"mimics\": [";
   for (std::size_t n = 0; n < m_Mimics.size(); ++n)
   {
     const auto & m = m_Mimics[n];

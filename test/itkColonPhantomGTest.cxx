@@ -13,6 +13,7 @@
 // against the erfc edge model, noise statistics, and a truth that agrees with the volume.
 #include "itkColonPhantomImageSource.h"
 #include "itkCommand.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkLinesOfCurvatureJson.h"
 #include "itkPolypStudy.h"
 
@@ -455,4 +456,47 @@ TEST(ColonPhantom, TruthJsonIsReadBackByTheStudyReader)
   EXPECT_NO_THROW(CheckTruthMatchesScan(truth, source->GetOutput(), "truth.json"));
   const auto json = ParseJson(model.TruthJson(), "truth.json");
   EXPECT_EQ(json.Get("mimics", "truth").AsArray("mimics").size(), model.GetMimics().size());
+}
+
+TEST(ColonPhantom, TaggedFluidFillsTheLumenBelowTheLevel)
+{
+  auto dry = SmallSource(6, 0.0);
+  dry->Update();
+  auto wet = SmallSource(6, 0.0);
+  wet->SetFluidDepth(15.0);
+  wet->Update();
+  const double level = wet->GetModel().GetFluidLevel();
+  EXPECT_GT(dry->GetModel().GetFluidLevel(), 1e100);
+  EXPECT_EQ(dry->GetModel().GetPolyps().size(), wet->GetModel().GetPolyps().size()); // the same scene
+  const double blur = 4.0 * std::sqrt(0.36 + (0.77 * 0.77 * 2 + 1.6 * 1.6) / 36.0);
+  const auto * a = dry->GetOutput();
+  const auto * b = wet->GetOutput();
+  long         fluid = 0, changedAboveLevel = 0, fluidWasNotAir = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<ImageType> it(b, b->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    ImageType::PointType q;
+    b->TransformIndexToPhysicalPoint(it.GetIndex(), q);
+    const float before = a->GetPixel(it.GetIndex());
+    if (it.Get() != before && q[1] < level - blur)
+    {
+      ++changedAboveLevel;
+    }
+    if (std::abs(it.Get() - 450.0) < 1.0)
+    {
+      ++fluid;
+      bool nearStool = false; // a submerged tagged stool ball blends with the fluid
+      for (const auto & m : wet->GetModel().GetMimics())
+      {
+        nearStool |=
+          m.Kind == MimicKind::TaggedStoolBall && Distance({ q[0], q[1], q[2] }, m.Centre) < 0.5 * m.Diameter + 3.0;
+      }
+      fluidWasNotAir += it.Get() != before && before > -990.0 && !nearStool;
+    }
+  }
+  EXPECT_EQ(changedAboveLevel, 0);
+  EXPECT_GT(fluid, 1000);
+  EXPECT_EQ(fluidWasNotAir, 0);
+  const std::string json = wet->GetModel().TruthJson();
+  EXPECT_NE(json.find("\"fluid_level_y\": " + std::to_string(level).substr(0, 4)), std::string::npos);
+  EXPECT_NE(dry->GetModel().TruthJson().find("\"fluid_level_y\": null"), std::string::npos);
 }

@@ -37,6 +37,7 @@ RunPhantom(const std::vector<std::string> & arguments)
   cli.AddOption("size", "NX,NY,NZ", "volume size in voxels", "320,320,200");
   cli.AddOption("noise", "HU", "standard deviation of the noise (0 = none)", "20");
   cli.AddOption("noise-correlation", "MM", "in-plane correlation length of the noise (0 = white)", "0");
+  cli.AddOption("fluid", "MM", "depth of tagged fluid (450 HU) pooled on the posterior wall (0 = none)", "0");
   cli.AddOption("format", "dicom|nrrd", "volume format", "dicom");
   if (!cli.Parse(arguments))
   {
@@ -50,6 +51,7 @@ RunPhantom(const std::vector<std::string> & arguments)
   const auto        size = cli.GetTriple("size");
   const double      noise = cli.GetDouble("noise", 0.0, 1000.0);
   const double      correlation = cli.GetDouble("noise-correlation", 0.0, 5.0);
+  const double      fluid = cli.GetDouble("fluid", 0.0, 40.0);
   const std::string format = cli.GetChoice("format", { "dicom", "nrrd" });
 
   using Source = itk::ColonPhantomImageSource<CTImageType>;
@@ -75,6 +77,7 @@ RunPhantom(const std::vector<std::string> & arguments)
   source->SetSpacing(sp);
   source->SetNoiseSigma(noise);
   source->SetNoiseCorrelation(correlation);
+  source->SetFluidDepth(fluid);
   source->Update();
 
   if (!itksys::SystemTools::FileIsDirectory(out) && !itksys::SystemTools::MakeDirectory(out))

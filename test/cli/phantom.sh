@@ -31,6 +31,9 @@ check "same seed, same truth" "$(cmp -s d1/truth.json d2/truth.json; echo $?)"
 "$cad" phantom --out d4 --seed 6 $small --format nrrd 2> /dev/null
 check "another seed, another volume" "$(! cmp -s d2/volume.nrrd d4/volume.nrrd; echo $?)"
 
+"$cad" phantom --out d5 --seed 5 $small --format nrrd --fluid 12 2> /dev/null; check "fluid runs" $?
+check "fluid level in the truth" "$(grep -q '"fluid_level_y": [-0-9]' d5/truth.json && grep -q '"fluid_level_y": null' d2/truth.json; echo $?)"
+
 # The series is read by another command (--dicom) at the polyps' centres.
 python3 -c "
 import json
@@ -52,6 +55,7 @@ expect_error "bad spacing" 2 "spacing" "$cad" phantom --out x --spacing 0,0.7,1
 expect_error "bad format" 2 "dicom|nrrd" "$cad" phantom --out x --format jpeg
 expect_error "too many polyps" 2 "polyps" "$cad" phantom --out x --polyps 1000
 expect_error "negative noise" 2 "noise" "$cad" phantom --out x --noise -3
+expect_error "fluid too deep" 2 "fluid" "$cad" phantom --out x --fluid 100
 expect_error "volume too small" 1 "too small" "$cad" phantom --out x --size 64,64,64
 expect_error "crowded" 1 "cannot place" "$cad" phantom --out x --size 184,184,150 --polyps 90
 touch afile
