@@ -18,6 +18,7 @@ itk_module(LinesOfCurvature
     ITKIOGDCM
   PRIVATE_DEPENDS
     ITKEigen3
+    ITKGDCM
   COMPILE_DEPENDS
     ITKImageGradient
     ITKImageIntensity

@@ -21,9 +21,6 @@ set(LinesOfCurvature_SRCS
   )
 
 itk_module_add_library(LinesOfCurvature ${LinesOfCurvature_SRCS})
-# GDCM's own headers (series scanner, UID generator) for the DICOM reader and writer; private.
-target_include_directories(LinesOfCurvature SYSTEM PRIVATE ${ITKGDCM_INCLUDE_DIRS})
-target_link_libraries(LinesOfCurvature PRIVATE ${ITKGDCM_LIBRARIES})
 
 # The scoring model shipped with the module, compiled in (replaceable at run time with --model).
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/itkDefaultPolypModel.json LOC_DEFAULT_MODEL_JSON)

@@ -554,6 +554,9 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   image->SetOrigin(origin);
   image->SetDirection(direction);
   image->Allocate();
+  // The first slice's DICOM attributes (patient, study and series identifiers, ...) travel with the volume
+  // (taken now: the slices' pixels are released as the volume is filled).
+  image->SetMetaDataDictionary(first.Pixels->GetMetaDataDictionary());
   const std::size_t plane = static_cast<std::size_t>(first.Columns) * first.Rows;
   float *           out = image->GetBufferPointer();
   auto              sample = [&](std::size_t n, double x, double y) -> double {

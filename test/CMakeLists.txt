@@ -25,8 +25,6 @@ CreateGoogleTestDriver(LinesOfCurvatureStreamlines "${LinesOfCurvature-Test_LIBR
 set(LinesOfCurvaturePhantomGTests itkColonPhantomGTest.cxx itkDicomIOGTest.cxx)
 CreateGoogleTestDriver(LinesOfCurvaturePhantom "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvaturePhantomGTests}")
 find_program(LOC_DUMP2DCM dump2dcm)
-target_include_directories(LinesOfCurvaturePhantomGTestDriver SYSTEM PRIVATE ${ITKGDCM_INCLUDE_DIRS})
-target_link_libraries(LinesOfCurvaturePhantomGTestDriver ${ITKGDCM_LIBRARIES})
 target_compile_definitions(LinesOfCurvaturePhantomGTestDriver PRIVATE
   LOC_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}" LOC_DUMP2DCM="${LOC_DUMP2DCM}")
 add_executable(itkColonPhantomBenchmark itkColonPhantomBenchmark.cxx)

@@ -247,6 +247,9 @@ TEST(DicomIO, RoundTripKeepsVoxelsSpacingOriginAndDirection)
     worst = std::max(worst, std::abs(static_cast<double>(back->GetBufferPointer()[n]) - image->GetBufferPointer()[n]));
   }
   EXPECT_LE(worst, 0.5 + 1e-4); // rounding to whole HU, the rescale's resolution
+  std::string carried;
+  EXPECT_TRUE(itk::ExposeMetaData<std::string>(back->GetMetaDataDictionary(), "0020|000e", carried));
+  EXPECT_NE(carried.find(series), std::string::npos); // the first slice's attributes travel with the volume
 
   // The tags a viewer and a PACS need.
   auto io = itk::GDCMImageIO::New();
