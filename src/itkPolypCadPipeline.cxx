@@ -47,10 +47,14 @@ CandidateFeatureNames()
                                                   "selected_streamlines",
                                                   "streamlines",
                                                   "centroid_offset_mm",
+                                                  "line_mean_k1",
+                                                  "line_mean_k2",
                                                   "mean_si",
                                                   "mean_cv",
                                                   "volume_mm3",
-                                                  "extent_mm" };
+                                                  "extent_mm",
+                                                  "interior_mean_hu",
+                                                  "interior_std_hu" };
   return names;
 }
 

@@ -53,4 +53,7 @@ if(TARGET polyp-cad)
   itk_add_test(NAME polypCadCandidatesCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/candidates.sh $<TARGET_FILE:polyp-cad>
       $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-candidates)
+  itk_add_test(NAME polypCadDetectCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/detect.sh $<TARGET_FILE:polyp-cad>
+      $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-detect)
 endif()

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# polyp-cad detect and study from the command line: outputs, identical results for 1 and 2 threads, and
+# bad input (a clear one-line message, a non-zero exit, no half-written output folder).
+# usage: detect.sh POLYP_CAD MAKE_TEST_VOLUME WORKDIR
+set -u
+cad=$1 make=$2 work=$3
+rm -rf "$work" && mkdir -p "$work" && cd "$work"
+pass=0 fail=0
+check() { if [ "$2" -eq 0 ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi; }
+expect_error() { # name, expected exit code, expected message fragment, command...
+  local name=$1 code=$2 fragment=$3; shift 3
+  "$@" > out.txt 2> err.txt; local rc=$?
+  grep -v -e '^detect: ' -e '^study ' err.txt > err1.txt # progress lines are not errors
+  [ "$rc" -eq "$code" ] && grep -q -- "$fragment" err1.txt && [ "$(wc -l < err1.txt)" -eq 1 ]
+  local ok=$?
+  [ $ok -eq 0 ] || echo "  exit $rc, stderr: $(cat err.txt)"
+  check "$name" $ok
+}
+json() { python3 -c "import json,sys; d=json.load(open('$1')); sys.exit(0 if ($2) else 1)"; }
+
+"$cad" phantom --out scanA --seed 3 --size 200,200,120 --polyps 3 --format dicom > /dev/null; check "phantom A" $?
+"$cad" phantom --out scanB --seed 4 --size 200,200,120 --polyps 3 --format nrrd > /dev/null; check "phantom B" $?
+
+"$cad" detect --dicom scanA/dicom --out detA1 --threads 1 --quiet > run.json; check "detect runs" $?
+for f in candidates.csv marks.json streamlines.vtp summary.json; do
+  [ -s "detA1/$f" ]; check "detect writes $f" $?
+done
+json detA1/marks.json "d['series_instance_uid'] != '' and d['study_instance_uid'] != '' and isinstance(d['marks'], list)"
+check "marks.json: identifiers from the DICOM series and a list of marks" $?
+json detA1/marks.json "all(len(m['position']) == 3 and m['diameter_mm'] > 0 and 0 <= m['score'] <= 1 for m in d['marks'])"
+check "marks: position, diameter, score" $?
+json detA1/summary.json "d['counts']['candidates'] > 0 and d['seconds']['total'] > 0 and d['parameters']['sigma_mm'] == 2"
+check "summary.json: counts, seconds, parameters" $?
+head -1 detA1/candidates.csv | grep -q '^id,x,y,z,voxels,winding_angle,'; check "candidates.csv header" $?
+grep -q 'Name="candidate"' detA1/streamlines.vtp && grep -q 'Name="selected"' detA1/streamlines.vtp
+check "streamlines.vtp carries candidate and selection arrays" $?
+
+"$cad" detect --dicom scanA/dicom --out detA2 --threads 2 --quiet > /dev/null
+cmp -s detA1/candidates.csv detA2/candidates.csv && cmp -s detA1/marks.json detA2/marks.json
+check "identical candidates.csv and marks.json for 1 and 2 threads" $?
+
+# Bad input.
+expect_error "unreadable series" 1 "no such file" "$cad" detect --dicom nothere --out bad1 --quiet
+check "no output folder after a failed read" "$([ ! -e bad1 ] && ! ls -a | grep -q '\.bad1\.tmp'; echo $?)"
+"$make" flat flat.nrrd
+expect_error "no colon" 1 "no colon lumen" "$cad" detect --image flat.nrrd --out bad2 --quiet
+check "no output folder when no colon is found" "$([ ! -e bad2 ]; echo $?)"
+cp -r detA1 keep && echo marker > keep/marker
+expect_error "failed rerun keeps the old folder" 1 "no colon lumen" "$cad" detect --image flat.nrrd --out keep --quiet
+check "old result intact" "$([ -f keep/marker ] && [ -f keep/marks.json ]; echo $?)"
+expect_error "missing parent folder" 1 "parent folder" "$cad" detect --image scanB/volume.nrrd --out no/such/dir --quiet
+echo '{"type": "logistic", "features": ["nope"], "mean": [0], "scale": [1], "weights": [1], "bias": 0}' > model.json
+expect_error "model with an unknown feature" 1 "unknown feature" "$cad" detect --image scanB/volume.nrrd --out bad3 --model model.json --quiet
+expect_error "bad scoring" 2 "logistic|features" "$cad" detect --image scanB/volume.nrrd --out bad4 --scoring votes
+
+# Study on a cohort of the two scans (A read from its detect folder, B run).
+mkdir -p cohort && mv scanA scanB cohort/ && cp -r detA1 cohort/scanA/detect
+"$cad" study --cohort cohort --out study --quiet > table.txt; check "study runs" $?
+json study/study.json "d['scans'] == 2 and d['candidates'] > 0 and 'froc_6mm' in d and d['paper']['candidates'] == 331"
+check "study.json" $?
+[ -s study/detect/scanB/marks.json ] && [ ! -e study/detect/scanA ]; check "detect run for B only" $?
+grep -q "winding angle, true positives" table.txt; check "table printed" $?
+cp -r cohort/scanB cohort2 2> /dev/null; mkdir -p badcohort/scanB && cp cohort/scanB/volume.nrrd badcohort/scanB/
+echo '{"polyps": [' > badcohort/scanB/truth.json
+expect_error "truth that does not parse" 1 "invalid JSON" "$cad" study --cohort badcohort --out bad5 --quiet
+check "no study folder" "$([ ! -e bad5 ]; echo $?)"
+python3 -c "
+import json; d=json.load(open('cohort/scanB/truth.json')); d['size']=[100,100,50]
+json.dump(d, open('badcohort/scanB/truth.json','w'))"
+expect_error "truth that does not match the scan" 1 "does not match the scan" "$cad" study --cohort badcohort --out bad6 --quiet
+mkdir -p empty
+expect_error "empty cohort" 1 "no scan folders" "$cad" study --cohort empty --out bad7 --quiet
+expect_error "missing cohort" 1 "no such cohort folder" "$cad" study --cohort nothere --out bad8 --quiet
+
+echo "detect cli: $pass passed, $fail failed"
+[ "$fail" -eq 0 ]
