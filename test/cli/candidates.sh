@@ -3,21 +3,9 @@
 # least 6 mm found (a candidate centre within the polyp's diameter of its centre), the CSV's header, and
 # bad inputs (a clear one-line message, a non-zero exit, no half-written output).
 # usage: candidates.sh POLYP_CAD MAKE_TEST_VOLUME WORKDIR
-set -u
+source "$(dirname "$0")/lib.sh"
 cad=$1 make=$2 work=$3
-rm -rf "$work" && mkdir -p "$work" && cd "$work"
-pass=0 fail=0
-check() { # name, condition (0 = ok)
-  if [ "$2" -eq 0 ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi
-}
-expect_error() { # name, expected exit code, expected message fragment, command...
-  local name=$1 code=$2 fragment=$3; shift 3
-  "$@" > out.txt 2> err.txt; local rc=$?
-  grep -q -- "$fragment" err.txt && [ "$rc" -eq "$code" ]
-  local ok=$?
-  [ $ok -eq 0 ] || { echo "  exit $rc, stderr: $(cat err.txt)"; }
-  check "$name" $ok
-}
+cli_start "$3"
 # Every polyp >= 6 mm of truth.json matched by a row of the CSV; prints the counts.
 all_found() { # truth.json candidates.csv
   python3 - "$1" "$2" <<'EOF'
@@ -71,5 +59,4 @@ check "no output after errors" "$([ ! -e x.csv ]; echo $?)"
 expect_error "unwritable output" 1 "cannot write" "$cad" candidates --image ph/volume.nrrd --out no/such/dir/x.csv
 check "no temporary files left" "$(! ls -a | grep -q '\.tmp'; echo $?)"
 
-echo "candidates cli: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_finish "candidates cli"

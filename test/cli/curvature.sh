@@ -2,22 +2,9 @@
 # polyp-cad curvature from the command line: the torus's analytic curvature, --project, and every bad input
 # the issue names (a clear one-line message and a non-zero exit, no half-written output).
 # usage: curvature.sh POLYP_CAD MAKE_TEST_VOLUME WORKDIR
-set -u
+source "$(dirname "$0")/lib.sh"
 cad=$1 make=$2 work=$3
-rm -rf "$work" && mkdir -p "$work" && cd "$work"
-pass=0 fail=0
-check() { # name, condition (0 = ok)
-  if [ "$2" -eq 0 ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi
-}
-expect_error() { # name, expected exit code, expected message fragment, command...
-  local name=$1 code=$2 fragment=$3; shift 3
-  "$@" > out.txt 2> err.txt; local rc=$?
-  local lines; lines=$(wc -l < err.txt)
-  [ "$rc" -eq "$code" ] && grep -q -- "$fragment" err.txt && [ "$lines" -eq 1 ]
-  local ok=$?
-  [ $ok -eq 0 ] || { echo "  exit $rc, stderr: $(cat err.txt)"; }
-  check "$name" $ok
-}
+cli_start "$3"
 
 "$make" torus torus.nrrd && "$make" flat flat.nrrd && "$make" slice slice.nrrd && "$make" vector vector.nrrd
 # Outer equator (28, 0, 0): k1 = 1/8, k2 = 1/28; inner equator (12, 0, 0): k2 = -1/12; a point in the air.
@@ -58,5 +45,4 @@ expect_error "no input" 2 "exactly one of" "$cad" curvature --points pts.csv
 expect_error "bad interpolation" 2 "linear|cubic" "$cad" curvature --image torus.nrrd --points pts.csv --interpolation quintic
 expect_error "not an image" 1 "not an image" "$cad" curvature --image pts.csv --points pts.csv
 
-echo "curvature cli: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_finish "curvature cli"

@@ -2,20 +2,9 @@
 # polyp-cad detect and study from the command line: outputs, identical results for 1 and 2 threads, and
 # bad input (a clear one-line message, a non-zero exit, no half-written output folder).
 # usage: detect.sh POLYP_CAD MAKE_TEST_VOLUME WORKDIR
-set -u
+source "$(dirname "$0")/lib.sh"
 cad=$1 make=$2 work=$3
-rm -rf "$work" && mkdir -p "$work" && cd "$work"
-pass=0 fail=0
-check() { if [ "$2" -eq 0 ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi; }
-expect_error() { # name, expected exit code, expected message fragment, command...
-  local name=$1 code=$2 fragment=$3; shift 3
-  "$@" > out.txt 2> err.txt; local rc=$?
-  grep -v -e '^detect: ' -e '^study ' err.txt > err1.txt # progress lines are not errors
-  [ "$rc" -eq "$code" ] && grep -q -- "$fragment" err1.txt && [ "$(wc -l < err1.txt)" -eq 1 ]
-  local ok=$?
-  [ $ok -eq 0 ] || echo "  exit $rc, stderr: $(cat err.txt)"
-  check "$name" $ok
-}
+cli_start "$3"
 json() { python3 -c "import json,sys; d=json.load(open('$1')); sys.exit(0 if ($2) else 1)"; }
 
 "$cad" phantom --out scanA --seed 3 --size 200,200,120 --polyps 3 --format dicom > /dev/null; check "phantom A" $?
@@ -72,5 +61,4 @@ mkdir -p empty
 expect_error "empty cohort" 1 "no scan folders" "$cad" study --cohort empty --out bad7 --quiet
 expect_error "missing cohort" 1 "no such cohort folder" "$cad" study --cohort nothere --out bad8 --quiet
 
-echo "detect cli: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_finish "detect cli"

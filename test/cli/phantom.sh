@@ -2,22 +2,9 @@
 # polyp-cad phantom from the command line: DICOM and NRRD output with truth.json, the same scan for a
 # seed, the DICOM series read back by another command, and bad inputs (one-line message, non-zero exit).
 # usage: phantom.sh POLYP_CAD WORKDIR
-set -u
+source "$(dirname "$0")/lib.sh"
 cad=$1 work=$2
-rm -rf "$work" && mkdir -p "$work" && cd "$work"
-pass=0 fail=0
-check() { # name, condition (0 = ok)
-  if [ "$2" -eq 0 ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi
-}
-expect_error() { # name, expected exit code, expected message fragment, command...
-  local name=$1 code=$2 fragment=$3; shift 3
-  "$@" > out.txt 2> err.txt; local rc=$?
-  local lines; lines=$(wc -l < err.txt)
-  [ "$rc" -eq "$code" ] && grep -q -- "$fragment" err.txt && [ "$lines" -eq 1 ]
-  local ok=$?
-  [ $ok -eq 0 ] || { echo "  exit $rc, stderr: $(cat err.txt)"; }
-  check "$name" $ok
-}
+cli_start "$2"
 small="--size 184,184,150 --polyps 3"
 
 "$cad" phantom --out d1 --seed 5 $small 2> log.txt; check "dicom runs" $?
@@ -63,5 +50,4 @@ expect_error "out is a file" 1 "cannot create" "$cad" phantom --out afile $small
 mkdir -p junk && echo hello > junk/notes.txt
 expect_error "folder without DICOM" 1 "no DICOM files" "$cad" curvature --dicom junk --points centres.csv
 
-echo "phantom.sh: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_finish "phantom cli"

@@ -2,22 +2,9 @@
 # polyp-cad streamlines from the command line: lines of curvature on the analytic torus, the JSON summary,
 # the CSV and .vtp outputs, and the bad inputs the issue names (one-line message, non-zero exit, no files).
 # usage: streamlines.sh POLYP_CAD MAKE_TEST_VOLUME WORKDIR
-set -u
+source "$(dirname "$0")/lib.sh"
 cad=$1 make=$2 work=$3
-rm -rf "$work" && mkdir -p "$work" && cd "$work"
-pass=0 fail=0
-check() { # name, condition (0 = ok)
-  if [ "$2" -eq 0 ]; then pass=$((pass + 1)); else fail=$((fail + 1)); echo "FAIL: $1"; fi
-}
-expect_error() { # name, expected exit code, expected message fragment, command...
-  local name=$1 code=$2 fragment=$3; shift 3
-  "$@" > out.txt 2> err.txt; local rc=$?
-  local lines; lines=$(wc -l < err.txt)
-  [ "$rc" -eq "$code" ] && grep -q -- "$fragment" err.txt && [ "$lines" -eq 1 ]
-  local ok=$?
-  [ $ok -eq 0 ] || { echo "  exit $rc, stderr: $(cat err.txt)"; }
-  check "$name" $ok
-}
+cli_start "$3"
 count() { # family, field: a number from the JSON summary in out.json
   grep -o "\"$1\":{[^}]*}" out.json | grep -o "\"$2\":[0-9]*" | cut -d: -f2
 }
@@ -61,5 +48,4 @@ expect_error "bad family" 2 "max|min|both" "$cad" streamlines --image torus.nrrd
 expect_error "no centre" 2 "center" "$cad" streamlines --image torus.nrrd
 expect_error "missing file" 1 "no such file" "$cad" streamlines --image nothere.nrrd --center 0,0,0
 
-echo "streamlines CLI: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_finish "streamlines cli"
