@@ -15,6 +15,7 @@ set(LinesOfCurvature_SRCS
   itkLogisticModel.cxx
   itkPolypCandidateFeatureCalculator.cxx
   itkPolypCadPipeline.cxx
+  itkPolypCadFilter.cxx
   itkPolypStudy.cxx
   itkCurvatureLineTracer.cxx
   itkStreamlineWriters.cxx

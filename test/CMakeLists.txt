@@ -7,6 +7,7 @@ set(LinesOfCurvatureGTests
   itkIsoSurfaceEvaluatorGTest.cxx
   itkStreamlineFeaturesGTest.cxx
   itkJsonAndModelGTest.cxx
+  itkPolypCadFilterGTest.cxx
   )
 CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureGTests}")
 

@@ -16,6 +16,8 @@
 #include "itkLinesOfCurvatureIO.h"
 #include "itkLinesOfCurvatureJson.h"
 #include "itkMetaDataObject.h"
+#include "itkCommand.h"
+#include "itkPolypCadFilter.h"
 #include "itkPolypCadPipeline.h"
 #include "itkStreamlineWriters.h"
 
@@ -165,9 +167,20 @@ RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::str
   settings.Parameters.Tracer = CurvatureLineTracerParameters::Defaults(diagonal);
   settings.Parameters.TracerDefaults = false;
   settings.Parameters.Tracer.Integrator = settings.Integrator;
-  ProgressBar    bar(task, settings.Quiet);
-  PolypCadResult result =
-    RunPolypCad(image, settings.Parameters, [&bar](const std::string & stage, double f) { bar.Update(stage, f); });
+  // The library's process object; its ITK progress events drive the bar.
+  ProgressBar bar(task, settings.Quiet);
+  auto        cad = itk::PolypCadFilter::New();
+  cad->SetInput(image);
+  cad->SetParameters(settings.Parameters);
+  auto observer = itk::CStyleCommand::New();
+  observer->SetCallback([](itk::Object * caller, const itk::EventObject &, void * data) {
+    const auto * filter = static_cast<itk::PolypCadFilter *>(caller);
+    static_cast<ProgressBar *>(data)->Update(filter->GetCurrentStage(), filter->GetProgress());
+  });
+  observer->SetClientData(&bar);
+  cad->AddObserver(itk::ProgressEvent(), observer);
+  cad->Update();
+  PolypCadResult result = cad->GetResult();
   bar.Finish();
   return result;
 }
