@@ -320,6 +320,10 @@ RunDetect(const std::vector<std::string> & arguments)
   const auto         result = RunDetectOn(image, settings, "detect");
   WriteDetectFolder(folder, result, image, settings, cli.Has("image") ? cli.Get("image") : cli.Get("dicom"));
   folder.Commit();
+  if (result.Candidates.empty())
+  {
+    std::cerr << "polyp-cad detect: no polyp candidates on this scan (the output folder lists none)" << std::endl;
+  }
   std::cout << "{\"candidates\": " << result.Candidates.size() << ", \"marks\": " << result.NumberOfMarks
             << ", \"seconds\": " << result.Timings.Total << ", \"out\": \"" << outDir << "\"}" << std::endl;
   return 0;
