@@ -114,3 +114,9 @@ endif()
 if(BUILD_TESTING)
   add_subdirectory(test)
 endif()
+
+# The pybind11 Python package (python/): on when pybind11 and a Python 3 with NumPy are found.
+option(LinesOfCurvature_BUILD_PYTHON "Build the linesofcurvature Python package (pybind11)" ON)
+if(LinesOfCurvature_BUILD_PYTHON AND EXISTS ${PROJECT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
+endif()
