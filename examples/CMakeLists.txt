@@ -9,6 +9,12 @@ add_library(PolypCadCli STATIC
 target_include_directories(PolypCadCli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/polyp-cad)
 target_link_libraries(PolypCadCli PUBLIC LinesOfCurvature)
 
+# The VTK bridge of the mesh path (paper 4.1): flying edges on a patch -> the module's triangle mesh.
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore)
+add_library(PolypCadMesh STATIC polyp-cad/MeshBridge.cxx)
+target_include_directories(PolypCadMesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/polyp-cad)
+target_link_libraries(PolypCadMesh PUBLIC LinesOfCurvature PRIVATE ${VTK_LIBRARIES})
+
 add_executable(polyp-cad
   polyp-cad/main.cxx
   polyp-cad/CommandCurvature.cxx

@@ -19,6 +19,9 @@ set(LinesOfCurvature_SRCS
   itkPolypStudy.cxx
   itkCurvatureLineTracer.cxx
   itkStreamlineWriters.cxx
+  itkTriangleSurfaceMesh.cxx
+  itkNormalVectorVotingCurvature.cxx
+  itkMeshCurvatureLineTracer.cxx
   )
 
 itk_module_add_library(LinesOfCurvature ${LinesOfCurvature_SRCS})

@@ -58,3 +58,10 @@ if(TARGET polyp-cad)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/detect.sh $<TARGET_FILE:polyp-cad>
       $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-detect)
 endif()
+
+# The mesh path (paper 4.1): triangle mesh, NVV curvature, mesh-constrained lines; the VTK bridge
+# (examples/polyp-cad/MeshBridge.cxx) extracts the test meshes.
+if(TARGET PolypCadMesh)
+  set(LinesOfCurvatureMeshGTests itkMeshCurvatureGTest.cxx)
+  CreateGoogleTestDriver(LinesOfCurvatureMesh "${LinesOfCurvature-Test_LIBRARIES};PolypCadMesh" "${LinesOfCurvatureMeshGTests}")
+endif()

@@ -1,0 +1,847 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkMeshCurvatureLineTracer.h"
+#include "itkMacro.h"
+#include "itk_eigen.h"
+#include ITK_EIGEN(Dense)
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <sstream>
+#include <unordered_map>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+namespace {
+using Vec3 = Eigen::Vector3d;
+constexpr double Infinity = std::numeric_limits<double>::infinity();
+/** Moves shorter than this (mm) across a triangle count as crossing an edge in place. */
+constexpr double       TinyMove = 1e-6;
+constexpr unsigned int MaximumZeroCrossings = 16;
+
+Vec3
+V(const std::array<double, 3> & p)
+{
+  return Vec3(p[0], p[1], p[2]);
+}
+Vec3
+V(const Vector<double, 3> & p)
+{
+  return Vec3(p[0], p[1], p[2]);
+}
+std::array<double, 3>
+A(const Vec3 & v)
+{
+  return { { v[0], v[1], v[2] } };
+}
+
+/** How a walk over the mesh ended. */
+enum class WalkEnd
+{
+  Inside,      ///< the full length was walked
+  Crossed,     ///< stopped at an edge crossing (only when asked to)
+  Boundary,    ///< reached a boundary edge
+  NonManifold, ///< reached an edge of more than two triangles
+  Degenerate,  ///< entered a degenerate triangle
+  Stalled      ///< the direction vanished on a triangle, or too many crossings in place
+};
+
+/** Walking straight over the mesh, triangle by triangle. */
+class MeshWalker
+{
+public:
+  explicit MeshWalker(const TriangleSurfaceMesh & mesh)
+      : m_Mesh(mesh)
+  {}
+
+  Vec3
+  Position(const MeshLocation & l) const
+  {
+    const auto & tri = m_Mesh.GetTriangle(static_cast<std::size_t>(l.Triangle));
+    return l.Barycentric[0] * V(m_Mesh.GetVertex(tri[0])) + l.Barycentric[1] * V(m_Mesh.GetVertex(tri[1])) +
+           l.Barycentric[2] * V(m_Mesh.GetVertex(tri[2]));
+  }
+
+  /** Rate of change of the barycentric coordinates per mm along d, from the triangle's 2-D frame: corner 0
+   * at the origin, edge 0-1 along x, y in the plane (normal x x). */
+  std::array<double, 3>
+  BarycentricRate(std::size_t t, const Vec3 & d) const
+  {
+    const auto & tri = m_Mesh.GetTriangle(t);
+    const Vec3   a = V(m_Mesh.GetVertex(tri[0]));
+    const Vec3   ab = V(m_Mesh.GetVertex(tri[1])) - a;
+    const Vec3   ac = V(m_Mesh.GetVertex(tri[2])) - a;
+    const double bx = ab.norm();
+    const Vec3   ex = ab / bx;
+    const Vec3   ey = V(m_Mesh.GetTriangleNormal(t)).cross(ex);
+    const double cx = ac.dot(ex), cy = ac.dot(ey);
+    const double dx = d.dot(ex), dy = d.dot(ey);
+    const double r1 = (dx * cy - dy * cx) / (bx * cy);
+    const double r2 = dy / cy;
+    return { { -r1 - r2, r1, r2 } };
+  }
+
+  /** Walks `length` mm from `l` along d (projected onto each triangle in turn).  With stopAtEdge the walk
+   * ends at the first edge crossed (after a move of at least TinyMove).  On return l is the end point
+   * and d the direction in its triangle's plane. */
+  WalkEnd
+  Walk(MeshLocation & l, Vec3 & d, double length, bool stopAtEdge) const
+  {
+    double       remaining = length;
+    unsigned int inPlace = 0;
+    for (;;)
+    {
+      const auto t = static_cast<std::size_t>(l.Triangle);
+      if (m_Mesh.IsDegenerate(t))
+      {
+        return WalkEnd::Degenerate;
+      }
+      const Vec3 n = V(m_Mesh.GetTriangleNormal(t));
+      d -= d.dot(n) * n;
+      const double dn = d.norm();
+      if (!(dn > 1e-12))
+      {
+        return WalkEnd::Stalled;
+      }
+      d /= dn;
+      const auto rate = BarycentricRate(t, d);
+      double     exit = Infinity;
+      int        corner = -1;
+      for (int j = 0; j < 3; ++j)
+      {
+        if (rate[j] < 0.0)
+        {
+          const double s = std::max(0.0, l.Barycentric[j]) / -rate[j];
+          if (corner < 0 || s < exit || (s == exit && rate[j] < rate[corner]))
+          {
+            exit = s;
+            corner = j;
+          }
+        }
+      }
+      if (exit >= remaining)
+      {
+        Advance(l, rate, remaining, -1);
+        return WalkEnd::Inside;
+      }
+      Advance(l, rate, exit, corner);
+      remaining -= exit;
+      // The edge opposite `corner` joins corners corner + 1 and corner + 2: edge number corner + 1.
+      const unsigned int edge = static_cast<unsigned int>(corner + 1) % 3;
+      if (m_Mesh.IsNonManifoldEdge(t, edge))
+      {
+        return WalkEnd::NonManifold;
+      }
+      const std::int64_t next = m_Mesh.GetNeighbor(t, edge);
+      if (next == TriangleSurfaceMesh::NoNeighbor)
+      {
+        return WalkEnd::Boundary;
+      }
+      const auto &       tri = m_Mesh.GetTriangle(t);
+      const auto &       other = m_Mesh.GetTriangle(static_cast<std::size_t>(next));
+      const unsigned int ia = edge, ib = (edge + 1) % 3;
+      MeshLocation       moved;
+      moved.Triangle = next;
+      moved.Barycentric = { { 0.0, 0.0, 0.0 } };
+      for (unsigned int i = 0; i < 3; ++i)
+      {
+        moved.Barycentric[i] = other[i] == tri[ia] ? l.Barycentric[ia] : other[i] == tri[ib] ? l.Barycentric[ib] : 0.0;
+      }
+      l = moved;
+      if (exit >= TinyMove)
+      {
+        if (stopAtEdge)
+        {
+          return WalkEnd::Crossed;
+        }
+      }
+      else if (++inPlace > MaximumZeroCrossings)
+      {
+        return WalkEnd::Stalled;
+      }
+    }
+  }
+
+private:
+  static void
+  Advance(MeshLocation & l, const std::array<double, 3> & rate, double s, int zeroCorner)
+  {
+    double sum = 0.0;
+    for (int j = 0; j < 3; ++j)
+    {
+      l.Barycentric[j] = j == zeroCorner ? 0.0 : std::max(0.0, l.Barycentric[j] + s * rate[j]);
+      sum += l.Barycentric[j];
+    }
+    for (double & b : l.Barycentric)
+    {
+      b /= sum;
+    }
+  }
+
+  const TriangleSurfaceMesh & m_Mesh;
+};
+
+/** Closest point of triangle (a, b, c) to p, as barycentric coordinates (Ericson's region tests). */
+std::array<double, 3>
+ClosestBarycentric(const Vec3 & p, const Vec3 & a, const Vec3 & b, const Vec3 & c)
+{
+  const Vec3   ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0)
+  {
+    return { { 1.0, 0.0, 0.0 } };
+  }
+  const Vec3   bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3)
+  {
+    return { { 0.0, 1.0, 0.0 } };
+  }
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
+  {
+    const double v = d1 / (d1 - d3);
+    return { { 1.0 - v, v, 0.0 } };
+  }
+  const Vec3   cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6)
+  {
+    return { { 0.0, 0.0, 1.0 } };
+  }
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
+  {
+    const double w = d2 / (d2 - d6);
+    return { { 1.0 - w, 0.0, w } };
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+  {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return { { 0.0, 1.0 - w, w } };
+  }
+  const double denominator = 1.0 / (va + vb + vc);
+  const double v = vb * denominator, w = vc * denominator;
+  return { { 1.0 - v - w, v, w } };
+}
+
+/** Points of one family's lines in uniform cubic cells, for the d_v tests. */
+class LinePointIndex
+{
+public:
+  explicit LinePointIndex(double cell)
+      : m_Cell(cell)
+  {}
+
+  void
+  Add(const Vec3 & p, unsigned int line, double arc)
+  {
+    m_Points.push_back({ p, line, arc });
+    m_Buckets[Key(Cell(p))].push_back(m_Points.size() - 1);
+  }
+  void
+  RemoveLast()
+  {
+    m_Buckets[Key(Cell(m_Points.back().P))].pop_back();
+    m_Points.pop_back();
+  }
+
+  /** Distance (below radius, else infinity) to the nearest point of any other line, and to the nearest
+   * point of `line` whose arc differs from `arc` by at least minimumArc. */
+  std::pair<double, double>
+  Nearest(const Vec3 & p, double radius, unsigned int line, double arc, double minimumArc) const
+  {
+    double     other = Infinity, self = Infinity;
+    const auto c = Cell(p);
+    for (long dz = -1; dz <= 1; ++dz)
+    {
+      for (long dy = -1; dy <= 1; ++dy)
+      {
+        for (long dx = -1; dx <= 1; ++dx)
+        {
+          const auto found = m_Buckets.find(Key({ { c[0] + dx, c[1] + dy, c[2] + dz } }));
+          if (found == m_Buckets.end())
+          {
+            continue;
+          }
+          for (const std::size_t i : found->second)
+          {
+            const Entry & e = m_Points[i];
+            const double  d = (e.P - p).norm();
+            if (d >= radius)
+            {
+              continue;
+            }
+            if (e.Line != line)
+            {
+              other = std::min(other, d);
+            }
+            else if (std::abs(e.Arc - arc) >= minimumArc)
+            {
+              self = std::min(self, d);
+            }
+          }
+        }
+      }
+    }
+    return { other, self };
+  }
+
+private:
+  struct Entry
+  {
+    Vec3         P;
+    unsigned int Line;
+    double       Arc;
+  };
+  std::array<long, 3>
+  Cell(const Vec3 & p) const
+  {
+    return { { static_cast<long>(std::floor(p[0] / m_Cell)),
+               static_cast<long>(std::floor(p[1] / m_Cell)),
+               static_cast<long>(std::floor(p[2] / m_Cell)) } };
+  }
+  static std::uint64_t
+  Key(const std::array<long, 3> & c)
+  {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const long x : c)
+    {
+      h = (h ^ static_cast<std::uint64_t>(x + (1L << 30))) * 1099511628211ull;
+    }
+    return h;
+  }
+
+  double                                                      m_Cell;
+  std::vector<Entry>                                          m_Points;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> m_Buckets;
+};
+
+/** Blended geometry at a mesh point. */
+struct PointSample
+{
+  double               K1{ 0.0 };
+  double               K2{ 0.0 };
+  Vec3                 Normal{ Vec3::Zero() };
+  Vec3                 Direction{ Vec3::Zero() };
+  StreamlineStopReason Failure{ StreamlineStopReason::None };
+};
+
+class MeshFamilyRun
+{
+public:
+  MeshFamilyRun(const TriangleSurfaceMesh &           mesh,
+                const std::vector<SurfaceGeometry> &  curvature,
+                const CurvatureLineTracerParameters & p,
+                StreamlineFamily                      family)
+      : m_Mesh(mesh)
+      , m_Curvature(curvature)
+      , m_P(p)
+      , m_Family(family)
+      , m_Walker(mesh)
+      , m_Index(p.Seeding == SeedingMode::EvenlySpaced ? p.EvenSpacing : p.MaximumSpacing)
+  {}
+
+  MeshCurvatureLineTracer::FamilyResult
+  Run(const std::vector<MeshLocation> & seeds, bool anySeedGiven)
+  {
+    MeshCurvatureLineTracer::FamilyResult result;
+    auto &                                summary = result.Summary;
+    summary.Traced = true;
+    for (const auto & s : seeds)
+    {
+      m_Queue.push_back({ s, 0.0, true });
+    }
+    bool                 ringsQueued = false;
+    StreamlineStopReason lastDegenerate = StreamlineStopReason::None;
+    while (!m_Queue.empty() || !m_Fallback.empty())
+    {
+      if (result.Streamlines.size() >= m_P.MaximumStreamlines)
+      {
+        summary.ReachedMaximumStreamlines = true;
+        break;
+      }
+      std::deque<Candidate> & source = m_Queue.empty() ? m_Fallback : m_Queue;
+      const Candidate         c = source.front();
+      source.pop_front();
+      ++summary.SeedsTried;
+      if (c.Initial && !ringsQueued)
+      {
+        QueueRings(c.Location);
+        ringsQueued = true;
+      }
+      const Vec3 seed = m_Walker.Position(c.Location);
+      if (!InPatch(seed))
+      {
+        ++summary.SeedsRejected;
+        continue;
+      }
+      const PointSample g = Sample(c.Location, Vec3::Zero());
+      if (g.Failure != StreamlineStopReason::None)
+      {
+        ++summary.SeedsDegenerate;
+        lastDegenerate = g.Failure;
+        ++summary.StopCounts[static_cast<unsigned int>(g.Failure)];
+        continue;
+      }
+      const double dv = Validation(Controlling(g));
+      if (m_Index.Nearest(seed, dv, std::numeric_limits<unsigned int>::max(), 0.0, 0.0).first <
+          (1.0 - m_P.SeparationTolerance) * dv)
+      {
+        ++summary.SeedsRejected;
+        continue;
+      }
+      Streamline line = TraceOne(c.Location, g, static_cast<unsigned int>(result.Streamlines.size()), result.MeshStops);
+      Count(summary, line);
+      if (line.Points.size() < 2)
+      {
+        m_Index.RemoveLast();
+        ++summary.SeedsRejected;
+        continue;
+      }
+      result.Streamlines.push_back(std::move(line));
+    }
+    if (result.Streamlines.empty())
+    {
+      if (m_Mesh.IsEmpty())
+      {
+        summary.EmptyReason = "no surface: the mesh of the patch is empty";
+      }
+      else if (!anySeedGiven)
+      {
+        summary.EmptyReason = "no seed given";
+      }
+      else if (seeds.empty())
+      {
+        std::ostringstream m;
+        m << "no mesh surface within " << m_P.InitialSeedSearch << " mm of the seed";
+        summary.EmptyReason = m.str();
+      }
+      else if (lastDegenerate != StreamlineStopReason::None)
+      {
+        summary.EmptyReason = std::string("the seed lies at a degenerate point (") +
+                              StreamlineStopReasonName(lastDegenerate) + "): no principal direction";
+      }
+      else
+      {
+        summary.EmptyReason = "no streamline longer than its seed";
+      }
+    }
+    return result;
+  }
+
+private:
+  struct Candidate
+  {
+    MeshLocation Location;
+    double       ParentSpacing;
+    bool         Initial;
+  };
+
+  double
+  Controlling(const PointSample & g) const
+  {
+    return m_Family == StreamlineFamily::Maximum ? g.K2 : g.K1;
+  }
+  double
+  Validation(double k) const
+  {
+    return m_P.Seeding == SeedingMode::EvenlySpaced
+             ? m_P.EvenSpacing
+             : StepFormulas::ValidationDistance(k, m_P.Epsilon1, m_P.MaximumSpacing);
+  }
+  double
+  Spacing(double k) const
+  {
+    return m_P.Seeding == SeedingMode::EvenlySpaced ? m_P.EvenSpacing
+                                                    : StepFormulas::SeedSpacing(k, m_P.Epsilon1, m_P.MaximumSpacing);
+  }
+  bool
+  InPatch(const Vec3 & p) const
+  {
+    return !m_P.UsePatch || (p - V(m_P.PatchCenter)).norm() <= m_P.PatchRadius;
+  }
+  static void
+  Count(StreamlineFamilySummary & summary, const Streamline & line)
+  {
+    for (const StreamlineStopReason r : { line.BackwardStop, line.ForwardStop })
+    {
+      if (r != StreamlineStopReason::None)
+      {
+        ++summary.StopCounts[static_cast<unsigned int>(r)];
+      }
+    }
+  }
+
+  /** k1, k2, normal and the family's direction (flipped per corner to agree with `reference`, or with the
+   * first usable corner when reference is zero) blended at l. */
+  PointSample
+  Sample(const MeshLocation & l, const Vec3 & reference) const
+  {
+    PointSample  s;
+    const auto   t = static_cast<std::size_t>(l.Triangle);
+    const auto & tri = m_Mesh.GetTriangle(t);
+    if (m_Mesh.IsDegenerate(t))
+    {
+      s.Failure = StreamlineStopReason::Flat;
+      return s;
+    }
+    Vec3 ref = reference;
+    for (unsigned int i = 0; i < 3; ++i)
+    {
+      const SurfaceGeometry & g = m_Curvature[tri[i]];
+      if (g.Status == GeometryStatus::Flat || g.Status == GeometryStatus::Outside)
+      {
+        s.Failure = StreamlineStopReason::Flat;
+        return s;
+      }
+      const double b = l.Barycentric[i];
+      s.K1 += b * g.K1;
+      s.K2 += b * g.K2;
+      s.Normal += b * V(g.Normal);
+      if (g.Status != GeometryStatus::Valid)
+      {
+        continue; // umbilic corner: no direction
+      }
+      Vec3 e = V(m_Family == StreamlineFamily::Maximum ? g.E1 : g.E2);
+      if (!(ref.squaredNorm() > 0.0))
+      {
+        ref = e;
+      }
+      s.Direction += (e.dot(ref) < 0.0 ? -b : b) * e;
+    }
+    const double scale = std::max(std::abs(s.K1), std::abs(s.K2));
+    const Vec3   n = V(m_Mesh.GetTriangleNormal(t));
+    s.Direction -= s.Direction.dot(n) * n;
+    if (!(std::abs(s.K1 - s.K2) > m_P.UmbilicTolerance * scale && scale > 0.0) || !(s.Direction.norm() > 1e-3))
+    {
+      s.Failure = StreamlineStopReason::Umbilic;
+      return s;
+    }
+    s.Direction.normalize();
+    s.Normal = s.Normal.norm() > 0.0 ? Vec3(s.Normal.normalized()) : n;
+    return s;
+  }
+
+  StreamlinePoint
+  MakePoint(const Vec3 & p, const PointSample & g) const
+  {
+    StreamlinePoint s;
+    s.Position = A(p);
+    s.Normal = A(g.Normal);
+    s.K1 = g.K1;
+    s.K2 = g.K2;
+    return s;
+  }
+
+  /** Two candidates d_s away on either side of the line, walked over the mesh along +-(N x T). */
+  void
+  QueueSeeds(const MeshLocation & l, const Vec3 & t, const PointSample & g)
+  {
+    const double k = Controlling(g);
+    const double ds = Spacing(k);
+    const double dv = Validation(k);
+    const Vec3   side = V(m_Mesh.GetTriangleNormal(static_cast<std::size_t>(l.Triangle))).cross(t);
+    for (const double sign : { 1.0, -1.0 })
+    {
+      MeshLocation to = l;
+      Vec3         d = sign * side;
+      if (m_Walker.Walk(to, d, ds, false) == WalkEnd::Inside)
+      {
+        m_Queue.push_back({ to, dv, false });
+      }
+    }
+  }
+
+  /** Ring candidates about the first initial seed (used when the queue runs empty). */
+  void
+  QueueRings(const MeshLocation & l)
+  {
+    const Vec3   n = V(m_Mesh.GetTriangleNormal(static_cast<std::size_t>(l.Triangle)));
+    const Vec3   u = n.cross(std::abs(n[0]) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).normalized();
+    const Vec3   w = n.cross(u);
+    const double step = m_P.MaximumSpacing;
+    const double reach = std::min(8.0 * step, m_P.UsePatch ? m_P.PatchRadius : 8.0 * step);
+    const double pi = 3.14159265358979323846;
+    for (unsigned int ring = 1; ring * step <= reach; ++ring)
+    {
+      const unsigned int count = std::max(8u, static_cast<unsigned int>(std::ceil(2.0 * pi * ring)));
+      for (unsigned int i = 0; i < count; ++i)
+      {
+        const double a = 2.0 * pi * (i + 0.5 * (ring % 2)) / count;
+        MeshLocation to = l;
+        Vec3         d = std::cos(a) * u + std::sin(a) * w;
+        if (m_Walker.Walk(to, d, ring * step, false) == WalkEnd::Inside)
+        {
+          m_Fallback.push_back({ to, 0.0, false });
+        }
+      }
+    }
+  }
+
+  struct Half
+  {
+    std::vector<StreamlinePoint> Points;
+    StreamlineStopReason         Stop{ StreamlineStopReason::None };
+    bool                         ClosedThroughSeed{ false };
+    double                       Gap{ -1.0 };
+  };
+
+  Half
+  TraceHalf(const MeshLocation & start,
+            const PointSample &  startSample,
+            const Vec3 &         t0,
+            double               sign,
+            unsigned int         line,
+            MeshStopCounts &     meshStops)
+  {
+    Half         half;
+    MeshLocation l = start;
+    const Vec3   seed = m_Walker.Position(start);
+    Vec3         p = seed;
+    Vec3         t = t0;
+    double       k = Controlling(startSample);
+    double       arc = 0.0;
+    bool         closing = false;
+    unsigned int closingSteps = 0;
+    double       closest = Infinity;
+    for (unsigned int step = 0;; ++step)
+    {
+      if (step >= m_P.MaximumStepsPerHalf)
+      {
+        half.Stop = StreamlineStopReason::MaximumSteps;
+        break;
+      }
+      MeshLocation  next = l;
+      Vec3          d = t;
+      const WalkEnd end = m_Walker.Walk(next, d, StepFormulas::StepLength(k, m_P.EpsilonL, m_P.MaximumStep), true);
+      if (end == WalkEnd::Boundary || end == WalkEnd::NonManifold)
+      {
+        if (!InPatch(m_Walker.Position(next)))
+        {
+          half.Stop = StreamlineStopReason::LeftPatch;
+        }
+        else
+        {
+          half.Stop = StreamlineStopReason::ProjectionFailed;
+          ++(end == WalkEnd::Boundary ? meshStops.BoundaryEdges : meshStops.NonManifoldEdges);
+        }
+        break;
+      }
+      if (end == WalkEnd::Degenerate || end == WalkEnd::Stalled)
+      {
+        half.Stop = end == WalkEnd::Degenerate ? StreamlineStopReason::Flat : StreamlineStopReason::Stalled;
+        meshStops.DegenerateTriangles += end == WalkEnd::Degenerate ? 1 : 0;
+        break;
+      }
+      const Vec3 q = m_Walker.Position(next);
+      if (!InPatch(q))
+      {
+        half.Stop = StreamlineStopReason::LeftPatch;
+        break;
+      }
+      const Vec3   chord = q - p;
+      const double length = chord.norm();
+      if (!(chord.dot(t) > 0.0))
+      {
+        half.Stop = StreamlineStopReason::Stalled;
+        break;
+      }
+      const PointSample g = Sample(next, chord / length);
+      if (g.Failure != StreamlineStopReason::None)
+      {
+        half.Stop = g.Failure;
+        meshStops.DegenerateTriangles += g.Failure == StreamlineStopReason::Flat ? 1 : 0;
+        break;
+      }
+      const double dv = Validation(Controlling(g));
+      const double arcQ = arc + sign * length;
+      const auto   near = m_Index.Nearest(q, dv, line, arcQ, 3.0 * dv);
+      if (near.first < (1.0 - m_P.SeparationTolerance) * dv)
+      {
+        half.Stop = StreamlineStopReason::TooClose;
+        break;
+      }
+      if (closing)
+      {
+        // Coming back to the seed: stop where the line passes the seed's normal plane or starts to recede.
+        const Vec3   s = q - p;
+        const double u = std::clamp((seed - p).dot(s) / std::max(s.squaredNorm(), 1e-300), 0.0, 1.0);
+        const double gap = (p + u * s - seed).norm();
+        if ((q - seed).dot(t0) >= 0.0 || gap > closest || ++closingSteps > 64)
+        {
+          half.Stop = StreamlineStopReason::Closed;
+          half.ClosedThroughSeed = true;
+          half.Gap = std::min(gap, closest);
+          break;
+        }
+        closest = std::min(closest, (q - seed).norm());
+      }
+      else if (near.second < dv)
+      {
+        if (sign > 0.0 && (q - seed).norm() < 1.5 * dv)
+        {
+          closing = true;
+          closest = (q - seed).norm();
+        }
+        else
+        {
+          half.Stop = StreamlineStopReason::Closed;
+          half.Gap = near.second;
+          break;
+        }
+      }
+      half.Points.push_back(MakePoint(q, g));
+      m_Index.Add(q, line, arcQ);
+      QueueSeeds(next, g.Direction, g);
+      l = next;
+      p = q;
+      t = g.Direction;
+      k = Controlling(g);
+      arc = arcQ;
+    }
+    return half;
+  }
+
+  Streamline
+  TraceOne(const MeshLocation & start, const PointSample & g, unsigned int line, MeshStopCounts & meshStops)
+  {
+    Streamline s;
+    s.Family = m_Family;
+    const Vec3 seed = m_Walker.Position(start);
+    s.Seed = A(seed);
+    m_Index.Add(seed, line, 0.0);
+    const std::size_t queued = m_Queue.size();
+    QueueSeeds(start, g.Direction, g);
+    Half forward = TraceHalf(start, g, g.Direction, 1.0, line, meshStops);
+    Half backward;
+    if (!forward.ClosedThroughSeed)
+    {
+      backward = TraceHalf(start, g, -g.Direction, -1.0, line, meshStops);
+    }
+    s.ForwardStop = forward.Stop;
+    s.BackwardStop = backward.Stop;
+    if (forward.Points.empty() && backward.Points.empty())
+    {
+      m_Queue.resize(queued);
+      s.Points.push_back(MakePoint(seed, g));
+      return s;
+    }
+    s.Points.assign(backward.Points.rbegin(), backward.Points.rend());
+    s.SeedIndex = s.Points.size();
+    s.Points.push_back(MakePoint(seed, g));
+    s.Points.insert(s.Points.end(), forward.Points.begin(), forward.Points.end());
+    s.Closed = forward.Stop == StreamlineStopReason::Closed || backward.Stop == StreamlineStopReason::Closed;
+    s.ClosureGap = forward.ClosedThroughSeed                      ? forward.Gap
+                   : forward.Stop == StreamlineStopReason::Closed ? forward.Gap
+                   : s.Closed                                     ? backward.Gap
+                                                                  : -1.0;
+    for (std::size_t i = 1; i < s.Points.size(); ++i)
+    {
+      s.Length += (V(s.Points[i].Position) - V(s.Points[i - 1].Position)).norm();
+    }
+    if (forward.ClosedThroughSeed)
+    {
+      s.Length += (V(s.Points.front().Position) - V(s.Points.back().Position)).norm();
+    }
+    return s;
+  }
+
+  const TriangleSurfaceMesh &           m_Mesh;
+  const std::vector<SurfaceGeometry> &  m_Curvature;
+  const CurvatureLineTracerParameters & m_P;
+  StreamlineFamily                      m_Family;
+  MeshWalker                            m_Walker;
+  LinePointIndex                        m_Index;
+  std::deque<Candidate>                 m_Queue;
+  std::deque<Candidate>                 m_Fallback;
+};
+} // namespace
+
+MeshCurvatureLineTracer::MeshCurvatureLineTracer(const TriangleSurfaceMesh &           mesh,
+                                                 const std::vector<SurfaceGeometry> &  vertexCurvature,
+                                                 const CurvatureLineTracerParameters & parameters)
+    : m_Mesh(mesh)
+    , m_Curvature(vertexCurvature)
+    , m_Parameters(parameters)
+{
+  m_Parameters.Validate();
+  if (vertexCurvature.size() != mesh.GetNumberOfVertices())
+  {
+    std::ostringstream m;
+    m << "mesh tracer: " << vertexCurvature.size() << " curvature estimates for " << mesh.GetNumberOfVertices()
+      << " vertices";
+    throw ExceptionObject(__FILE__, __LINE__, m.str(), "MeshCurvatureLineTracer");
+  }
+}
+
+MeshLocation
+MeshCurvatureLineTracer::Locate(const PointType & point, double maxDistance) const
+{
+  MeshLocation best;
+  double       bestDistance = maxDistance;
+  const Vec3   p = V(point);
+  for (std::size_t t = 0; t < m_Mesh.GetNumberOfTriangles(); ++t)
+  {
+    if (m_Mesh.IsDegenerate(t))
+    {
+      continue;
+    }
+    const auto & tri = m_Mesh.GetTriangle(t);
+    const Vec3   a = V(m_Mesh.GetVertex(tri[0])), b = V(m_Mesh.GetVertex(tri[1])), c = V(m_Mesh.GetVertex(tri[2]));
+    // Cheap rejection: farther than the current best from every corner's bounding sphere.
+    const Vec3   centre = (a + b + c) / 3.0;
+    const double reach = std::max({ (a - centre).norm(), (b - centre).norm(), (c - centre).norm() });
+    if ((p - centre).norm() - reach > bestDistance)
+    {
+      continue;
+    }
+    const auto   w = ClosestBarycentric(p, a, b, c);
+    const double d = (w[0] * a + w[1] * b + w[2] * c - p).norm();
+    if (d <= bestDistance)
+    {
+      bestDistance = d;
+      best.Triangle = static_cast<std::int64_t>(t);
+      best.Barycentric = w;
+    }
+  }
+  return best;
+}
+
+MeshCurvatureLineTracer::PointType
+MeshCurvatureLineTracer::Position(const MeshLocation & location) const
+{
+  return A(MeshWalker(m_Mesh).Position(location));
+}
+
+MeshCurvatureLineTracer::FamilyResult
+MeshCurvatureLineTracer::TraceFamily(StreamlineFamily family, const std::vector<PointType> & initialSeeds) const
+{
+  std::vector<MeshLocation> located;
+  for (const auto & s : initialSeeds)
+  {
+    const MeshLocation l = Locate(s, m_Parameters.InitialSeedSearch);
+    if (l.Triangle >= 0)
+    {
+      located.push_back(l);
+    }
+  }
+  MeshFamilyRun run(m_Mesh, m_Curvature, m_Parameters, family);
+  return run.Run(located, !initialSeeds.empty());
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk
