@@ -23,6 +23,8 @@ add_executable(polyp-cad
   polyp-cad/CommandCandidates.cxx
   polyp-cad/CommandDetect.cxx
   polyp-cad/CommandStudy.cxx
+  polyp-cad/CommandCompare.cxx
   )
 target_link_libraries(polyp-cad PRIVATE PolypCadCli LinesOfCurvature)
+target_link_libraries(polyp-cad PRIVATE PolypCadMesh)
 install(TARGETS polyp-cad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

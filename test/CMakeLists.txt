@@ -64,4 +64,9 @@ endif()
 if(TARGET PolypCadMesh)
   set(LinesOfCurvatureMeshGTests itkMeshCurvatureGTest.cxx)
   CreateGoogleTestDriver(LinesOfCurvatureMesh "${LinesOfCurvature-Test_LIBRARIES};PolypCadMesh" "${LinesOfCurvatureMeshGTests}")
+  if(TARGET polyp-cad)
+    itk_add_test(NAME polypCadMeshCli
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh.sh $<TARGET_FILE:polyp-cad>
+        $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-mesh)
+  endif()
 endif()

@@ -11,11 +11,13 @@
  *=========================================================================*/
 // polyp-cad streamlines: lines of curvature on the iso-surface around a patch centre (paper §4.2.2-4.2.3).
 #include "Commands.h"
+#include "MeshBridge.h"
 #include "itkCurvatureStreamlineSource.h"
 #include "itkLinesOfCurvatureJson.h"
 #include "itkStreamlineWriters.h"
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
 
 namespace polypcad {
@@ -43,6 +45,12 @@ RunStreamlines(const std::vector<std::string> & arguments)
                 "curvature");
   cli.AddOption("out", "LINES.vtp", "VTK polydata output for ParaView and 3D Slicer: XML (.vtp) or legacy (.vtk)");
   cli.AddOption("csv", "LINES.csv", "CSV output: line,family,closed,x,y,z,nx,ny,nz,k1,k2");
+  cli.AddOption("surface",
+                "implicit|mesh",
+                "trace on the implicit iso-surface (4.2) or on a flying-edges mesh with NVV curvature (4.1; first\n"
+                "order steps; --sigma, --integrator and --interpolation apply to implicit only)",
+                "implicit");
+  cli.AddOption("nvv-radius", "MM", "mesh surface: geodesic radius of the NVV neighbourhoods", "4");
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -56,8 +64,15 @@ RunStreamlines(const std::vector<std::string> & arguments)
   const auto   integrator = cli.GetChoice("integrator", { "euler", "rk2", "rk4" });
   const auto   interpolation = cli.GetChoice("interpolation", { "linear", "cubic" });
   const auto   spacing = cli.Get("spacing");
-  double       evenSpacing = 2.0;
-  bool         even = false;
+  const auto   surface = cli.GetChoice("surface", { "implicit", "mesh" });
+  const double nvvRadius = cli.GetDouble("nvv-radius", 1e-3, 100.0);
+  if (surface == "mesh" && (integrator != "euler" || interpolation != "linear"))
+  {
+    throw UsageError("--surface mesh traces with first-order steps on the mesh: --integrator and --interpolation "
+                     "apply to --surface implicit only");
+  }
+  double evenSpacing = 2.0;
+  bool   even = false;
   if (spacing == "even" || spacing.rfind("even:", 0) == 0)
   {
     even = true;
@@ -114,14 +129,42 @@ RunStreamlines(const std::vector<std::string> & arguments)
   source->SetCenter(c);
   source->SetRadius(radius);
 
-  const auto start = std::chrono::steady_clock::now();
-  source->Update();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const auto * set = source->GetOutput();
+  itk::StreamlineSet::ConstPointer set;
+  double                           seconds = 0.0;
+  if (surface == "mesh")
+  {
+    const auto & sp = image->GetSpacing();
+    auto tracing = CurvatureLineTracerParameters::Defaults(std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]));
+    tracing.IsoValue = iso;
+    tracing.Seeding = even ? SeedingMode::EvenlySpaced : SeedingMode::CurvatureControlled;
+    tracing.EvenSpacing = evenSpacing;
+    NormalVectorVotingParameters nvv;
+    nvv.GeodesicRadius = nvvRadius;
+    std::vector<StreamlineFamily> families;
+    if (family != "min")
+    {
+      families.push_back(StreamlineFamily::Maximum);
+    }
+    if (family != "max")
+    {
+      families.push_back(StreamlineFamily::Minimum);
+    }
+    const auto result = TraceMeshPatch(image, iso, center, radius, nvv, tracing, families);
+    seconds = result.ExtractSeconds + result.CurvatureSeconds + result.TraceSeconds;
+    set = result.Streamlines.GetPointer();
+  }
+  else
+  {
+    const auto start = std::chrono::steady_clock::now();
+    source->Update();
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    set = source->GetOutput();
+  }
 
   JsonValue   json = JsonValue::MakeObject();
   std::string emptyReason;
   json.Set("family", JsonValue::MakeString(family));
+  json.Set("surface", JsonValue::MakeString(surface));
   for (const StreamlineFamily f : { StreamlineFamily::Maximum, StreamlineFamily::Minimum })
   {
     const auto & summary = set->GetSummary(f);

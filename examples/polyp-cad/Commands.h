@@ -47,6 +47,8 @@ int
 RunDetect(const std::vector<std::string> & arguments);
 int
 RunStudy(const std::vector<std::string> & arguments);
+int
+RunCompare(const std::vector<std::string> & arguments);
 
 /** Declares --image IMG, --dicom DIR and --series UID on a command. */
 void

@@ -23,6 +23,7 @@
 #include <vtkPolyData.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace polypcad {
@@ -170,6 +171,59 @@ ExtractIsoSurfaceMesh(const itk::Image<float, 3> *  image,
     mesh.FlipOrientation();
   }
   return mesh;
+}
+
+MeshPatchResult
+TraceMeshPatch(const itk::Image<float, 3> *                                 image,
+               double                                                       isoValue,
+               const std::array<double, 3> &                                centre,
+               double                                                       radius,
+               const itk::LinesOfCurvature::NormalVectorVotingParameters &  curvature,
+               itk::LinesOfCurvature::CurvatureLineTracerParameters         tracing,
+               const std::vector<itk::LinesOfCurvature::StreamlineFamily> & families)
+{
+  using namespace itk::LinesOfCurvature;
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  curvature.Validate();
+  tracing.UsePatch = true;
+  tracing.PatchCenter = centre;
+  tracing.PatchRadius = radius;
+  tracing.InitialSeedSearch = radius;
+  tracing.Validate();
+
+  MeshPatchResult               result;
+  const auto                    t0 = Clock::now();
+  const auto                    mesh = ExtractIsoSurfaceMesh(image, isoValue, centre, radius, curvature.GeodesicRadius);
+  const auto                    t1 = Clock::now();
+  const auto                    vertexCurvature = ComputeNormalVectorVotingCurvature(mesh, curvature);
+  const auto                    t2 = Clock::now();
+  const MeshCurvatureLineTracer tracer(mesh, vertexCurvature, tracing);
+  result.Streamlines = itk::StreamlineSet::New();
+  std::vector<Streamline> all;
+  for (const StreamlineFamily family : families)
+  {
+    auto traced = tracer.TraceFamily(family, { centre });
+    result.Streamlines->GetSummary(family) = traced.Summary;
+    result.MeshStops.BoundaryEdges += traced.MeshStops.BoundaryEdges;
+    result.MeshStops.NonManifoldEdges += traced.MeshStops.NonManifoldEdges;
+    result.MeshStops.DegenerateTriangles += traced.MeshStops.DegenerateTriangles;
+    for (auto & line : traced.Streamlines)
+    {
+      all.push_back(std::move(line));
+    }
+  }
+  result.Streamlines->SetStreamlines(std::move(all));
+  const auto t3 = Clock::now();
+  result.Vertices = mesh.GetNumberOfVertices();
+  result.Triangles = mesh.GetNumberOfTriangles();
+  result.Topology = mesh.GetTopologyReport();
+  result.ExtractSeconds = seconds(t0, t1);
+  result.CurvatureSeconds = seconds(t1, t2);
+  result.TraceSeconds = seconds(t2, t3);
+  return result;
 }
 
 } // namespace polypcad

@@ -12,8 +12,14 @@
 #ifndef PolypCadMeshBridge_h
 #define PolypCadMeshBridge_h
 
+#include "itkCurvatureLineTracer.h"
 #include "itkImage.h"
+#include "itkMeshCurvatureLineTracer.h"
+#include "itkNormalVectorVotingCurvature.h"
+#include "itkStreamlineSet.h"
 #include "itkTriangleSurfaceMesh.h"
+
+#include <vector>
 
 #include <array>
 
@@ -31,6 +37,34 @@ ExtractIsoSurfaceMesh(const itk::Image<float, 3> *  image,
                       const std::array<double, 3> & centre,
                       double                        radius,
                       double                        margin);
+
+/** What the mesh path did on one patch. */
+struct MeshPatchResult
+{
+  itk::StreamlineSet::Pointer               Streamlines;
+  std::size_t                               Vertices{ 0 };
+  std::size_t                               Triangles{ 0 };
+  itk::LinesOfCurvature::MeshTopologyReport Topology;
+  itk::LinesOfCurvature::MeshStopCounts     MeshStops; ///< summed over the families
+  double                                    ExtractSeconds{ 0.0 };
+  double                                    CurvatureSeconds{ 0.0 };
+  double                                    TraceSeconds{ 0.0 };
+};
+
+/** The mesh path on one patch (paper §4.1): ExtractIsoSurfaceMesh on the ball (centre, radius) plus a margin
+ * of the NVV geodesic radius (so that the discs at the patch border are whole), Normal Vector Voting
+ * curvature, then MeshCurvatureLineTracer for each family from the patch centre.  `tracing` gives the step,
+ * seeding and stopping parameters; its patch fields are replaced by (centre, radius) and InitialSeedSearch
+ * by the radius.  The streamline set carries the families' summaries (an empty mesh gives empty families
+ * with EmptyReason "no surface: the mesh of the patch is empty"). */
+MeshPatchResult
+TraceMeshPatch(const itk::Image<float, 3> *                                 image,
+               double                                                       isoValue,
+               const std::array<double, 3> &                                centre,
+               double                                                       radius,
+               const itk::LinesOfCurvature::NormalVectorVotingParameters &  curvature,
+               itk::LinesOfCurvature::CurvatureLineTracerParameters         tracing,
+               const std::vector<itk::LinesOfCurvature::StreamlineFamily> & families);
 
 } // namespace polypcad
 

@@ -1,0 +1,229 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// polyp-cad compare: paper Table 1 (§4.3), lines of curvature on the triangle mesh (§4.1) and on the
+// implicit iso-surface (§4.2) of the same patches, measured in one run.
+#include "Commands.h"
+#include "MeshBridge.h"
+#include "itkCurvatureStreamlineSource.h"
+#include "itkLinesOfCurvatureIO.h"
+#include "itkPolypCandidateFeatureCalculator.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+namespace polypcad {
+
+namespace {
+struct PatchFigures
+{
+  double Streamlines{ 0.0 };
+  double Points{ 0.0 };
+  double Closed{ 0.0 };
+  double Seconds{ 0.0 };
+  double WindingAngle{ 0.0 };
+  double MeanRadius{ 0.0 };
+};
+
+PatchFigures
+Figures(const itk::StreamlineSet * set, const std::array<double, 3> & centre, double seconds)
+{
+  using namespace itk::LinesOfCurvature;
+  PatchFigures f;
+  for (const StreamlineFamily family : { StreamlineFamily::Maximum, StreamlineFamily::Minimum })
+  {
+    f.Streamlines += static_cast<double>(set->GetNumberOfStreamlines(family));
+    f.Points += static_cast<double>(set->GetNumberOfPoints(family));
+    f.Closed += static_cast<double>(set->GetNumberOfClosedStreamlines(family));
+  }
+  f.Seconds = seconds;
+  if (set->GetNumberOfStreamlines(StreamlineFamily::Maximum) > 0)
+  {
+    auto calculator = itk::PolypCandidateFeatureCalculator::New();
+    calculator->SetStreamlineSet(set);
+    itk::PolypCandidateFeatureCalculator::PointType c;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      c[a] = centre[a];
+    }
+    calculator->SetCandidateCenter(c);
+    calculator->Compute();
+    f.WindingAngle = calculator->GetFeatures().MaximumWindingAngle;
+    f.MeanRadius = calculator->GetFeatures().MeanRadius;
+  }
+  return f;
+}
+} // namespace
+
+int
+RunCompare(const std::vector<std::string> & arguments)
+{
+  using namespace itk::LinesOfCurvature;
+  using SourceType = itk::CurvatureStreamlineSource<CTImageType>;
+  CommandLine cli("compare",
+                  "Paper Table 1 (4.3): lines of curvature of both families per patch on the triangle mesh (flying\n"
+                  "edges + Normal Vector Voting, 4.1) and on the implicit iso-surface (4.2), the same patches in one\n"
+                  "run, first-order steps and linear interpolation as in the paper's comparison; prints the averages\n"
+                  "per patch beside the paper's row.");
+  AddVolumeOptions(cli);
+  cli.AddOption("centers", "CENTERS.csv", "patch centres (header naming x,y,z, mm), e.g. polyp-cad candidates output");
+  cli.AddOption("radius", "MM", "patch radius", "16");
+  cli.AddOption("sigma", "MM", "implicit surface: Gaussian scale of the derivatives", "2.0");
+  cli.AddOption("iso", "HU", "iso-value of the surface", "-650");
+  cli.AddOption("nvv-radius", "MM", "mesh surface: geodesic radius of the NVV neighbourhoods", "4");
+  cli.AddOption("out",
+                "PATCHES.csv",
+                "per patch and surface: id,x,y,z,surface,streamlines,points,closed,seconds,"
+                "winding_angle,mean_radius");
+  if (!cli.Parse(arguments))
+  {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  const auto   centres = ReadPointsCsv(cli.Require("centers"));
+  const double radius = cli.GetDouble("radius", 1e-3, 1000.0);
+  const double sigma = cli.GetDouble("sigma", 1e-3, 100.0);
+  const double iso = cli.GetDouble("iso");
+  const double nvvRadius = cli.GetDouble("nvv-radius", 1e-3, 100.0);
+  if (centres.empty())
+  {
+    throw UsageError("--centers: the file has no points");
+  }
+  const auto image = ReadVolume(cli);
+
+  const auto & sp = image->GetSpacing();
+  auto tracing = CurvatureLineTracerParameters::Defaults(std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]));
+  tracing.IsoValue = iso;
+  NormalVectorVotingParameters nvv;
+  nvv.GeodesicRadius = nvvRadius;
+
+  using Clock = std::chrono::steady_clock;
+  std::vector<PatchFigures> mesh, implicit;
+  double                    extract = 0.0, curvature = 0.0, trace = 0.0, triangles = 0.0;
+  for (const auto & centre : centres)
+  {
+    auto source = SourceType::New();
+    source->SetInput(image);
+    source->SetIsoValue(iso);
+    source->SetSigma(sigma);
+    source->SetFamilies(StreamlineFamilySelection::Both);
+    SourceType::PointType c;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      c[a] = centre[a];
+    }
+    source->SetCenter(c);
+    source->SetRadius(radius);
+    const auto start = Clock::now();
+    source->Update();
+    implicit.push_back(
+      Figures(source->GetOutput(), centre, std::chrono::duration<double>(Clock::now() - start).count()));
+
+    const auto m = TraceMeshPatch(
+      image, iso, centre, radius, nvv, tracing, { StreamlineFamily::Maximum, StreamlineFamily::Minimum });
+    mesh.push_back(Figures(m.Streamlines, centre, m.ExtractSeconds + m.CurvatureSeconds + m.TraceSeconds));
+    extract += m.ExtractSeconds;
+    curvature += m.CurvatureSeconds;
+    trace += m.TraceSeconds;
+    triangles += static_cast<double>(m.Triangles);
+  }
+
+  const double n = static_cast<double>(centres.size());
+  const auto   mean = [&](const std::vector<PatchFigures> & v, double PatchFigures::*field) {
+    double s = 0.0;
+    for (const auto & f : v)
+    {
+      s += f.*field;
+    }
+    return s / n;
+  };
+  char line[256];
+  std::cout << "Table 1 (paper 4.3): lines of curvature per patch (radius " << radius << " mm, both families), "
+            << centres.size() << " patches\n";
+  std::snprintf(
+    line, sizeof(line), "%-30s %14s %14s %14s %14s\n", "", "triangle mesh", "iso-surface", "paper: mesh", "paper: iso");
+  std::cout << line;
+  std::snprintf(line,
+                sizeof(line),
+                "%-30s %14.1f %14.1f %14.1f %14.1f\n",
+                "average number of streamlines",
+                mean(mesh, &PatchFigures::Streamlines),
+                mean(implicit, &PatchFigures::Streamlines),
+                43.3,
+                41.2);
+  std::cout << line;
+  std::snprintf(line,
+                sizeof(line),
+                "%-30s %14.0f %14.0f %14.0f %14.0f\n",
+                "average number of points",
+                mean(mesh, &PatchFigures::Points),
+                mean(implicit, &PatchFigures::Points),
+                1781.0,
+                1072.0);
+  std::cout << line;
+  std::snprintf(line,
+                sizeof(line),
+                "%-30s %14.3f %14.3f %14.2f %14.2f\n",
+                "average computation time (s)",
+                mean(mesh, &PatchFigures::Seconds),
+                mean(implicit, &PatchFigures::Seconds),
+                6.60,
+                3.78);
+  std::cout << line;
+  std::snprintf(line,
+                sizeof(line),
+                "%-30s %14.1f %14.1f\n",
+                "closed streamlines",
+                mean(mesh, &PatchFigures::Closed),
+                mean(implicit, &PatchFigures::Closed));
+  std::cout << line;
+  std::snprintf(line,
+                sizeof(line),
+                "mesh time per patch: flying edges %.3f s, NVV %.3f s, tracing %.3f s; %.0f triangles per patch\n",
+                extract / n,
+                curvature / n,
+                trace / n,
+                triangles / n);
+  std::cout << line;
+  std::cout << "paper: 2.6 GHz Pentium 4, curvature estimation excluded (preprocessing); here: everything from the "
+               "volume, one thread per patch\n";
+
+  if (cli.Has("out") && !cli.Get("out").empty())
+  {
+    AtomicFileWriter writer(cli.Get("out"));
+    {
+      std::ofstream out(writer.GetTemporaryPath());
+      out << "id,x,y,z,surface,streamlines,points,closed,seconds,winding_angle,mean_radius\n";
+      out.precision(10);
+      for (std::size_t i = 0; i < centres.size(); ++i)
+      {
+        for (const auto * which : { &mesh, &implicit })
+        {
+          const PatchFigures & f = (*which)[i];
+          out << i << "," << centres[i][0] << "," << centres[i][1] << "," << centres[i][2] << ","
+              << (which == &mesh ? "mesh" : "implicit") << "," << f.Streamlines << "," << f.Points << "," << f.Closed
+              << "," << f.Seconds << "," << f.WindingAngle << "," << f.MeanRadius << "\n";
+        }
+      }
+      if (!out)
+      {
+        throw std::runtime_error("cannot write " + cli.Get("out"));
+      }
+    }
+    writer.Commit();
+  }
+  return 0;
+}
+
+} // namespace polypcad
