@@ -36,7 +36,9 @@ configure_file(linesofcurvature/__init__.py ${LOC_PYTHON_PACKAGE_DIR}/__init__.p
 
 set(LinesOfCurvature_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages"
   CACHE STRING "Where the linesofcurvature package is installed, relative to the prefix")
-set_target_properties(_linesofcurvature PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+# Relative RPATH: the installed module finds the installed libLinesOfCurvature whatever the prefix.
+file(RELATIVE_PATH _loc_rpath /prefix/${LinesOfCurvature_PYTHON_INSTALL_DIR}/linesofcurvature /prefix/${CMAKE_INSTALL_LIBDIR})
+set_target_properties(_linesofcurvature PROPERTIES INSTALL_RPATH "$ORIGIN/${_loc_rpath}")
 install(TARGETS _linesofcurvature LIBRARY DESTINATION ${LinesOfCurvature_PYTHON_INSTALL_DIR}/linesofcurvature)
 install(FILES linesofcurvature/__init__.py DESTINATION ${LinesOfCurvature_PYTHON_INSTALL_DIR}/linesofcurvature)
 
@@ -54,6 +56,12 @@ if(BUILD_TESTING)
     COMMAND ${Python_EXECUTABLE} -m unittest discover -v -s ${CMAKE_CURRENT_SOURCE_DIR}/tests -p "test_*.py")
   itk_add_test(NAME pythonReadmeExample
     COMMAND ${Python_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/README-example.py)
+  # The installed package: installed into a fresh prefix, imported from there (not from the build tree).
+  itk_add_test(NAME pythonInstalledPackage
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-test
+      -DPYTHON=${Python_EXECUTABLE} -DPACKAGE_DIR=${LinesOfCurvature_PYTHON_INSTALL_DIR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install-check.cmake)
   set_tests_properties(pythonLinesOfCurvature pythonReadmeExample PROPERTIES
     ENVIRONMENT "${_loc_python_env}" LABELS python)
+  set_tests_properties(pythonInstalledPackage PROPERTIES LABELS python)
 endif()
