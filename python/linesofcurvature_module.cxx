@@ -26,6 +26,7 @@
 #include "itkLinesOfCurvatureJson.h"
 #include "itkPolypCadPipeline.h"
 #include "itkPolypCandidateFeatureCalculator.h"
+#include "itkPrincipalCurvatureImageFilter.h"
 #include "itkVolumeGeometryFromImage.h"
 #include "itkMetaDataObject.h"
 
@@ -300,6 +301,78 @@ Curvature(const FloatArray &          voxels,
   out["e2"] = e2;
   out["normal"] = normal;
   out["status_code"] = code;
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// per-voxel curvature (PrincipalCurvatureImageFilter, §4.2.1)
+
+/** A [z, y, x, components] copy of an ITK image of vectors (or [z, y, x] of scalars). */
+template <typename TImage, typename TValue>
+py::array_t<TValue>
+ImageToArray(const TImage * image, std::size_t components)
+{
+  const auto               size = image->GetBufferedRegion().GetSize();
+  std::vector<py::ssize_t> shape{ static_cast<py::ssize_t>(size[2]),
+                                  static_cast<py::ssize_t>(size[1]),
+                                  static_cast<py::ssize_t>(size[0]) };
+  if (components > 1)
+  {
+    shape.push_back(static_cast<py::ssize_t>(components));
+  }
+  py::array_t<TValue> out(shape);
+  std::memcpy(out.mutable_data(), image->GetBufferPointer(), out.size() * sizeof(TValue));
+  return out;
+}
+
+py::dict
+CurvatureImage(const FloatArray &          voxels,
+               const std::vector<double> & spacing,
+               const std::vector<double> & origin,
+               const std::vector<double> & direction,
+               double                      sigma,
+               bool                        narrowBand,
+               double                      iso,
+               unsigned int                bandRadius,
+               bool                        directions,
+               bool                        normals)
+{
+  using FilterType = itk::PrincipalCurvatureImageFilter<ImageType>;
+  RequirePositive(sigma, "sigma");
+  RequireFinite(iso, "iso");
+  if (bandRadius > 16)
+  {
+    Bad("band_radius: expected 0..16 voxels");
+  }
+  const auto image = MakeImage(voxels, spacing, origin, direction);
+  auto       filter = FilterType::New();
+  filter->SetInput(image);
+  filter->SetSigma(sigma);
+  filter->SetUseNarrowBand(narrowBand);
+  filter->SetIsoValue(iso);
+  filter->SetBandRadius(bandRadius);
+  filter->SetComputeDirections(directions);
+  filter->SetComputeNormals(normals);
+  {
+    py::gil_scoped_release release;
+    filter->Update();
+  }
+  // k1, k2 interleaved per voxel: split into two [z, y, x] arrays.
+  const auto k = ImageToArray<FilterType::OutputImageType, float>(filter->GetOutput(), 2);
+  py::dict   out;
+  out["k1"] = k[py::make_tuple(py::ellipsis(), 0)].attr("copy")();
+  out["k2"] = k[py::make_tuple(py::ellipsis(), 1)].attr("copy")();
+  if (directions)
+  {
+    out["e1"] = ImageToArray<FilterType::DirectionImageType, float>(filter->GetMaximumDirectionOutput(), 3);
+    out["e2"] = ImageToArray<FilterType::DirectionImageType, float>(filter->GetMinimumDirectionOutput(), 3);
+  }
+  if (normals)
+  {
+    out["normal"] = ImageToArray<FilterType::DirectionImageType, float>(filter->GetNormalOutput(), 3);
+  }
+  out["status_code"] = ImageToArray<FilterType::StatusImageType, std::uint8_t>(filter->GetStatusOutput(), 1);
+  out["computed_voxels"] = filter->GetNumberOfComputedVoxels();
   return out;
 }
 
@@ -830,6 +903,18 @@ PYBIND11_MODULE(_linesofcurvature, m)
         py::arg("interpolation"),
         py::arg("project"),
         py::arg("search"));
+  m.def("curvature_image",
+        &CurvatureImage,
+        py::arg("array"),
+        py::arg("spacing"),
+        py::arg("origin"),
+        py::arg("direction"),
+        py::arg("sigma"),
+        py::arg("narrow_band"),
+        py::arg("iso"),
+        py::arg("band_radius"),
+        py::arg("directions"),
+        py::arg("normals"));
   m.def("streamlines",
         &Streamlines,
         py::arg("array"),

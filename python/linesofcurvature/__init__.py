@@ -29,6 +29,7 @@ __all__ = [
     "Volume",
     "as_volume",
     "curvature",
+    "curvature_image",
     "streamlines",
     "candidate_features",
     "phantom",
@@ -167,6 +168,32 @@ def curvature(volume, points, sigma=2.0, iso=-650.0, interpolation="linear", pro
     return out
 
 
+def curvature_image(volume, sigma=2.0, narrow_band=False, iso=-650.0, band_radius=1, directions=True, normals=False, **geometry):
+    """Principal curvatures and directions at every voxel (``PrincipalCurvatureImageFilter``, paper 4.2.1).
+
+    Parameters
+    ----------
+    volume : Volume, itk.Image or [z, y, x] array
+    sigma : Gaussian scale, mm, > 0 (default 2.0)
+    narrow_band : compute only within ``band_radius`` voxels (0..16, default 1) of a crossing of ``iso``
+        (default -650 HU) between face neighbours; other voxels get zeros and status ``"outside"``
+        (default False: the whole volume, through ITK's recursive Gaussian filters)
+    directions : also return e1, e2 (default True);  normals : also return N (default False)
+
+    Returns
+    -------
+    dict: ``k1``, ``k2`` [z, y, x] float32 in 1/mm; ``e1``, ``e2`` (and ``normal``) [z, y, x, 3] float32
+    (x, y, z components, LPS); ``status_code`` [z, y, x] uint8 indexing :data:`STATUS_NAMES`;
+    ``computed_voxels``.
+    """
+    if not 0 <= int(band_radius) <= 16:
+        raise ValueError("band_radius: expected 0..16 voxels, got %r" % (band_radius,))
+    v = as_volume(volume, **geometry)
+    return _core.curvature_image(
+        *v._core_args(), float(sigma), bool(narrow_band), float(iso), int(band_radius), bool(directions), bool(normals)
+    )
+
+
 class StreamlineList(list):
     """A list of streamline dicts plus ``summaries``: per traced family (``"max"``, ``"min"``) a dict with
     ``seeds_tried``, ``seeds_rejected``, ``seeds_degenerate``, ``reached_maximum_streamlines``,
@@ -211,6 +238,8 @@ def streamlines(
     ``forward_stop`` (why each end ended: ``"left-patch"``, ``"too-close"``, ``"closed"``, ...).  A centre
     far from any surface gives an empty list whose ``summaries`` say why.
     """
+    if int(maximum_streamlines) < 1:
+        raise ValueError("maximum_streamlines: expected at least 1, got %r" % (maximum_streamlines,))
     v = as_volume(volume, **geometry)
     out = _core.streamlines(
         *v._core_args(),
@@ -248,6 +277,8 @@ def candidate_features(
     rad, ``mean_radius_mm``, ``hyperbolic_percentage``, ...; pre-detection figures are 0 here), plus
     ``closed`` (bool), ``best_streamline`` (index into ``lines``, -1 when none is selected), ``selected``
     (indices) and ``arc_length_mm``."""
+    if int(number_selected) < 1:
+        raise ValueError("number_selected: expected 1..1000, got %r" % (number_selected,))
     return _core.candidate_features(
         list(lines),
         list(_triple(center, "center")),
@@ -283,6 +314,8 @@ def phantom(
     ``size`` in voxels and ``spacing`` in mm are (x, y, z); the returned array is [z, y, x].  The same
     seed gives the same volume.  Returns ``(volume, truth)``: a :class:`Volume` in HU and the truth dict
     (polyps with centre, diameter, shape; mimics; folds) as ``polyp-cad phantom`` writes truth.json."""
+    if int(seed) < 0 or min(int(polyps), int(stool_balls), int(bumps)) < 0:
+        raise ValueError("phantom: seed and counts must be >= 0")
     d = _core.phantom(
         int(seed),
         [float(n) for n in _triple(size, "size")],

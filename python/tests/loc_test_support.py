@@ -21,14 +21,48 @@ def torus_phi(p):
     return np.hypot(np.hypot(p[..., 0], p[..., 1]) - R_RING, p[..., 2]) - R_TUBE
 
 
-def render_torus(spacing=(1.0, 1.0, 1.0), origin=ORIGIN, direction=np.eye(3), shape=SHAPE_ZYX, edge=1.0):
-    """The torus as a [z, y, x] float32 array, rendered the way the C++ tests render it."""
+class NormalNoise:
+    """The C++ tests' deterministic standard normal numbers (test/itkAnalyticVolumes.h): xorshift64* and
+    Box-Muller, here with Python integers masked to 64 bits."""
+
+    MASK = (1 << 64) - 1
+    MULTIPLIER = 2685821657736338717
+
+    def __init__(self, seed):
+        self.state = (seed * self.MULTIPLIER + 1) & self.MASK
+        self.spare = None
+
+    def bits(self):
+        s = self.state
+        s ^= s >> 12
+        s ^= (s << 25) & self.MASK
+        s ^= s >> 27
+        self.state = s
+        return (s * self.MULTIPLIER) & self.MASK
+
+    def next(self):
+        if self.spare is not None:
+            value, self.spare = self.spare, None
+            return value
+        u1 = ((self.bits() >> 11) + 0.5) / 9007199254740992.0
+        u2 = ((self.bits() >> 11) + 0.5) / 9007199254740992.0
+        m = math.sqrt(-2.0 * math.log(u1))
+        self.spare = m * math.sin(2.0 * 3.14159265358979323846 * u2)
+        return m * math.cos(2.0 * 3.14159265358979323846 * u2)
+
+
+def render_torus(spacing=(1.0, 1.0, 1.0), origin=ORIGIN, direction=np.eye(3), shape=SHAPE_ZYX, edge=1.0, noise=0.0, seed=1):
+    """The torus as a [z, y, x] float32 array, rendered the way the C++ tests render it (the same voxels,
+    noise included: one normal number per voxel in buffer order)."""
     k, j, i = np.meshgrid(*(np.arange(n, dtype=float) for n in shape), indexing="ij")
     index = np.stack([i, j, k], axis=-1) * np.asarray(spacing)
     points = np.asarray(origin) + index @ np.asarray(direction, dtype=float).T
     phi = torus_phi(points)
     erfc = np.frompyfunc(math.erfc, 1, 1)
     values = -1000.0 + 1000.0 * 0.5 * erfc(phi / (math.sqrt(2.0) * edge)).astype(float)
+    if noise > 0.0:
+        random = NormalNoise(seed)
+        values = values + noise * np.array([random.next() for _ in range(values.size)]).reshape(values.shape)
     return values.astype(np.float32)
 
 

@@ -93,6 +93,69 @@ class TorusAccuracy(unittest.TestCase):
         self.assertEqual(float(flat["k1"][0]), 0.0)
 
 
+def voxel_errors(result, array_shape, origin=T.ORIGIN):
+    """The C++ filter test's measure (test/itkPrincipalCurvatureImageFilterGTest.cxx): voxels within 0.5 mm of the
+    true surface and 6 voxels clear of the volume's edges, against the level set of phi through each voxel."""
+    k, j, i = np.meshgrid(*(np.arange(n) for n in array_shape), indexing="ij")
+    p = np.stack([i, j, k], axis=-1).astype(float) + np.asarray(origin)
+    phi = T.torus_phi(p)
+    index = np.stack([i, j, k], axis=-1)
+    size = np.array(array_shape[::-1])
+    inner = np.all((index >= 6) & (index <= size - 7), axis=-1)
+    use = (np.abs(phi) <= 0.5) & inner
+    assert np.all(result["status_code"][use] != 1), "voxels near the surface outside the band"
+    x, y, z = p[use][:, 0], p[use][:, 1], p[use][:, 2]
+    rho = np.hypot(x, y)
+    tube = np.hypot(rho - T.R_RING, z)
+    cos_theta = (rho - T.R_RING) / tube
+    k1, k2 = 1.0 / tube, cos_theta / (T.R_RING + tube * cos_theta)
+    e2 = np.stack([-y / rho, x / rho, np.zeros_like(x)], axis=1)
+    n = np.stack([cos_theta * x / rho, cos_theta * y / rho, z / tube], axis=1)
+    e1 = np.cross(n, e2)
+    got = result["e1"][use].astype(float)
+    cosine = np.abs(np.sum(got * e1, axis=1)) / (np.linalg.norm(got, axis=1) * np.linalg.norm(e1, axis=1))
+    angle = np.degrees(np.arccos(np.minimum(1.0, cosine)))
+    return (
+        float(np.mean(np.abs(result["k1"][use] - k1) / k1)),
+        float(np.mean(np.abs(result["k2"][use] - k2) / k1)),
+        float(np.mean(angle)),
+        int(use.sum()),
+    )
+
+
+class TorusVoxelAccuracy(unittest.TestCase):
+    """The per-voxel filter's torus figures of the C++ tests, whole volume and narrow band."""
+
+    def test_noise_free_sigma_one(self):
+        # C++ (README): whole volume 0.32 % / 0.063 % / 0.108 deg, narrow band 0.25 % / 0.065 % / 0.109 deg.
+        array = T.render_torus()
+        for band in (False, True):
+            r = loc.curvature_image(array, sigma=1.0, narrow_band=band, iso=-500.0, origin=T.ORIGIN)
+            k1, k2, angle, count = voxel_errors(r, array.shape)
+            print("\n%s torus sigma 1 (Python): k1 %.3f %%, k2 %.3f %%, e1 %.3f deg over %d voxels"
+                  % ("narrow band" if band else "whole volume", 100 * k1, 100 * k2, angle, count))
+            self.assertGreater(count, 1000)
+            self.assertLessEqual(k1, 0.005)
+            self.assertLessEqual(k2, 0.002)
+            self.assertLessEqual(angle, 0.3)
+            if band:
+                self.assertLess(r["computed_voxels"], array.size / 2)
+                self.assertTrue(np.all(r["k1"][r["status_code"] == 1] == 0.0))
+
+    def test_noisy_sigma_two(self):
+        # C++ (README): white noise 50 (1/20 of the contrast), sigma 2 mm: 2.55 % / 1.03 deg whole volume,
+        # 2.53 % / 1.03 deg narrow band (band radius 2); bars 3 %, 1.2 deg.  The noise is the C++ tests' own.
+        array = T.render_torus(noise=50.0, seed=7)
+        for band in (False, True):
+            r = loc.curvature_image(array, sigma=2.0, narrow_band=band, iso=-500.0, band_radius=2, origin=T.ORIGIN)
+            k1, _, angle, count = voxel_errors(r, array.shape)
+            print("\n%s noisy torus sigma 2 (Python): k1 %.3f %%, e1 %.3f deg over %d voxels"
+                  % ("narrow band" if band else "whole volume", 100 * k1, angle, count))
+            self.assertGreater(count, 1000)
+            self.assertLessEqual(k1, 0.03)
+            self.assertLessEqual(angle, 1.2)
+
+
 class Geometry(unittest.TestCase):
     """Spacing, origin and direction cosines are honoured: a rotated, anisotropic grid of the same torus gives
     the same curvatures at the same physical points."""
