@@ -219,14 +219,18 @@ class Geometry(unittest.TestCase):
 
 class GilReleased(unittest.TestCase):
     def test_other_threads_run_while_cpp_computes(self):
+        # The worker calls into C++ until 0.3 s have passed; the main thread ticks meanwhile.  With the GIL held
+        # during the C++ part no tick could fall inside a call.
         array = T.render_torus()
-        points = np.tile(surface_grid(), (200, 1))
-        window = {}
+        points = np.tile(surface_grid(), (100, 1))
+        windows = []
 
         def work():
-            window["start"] = time.perf_counter()
-            loc.curvature(array, points, sigma=2.0, origin=T.ORIGIN, interpolation="cubic")
-            window["end"] = time.perf_counter()
+            begin = time.perf_counter()
+            while time.perf_counter() - begin < 0.3:
+                start = time.perf_counter()
+                loc.curvature(array, points, sigma=2.0, origin=T.ORIGIN, interpolation="cubic")
+                windows.append((start, time.perf_counter()))
 
         ticks = []
         worker = threading.Thread(target=work)
@@ -235,10 +239,9 @@ class GilReleased(unittest.TestCase):
             ticks.append(time.perf_counter())
             time.sleep(0.001)
         worker.join()
-        inside = [t for t in ticks if window["start"] + 0.02 < t < window["end"] - 0.02]
-        duration = window["end"] - window["start"]
-        print("\nC++ call %.3f s, %d ticks of the main thread during it" % (duration, len(inside)))
-        self.assertGreater(duration, 0.1)  # long enough for the check to mean something
+        inside = [t for t in ticks if any(a + 0.005 < t < b - 0.005 for a, b in windows)]
+        busy = sum(b - a for a, b in windows)
+        print("\n%d C++ calls, %.3f s, %d ticks of the main thread during them" % (len(windows), busy, len(inside)))
         self.assertGreater(len(inside), 10)
 
 
