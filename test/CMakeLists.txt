@@ -69,4 +69,17 @@ if(TARGET PolypCadMesh)
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh.sh $<TARGET_FILE:polyp-cad>
         $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-mesh)
   endif()
+  # Run by hand: NVV beside CGAL's jet fitting on the same torus mesh; the cohort summary of compare runs.
+  find_package(CGAL QUIET)
+  find_package(Eigen3 QUIET NO_MODULE)
+  if(CGAL_FOUND AND TARGET Eigen3::Eigen)
+    # CGAL (with the system Eigen) in a library of its own: ITK's own Eigen must not meet it in one file.
+    add_library(itkMeshJetFitting STATIC itkMeshJetFitting.cxx)
+    target_link_libraries(itkMeshJetFitting PRIVATE CGAL::CGAL Eigen3::Eigen)
+    target_compile_definitions(itkMeshJetFitting PRIVATE CGAL_EIGEN3_ENABLED)
+    add_executable(itkMeshCurvatureBenchmark itkMeshCurvatureBenchmark.cxx)
+    target_link_libraries(itkMeshCurvatureBenchmark ${LinesOfCurvature-Test_LIBRARIES} PolypCadMesh itkMeshJetFitting)
+  endif()
+  add_executable(itkMeshCohortComparison itkMeshCohortComparison.cxx)
+  target_link_libraries(itkMeshCohortComparison ${LinesOfCurvature-Test_LIBRARIES})
 endif()

@@ -16,6 +16,7 @@
 #include "itkCurvatureStreamlineSource.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkPolypCandidateFeatureCalculator.h"
+#include "itkPolypStudy.h"
 
 #include <chrono>
 #include <cmath>
@@ -100,7 +101,18 @@ RunCompare(const std::vector<std::string> & arguments)
   {
     throw UsageError("--centers: the file has no points");
   }
-  const auto image = ReadVolume(cli);
+  const auto        image = ReadVolume(cli);
+  std::vector<long> polyp(centres.size(), -1);
+  if (cli.Has("truth") && !cli.Get("truth").empty())
+  {
+    const ScanTruth truth = ReadScanTruth(cli.Get("truth"));
+    CheckTruthMatchesScan(truth, image, cli.Get("truth"));
+    for (std::size_t i = 0; i < centres.size(); ++i)
+    {
+      const long match = MatchPolyp(centres[i], truth);
+      polyp[i] = match < 0 ? -1 : truth.Polyps[static_cast<std::size_t>(match)].Id;
+    }
+  }
 
   const auto & sp = image->GetSpacing();
   auto tracing = CurvatureLineTracerParameters::Defaults(std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]));
@@ -204,7 +216,7 @@ RunCompare(const std::vector<std::string> & arguments)
     AtomicFileWriter writer(cli.Get("out"));
     {
       std::ofstream out(writer.GetTemporaryPath());
-      out << "id,x,y,z,surface,streamlines,points,closed,seconds,winding_angle,mean_radius\n";
+      out << "id,x,y,z,surface,streamlines,points,closed,seconds,winding_angle,mean_radius,polyp\n";
       out.precision(10);
       for (std::size_t i = 0; i < centres.size(); ++i)
       {
@@ -213,7 +225,7 @@ RunCompare(const std::vector<std::string> & arguments)
           const PatchFigures & f = (*which)[i];
           out << i << "," << centres[i][0] << "," << centres[i][1] << "," << centres[i][2] << ","
               << (which == &mesh ? "mesh" : "implicit") << "," << f.Streamlines << "," << f.Points << "," << f.Closed
-              << "," << f.Seconds << "," << f.WindingAngle << "," << f.MeanRadius << "\n";
+              << "," << f.Seconds << "," << f.WindingAngle << "," << f.MeanRadius << "," << polyp[i] << "\n";
         }
       }
       if (!out)
