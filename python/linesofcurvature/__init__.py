@@ -20,6 +20,7 @@ Conventions
 """
 
 import json as _json
+import os as _os
 
 import numpy as _np
 
@@ -69,11 +70,6 @@ class Volume:
     @property
     def shape(self):
         return self.array.shape
-
-    def index_to_point(self, index):
-        """Physical point (x, y, z) mm of a continuous index (i, j, k) -- note: (x, y, z) order, not [z, y, x]."""
-        index = _np.asarray(index, dtype=float)
-        return _np.asarray(self.origin) + (self.direction @ (index * _np.asarray(self.spacing)).T).T
 
     def _core_args(self):
         return self.array, list(self.spacing), list(self.origin), list(self.direction.ravel())
@@ -335,13 +331,13 @@ def phantom(
 def read_volume(path, series=""):
     """Reads a volume file ITK reads (.nrrd, .mha, .nii, ...) or a DICOM folder (the CT series with the most
     slices, or ``series``) as a :class:`Volume` in HU; ``volume.log`` lists the decisions taken."""
-    return _volume_from_core(_core.read_volume(str(path), str(series)))
+    return _volume_from_core(_core.read_volume(_os.fsdecode(path), str(series)))
 
 
 def write_volume(volume, path, **geometry):
     """Writes a volume (float) to a file ITK writes (.nrrd, .mha, .nii, ...)."""
     v = as_volume(volume, **geometry)
-    _core.write_volume(*v._core_args(), str(path))
+    _core.write_volume(*v._core_args(), _os.fsdecode(path))
 
 
 def detect(
@@ -380,8 +376,6 @@ def detect(
         raise ValueError("threads: expected 0 (all cores) or a positive number")
     options = (scoring, t, float(sigma), float(iso), interpolation, integrator, int(threads), model_text, bool(streamlines))
     if isinstance(source, (str, bytes)) or hasattr(source, "__fspath__"):
-        import os
-
-        return _core.detect_path(os.fsdecode(source), str(series), *options)
+        return _core.detect_path(_os.fsdecode(source), str(series), *options)
     v = as_volume(source, **geometry)
     return _core.detect_array(*v._core_args(), *options)

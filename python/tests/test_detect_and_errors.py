@@ -3,6 +3,7 @@ input: ValueError / RuntimeError with a useful message, never a crash."""
 
 import json
 import os
+import pathlib
 import subprocess
 import sys
 import textwrap
@@ -39,7 +40,7 @@ class PhantomAndDetect(unittest.TestCase):
             check=True,
             capture_output=True,
         )
-        cli = loc.read_volume(os.path.join(out, "volume.nrrd"))
+        cli = loc.read_volume(pathlib.Path(out) / "volume.nrrd")  # path-like accepted
         self.assertEqual(self.volume.shape, (SIZE[2], SIZE[1], SIZE[0]))  # [z, y, x]
         np.testing.assert_array_equal(cli.array, self.volume.array)
         np.testing.assert_allclose(cli.spacing, self.volume.spacing)
