@@ -48,6 +48,8 @@ RunDetect(const std::vector<std::string> & arguments);
 int
 RunStudy(const std::vector<std::string> & arguments);
 int
+RunRender(const std::vector<std::string> & arguments);
+int
 RunCompare(const std::vector<std::string> & arguments);
 
 /** Declares --image IMG, --dicom DIR and --series UID on a command. */

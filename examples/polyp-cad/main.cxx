@@ -26,6 +26,7 @@ Commands()
     { "candidates", RunCandidates, "colon lumen and polyp candidates by shape index and curvedness (CSV)" },
     { "detect", RunDetect, "the whole CAD on one scan: candidates, lines of curvature, features, scores, marks" },
     { "study", RunStudy, "the paper's 6.1 evaluation and FROC over a cohort of scans with ground truth" },
+    { "render", RunRender, "an off-screen rendering of a patch: shaded wall, lines of curvature as tubes (PNG)" },
     { "compare", RunCompare, "paper Table 1: lines of curvature per patch, triangle mesh (NVV) vs iso-surface" },
   };
   return table;
