@@ -35,6 +35,12 @@ if(TARGET polyp-cad)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/phantom.sh $<TARGET_FILE:polyp-cad> ${CMAKE_CURRENT_BINARY_DIR}/cli-phantom)
 endif()
 
+# Renderings (issue 7): polyp-cad render on a phantom patch, headless (a private Xvfb), image checked.
+if(TARGET polyp-cad)
+  itk_add_test(NAME polypCadRenderCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render.sh $<TARGET_FILE:polyp-cad> ${CMAKE_CURRENT_BINARY_DIR}/cli-render)
+endif()
+
 # Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
 add_executable(itkPrincipalCurvatureBenchmark itkPrincipalCurvatureBenchmark.cxx)
 target_link_libraries(itkPrincipalCurvatureBenchmark ${LinesOfCurvature-Test_LIBRARIES})
