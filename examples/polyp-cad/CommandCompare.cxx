@@ -86,7 +86,11 @@ RunCompare(const std::vector<std::string> & arguments)
   cli.AddOption("out",
                 "PATCHES.csv",
                 "per patch and surface: id,x,y,z,surface,streamlines,points,closed,seconds,"
-                "winding_angle,mean_radius");
+                "winding_angle,mean_radius,polyp");
+  cli.AddOption("truth",
+                "TRUTH.json",
+                "ground truth (polyp-cad phantom): the CSV's polyp column names the polyp a centre detects (within\n"
+                "its diameter), -1 for a false candidate");
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();

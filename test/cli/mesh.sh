@@ -45,6 +45,8 @@ expect_error "compare without centres" 2 "centers" "$cad" compare --image torus.
 printf 'x,y,z\n' > none.csv
 expect_error "compare with no centres" 2 "no points" "$cad" compare --image torus.nrrd --centers none.csv
 expect_error "compare, missing file" 1 "cannot open" "$cad" compare --image torus.nrrd --centers nothere.csv
+expect_error "compare, missing truth" 1 "nothere.json" "$cad" compare --image torus.nrrd --centers centres.csv \
+  --truth nothere.json --out never.csv
 check "compare leaves no csv on error" "$([ "$(ls | grep -c patches)" -eq 1 ]; echo $?)"
 
 cli_finish "mesh cli"
