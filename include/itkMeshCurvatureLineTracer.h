@@ -81,7 +81,7 @@ struct MeshLocation
  * iso-surface tracer, fallback candidates on rings of radius MaximumSpacing, 2 MaximumSpacing, ... (up to
  * 8 MaximumSpacing or the patch radius) around the first initial seed are used when the queue runs empty.
  *
- * Every loop is bounded (steps per half, crossings per step, streamlines per family, two candidates per
+ * Every loop is bounded (steps per half, crossings per walk, streamlines per family, two candidates per
  * point).  The tracer is read-only after construction: several families may be traced concurrently; each
  * call is sequential and deterministic. */
 class LinesOfCurvature_EXPORT MeshCurvatureLineTracer

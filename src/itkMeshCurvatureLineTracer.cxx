@@ -30,6 +30,8 @@ constexpr double Infinity = std::numeric_limits<double>::infinity();
 /** Moves shorter than this (mm) across a triangle count as crossing an edge in place. */
 constexpr double       TinyMove = 1e-6;
 constexpr unsigned int MaximumZeroCrossings = 16;
+/** Bound on the triangles one walk may cross (a seed placement walks at most a few mm). */
+constexpr unsigned int MaximumCrossings = 100000;
 
 Vec3
 V(const std::array<double, 3> & p)
@@ -101,8 +103,12 @@ public:
   {
     double       remaining = length;
     unsigned int inPlace = 0;
-    for (;;)
+    for (unsigned int crossings = 0;; ++crossings)
     {
+      if (crossings > MaximumCrossings)
+      {
+        return WalkEnd::Stalled;
+      }
       const auto t = static_cast<std::size_t>(l.Triangle);
       if (m_Mesh.IsDegenerate(t))
       {
