@@ -165,6 +165,55 @@ TEST(NormalVectorVoting, SameForAnyThreadCount)
   }
 }
 
+TEST(MeshBridge, ObliqueAnisotropicGridAndPatch)
+{
+  // A sphere of radius 8 mm on 0.77 x 0.77 x 1.6 mm voxels with rotated direction cosines; a 6 mm patch.
+  const T::Point3 c{ { 2.0, -1.0, 3.0 } };
+  const T::Shape  sphere = T::Sphere(c, 8.0);
+  T::Grid         grid;
+  grid.Size = { { 40, 40, 22 } };
+  grid.Spacing = { { 0.77, 0.77, 1.6 } };
+  const double a = 0.5, ca = std::cos(a), sa = std::sin(a);
+  grid.Direction = { { ca, -sa, 0.0, sa, ca, 0.0, 0.0, 0.0, 1.0 } };
+  // Origin so that the grid's centre is the sphere's centre.
+  const double half[3] = { 0.5 * 39 * 0.77, 0.5 * 39 * 0.77, 0.5 * 21 * 1.6 };
+  grid.Origin = { { c[0] - (ca * half[0] - sa * half[1]), c[1] - (sa * half[0] + ca * half[1]), c[2] - half[2] } };
+  const auto      image = T::Render(sphere, grid, 1.5); // an edge wide enough for linear steps of 1.6 mm
+  const T::Point3 top{ { c[0], c[1], c[2] + 8.0 } };
+  const auto      mesh = polypcad::ExtractIsoSurfaceMesh(image, -500.0, top, 6.0, 0.0);
+  ASSERT_GT(mesh.GetNumberOfTriangles(), 100u);
+  double      worst = 0.0;
+  std::size_t outward = 0;
+  for (std::size_t v = 0; v < mesh.GetNumberOfVertices(); ++v)
+  {
+    worst = std::max(worst, std::abs(sphere.Phi(mesh.GetVertex(v))));
+  }
+  for (std::size_t t = 0; t < mesh.GetNumberOfTriangles(); ++t)
+  {
+    const auto   x = mesh.GetTriangleCentroid(t);
+    const auto & n = mesh.GetTriangleNormal(t);
+    outward += (x[0] - c[0]) * n[0] + (x[1] - c[1]) * n[1] + (x[2] - c[2]) * n[2] > 0.0 ? 1 : 0;
+    // Only the patch's box: every triangle near the top of the sphere.
+    EXPECT_GT(x[2] - c[2], 0.0);
+  }
+  EXPECT_LT(worst, 0.1); // vertices on the true surface (linear interpolation along voxel edges)
+  EXPECT_EQ(outward, mesh.GetNumberOfTriangles()); // normals into the air
+  const auto  g = ComputeNormalVectorVotingCurvature(mesh, {});
+  double      sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t v = 0; v < mesh.GetNumberOfVertices(); ++v)
+  {
+    const auto & x = mesh.GetVertex(v);
+    if (std::hypot(x[0] - top[0], x[1] - top[1], x[2] - top[2]) < 3.0 && g[v].Status != GeometryStatus::Flat)
+    {
+      sum += 0.5 * (g[v].K1 + g[v].K2);
+      ++n;
+    }
+  }
+  ASSERT_GT(n, 10u);
+  EXPECT_NEAR(sum / n, 1.0 / 8.0, 0.05 / 8.0); // mean curvature of the cap within 5 %
+}
+
 TEST(TriangleSurfaceMesh, BadMeshesAreReported)
 {
   using P = TriangleSurfaceMesh::PointType;
