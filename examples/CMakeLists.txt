@@ -32,11 +32,12 @@ target_link_libraries(polyp-cad PRIVATE PolypCadMesh)
 # Renderings (render, detect --render, study figures): VTK through X (Debian's VTK 9.1 has no OSMesa or EGL).
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonTransforms FiltersCore FiltersGeneral
   FiltersSources IOImage IOXML RenderingCore RenderingOpenGL2 RenderingFreeType RenderingContext2D
-  RenderingContextOpenGL2 ChartsCore ViewsContext2D)
+  RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle)
 find_package(X11 REQUIRED)
 add_library(PolypCadRender STATIC
   polyp-cad/RenderPatch.cxx
   polyp-cad/RenderDisplay.cxx
+  polyp-cad/RenderReport.cxx
   )
 target_link_libraries(PolypCadRender PUBLIC PolypCadCli LinesOfCurvature PRIVATE ${VTK_LIBRARIES} X11::X11)
 vtk_module_autoinit(TARGETS PolypCadRender MODULES ${VTK_LIBRARIES})

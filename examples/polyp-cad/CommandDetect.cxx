@@ -13,6 +13,7 @@
 #include "Commands.h"
 #include "DetectSupport.h"
 #include "Progress.h"
+#include "RenderReport.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkLinesOfCurvatureJson.h"
 #include "itkMetaDataObject.h"
@@ -113,6 +114,7 @@ AddDetectOptions(CommandLine & cli)
   cli.AddOption("interpolation", "linear|cubic", "interpolation while tracing", "linear");
   cli.AddOption("integrator", "euler|rk2|rk4", "streamline integrator", "euler");
   cli.AddFlag("quiet", "no progress on standard error");
+  AddRenderOption(cli);
 }
 
 DetectSettings
@@ -154,6 +156,7 @@ ReadDetectOptions(const CommandLine & cli)
     }
   }
   settings.Quiet = cli.Has("quiet");
+  settings.Render = ReadRenderOption(cli);
   return settings;
 }
 
@@ -295,6 +298,10 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   seconds.Set("total", Number(result.Timings.Total));
   summary.Set("seconds", seconds);
   WriteTextFileAtomically(folder.File("summary.json"), summary.Write());
+  if (settings.Render != "none")
+  {
+    RenderDetectCandidates(folder, result, image, parameters, settings.Render == "all");
+  }
 }
 
 int
@@ -304,7 +311,8 @@ RunDetect(const std::vector<std::string> & arguments)
                   "Computer-aided detection on one CT colonography scan: lumen, candidates (shape index and\n"
                   "curvedness), lines of curvature on each candidate's 16 mm patch, features (paper 5), score, marks.\n"
                   "Writes OUTDIR/candidates.csv, marks.json, streamlines.vtp and summary.json; the folder appears\n"
-                  "only when the run succeeds (an existing one is replaced then).");
+                  "only when the run succeeds (an existing one is replaced then).  With --render marks (default) or\n"
+                  "all: candidate-<id>.png (the patch rendered) and candidate-<id>-surface.vtp per mark or candidate.");
   AddVolumeOptions(cli);
   cli.AddOption("out", "OUTDIR", "output folder");
   AddDetectOptions(cli);

@@ -12,6 +12,7 @@
 // polyp-cad study: the paper's §6.1 evaluation (and FROC) over a cohort of scans with ground truth.
 #include "Commands.h"
 #include "DetectSupport.h"
+#include "RenderReport.h"
 #include "itkLinesOfCurvatureJson.h"
 #include "itkLogisticModel.h"
 #include "itkPolypStudy.h"
@@ -173,6 +174,7 @@ RunStudy(const std::vector<std::string> & arguments)
   AtomicOutputFolder          folder(outDir);
   std::vector<ScanTruth>      truths;
   std::vector<StudyCandidate> candidates;
+  std::vector<StudyImage>     images; // candidate renderings for index.html
   fs::create_directory(folder.File("detect"));
   for (std::size_t s = 0; s < scans.size(); ++s)
   {
@@ -183,6 +185,9 @@ RunStudy(const std::vector<std::string> & arguments)
     {
       auto read = ReadDetectCandidates(existing, s, truths.back());
       candidates.insert(candidates.end(), read.begin(), read.end());
+      const auto shown = CollectStudyImages(
+        scan.Folder + "/detect", folder.File("images/" + scan.Name), "images/" + scan.Name, scan.Name, truths.back());
+      images.insert(images.end(), shown.begin(), shown.end());
       continue;
     }
     CTReadOptions options;
@@ -196,6 +201,9 @@ RunStudy(const std::vector<std::string> & arguments)
       AtomicOutputFolder scanFolder(folder.File("detect/" + scan.Name));
       WriteDetectFolder(scanFolder, result, image, settings, scan.Volume);
       scanFolder.Commit();
+      const auto shown =
+        CollectStudyImages(folder.File("detect/" + scan.Name), "", "detect/" + scan.Name, scan.Name, truths.back());
+      images.insert(images.end(), shown.begin(), shown.end());
     }
     for (const auto & c : result.Candidates)
     {
@@ -249,6 +257,21 @@ RunStudy(const std::vector<std::string> & arguments)
   WriteTextFileAtomically(folder.File("candidates.csv"), LabelledCsv(candidates, scans));
   WriteTextFileAtomically(folder.File("froc_6mm.csv"), FrocCsv(report.Froc6));
   WriteTextFileAtomically(folder.File("froc_10mm.csv"), FrocCsv(report.Froc10));
+  if (settings.Render != "none")
+  {
+    // scatter.png (Fig. 11), froc.png, roc-*.png and index.html.
+    StudyFigures figures;
+    figures.Candidates = candidates;
+    figures.Report = report;
+    figures.Table = StudyReportTable(report);
+    figures.Scoring = cli.Has("cross-validate") ? "logistic, cross-validated by scan"
+                                                : ScoringModeName(settings.Parameters.Scoring);
+    figures.WindingThreshold = settings.Parameters.WindingThreshold;
+    figures.MinimumMeanRadius = settings.Parameters.MinimumMeanRadius;
+    figures.MaximumMeanRadius = settings.Parameters.MaximumMeanRadius;
+    figures.Images = images;
+    WriteStudyFigures(folder.GetTemporaryPath(), figures);
+  }
   folder.Commit();
   std::cout << StudyReportTable(report);
   return 0;

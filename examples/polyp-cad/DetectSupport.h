@@ -28,6 +28,7 @@ struct DetectSettings
   itk::LinesOfCurvature::IntegratorType     Integrator{ itk::LinesOfCurvature::IntegratorType::Euler };
   std::string                               ModelSource;
   bool                                      Quiet{ false };
+  std::string                               Render{ "marks" }; ///< --render: none, marks or all
 };
 
 /** --threads, --scoring, --model, --threshold, --sigma, --iso, --interpolation, --integrator, --quiet. */

@@ -316,6 +316,26 @@ WritePatchSurfaceVTP(const CTImageType * image, const PatchView & view, const st
 }
 
 void
+WriteRenderWindowPNG(vtkRenderWindow * window, const std::string & fileName)
+{
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  AtomicFileWriter     file(fileName);
+  vtkNew<vtkPNGWriter> png;
+  png->SetInputConnection(grab->GetOutputPort());
+  png->SetFileName(file.GetTemporaryPath().c_str());
+  png->Write();
+  if (png->GetErrorCode() != 0)
+  {
+    throw std::runtime_error(fileName + ": cannot write the PNG");
+  }
+  file.Commit();
+}
+
+void
 RenderPatchPNG(const CTImageType * image, const PatchView & view, int width, int height, const std::string & fileName)
 {
   const auto surface = PatchSurface(image, view);
@@ -369,7 +389,7 @@ RenderPatchPNG(const CTImageType * image, const PatchView & view, int width, int
   camera->SetViewAngle(viewAngle);
   camera->SetClippingRange(std::max(0.5, distance - 2.0 * view.Radius), distance + 2.0 * view.Radius);
 
-  // Legend: family swatches (top left), scale bar at the focal plane (bottom left), caption (top right).
+  // Legend: family swatches (top left), scale bar at the focal plane (bottom left), caption (bottom right).
   std::vector<std::array<double, 4>> boxes;
   std::vector<std::array<double, 3>> colours;
   std::vector<std::string>           labels;
@@ -419,7 +439,7 @@ RenderPatchPNG(const CTImageType * image, const PatchView & view, int width, int
   AddRectangles(renderer, boxes, colours);
   if (!view.Caption.empty())
   {
-    AddText(renderer, view.Caption, width - 10.0, height - 1.6 * font, font, true);
+    AddText(renderer, view.Caption, width - 10.0, 10.0, font, true);
   }
 
   vtkNew<vtkRenderWindow> window;
@@ -428,21 +448,7 @@ RenderPatchPNG(const CTImageType * image, const PatchView & view, int width, int
   window->SetSize(width, height);
   window->AddRenderer(renderer);
   window->Render();
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->SetInputBufferTypeToRGB();
-  grab->ReadFrontBufferOff();
-  grab->Update();
-  AtomicFileWriter     file(fileName);
-  vtkNew<vtkPNGWriter> png;
-  png->SetInputConnection(grab->GetOutputPort());
-  png->SetFileName(file.GetTemporaryPath().c_str());
-  png->Write();
-  if (png->GetErrorCode() != 0)
-  {
-    throw std::runtime_error(fileName + ": cannot write the PNG");
-  }
-  file.Commit();
+  WriteRenderWindowPNG(window, fileName);
 }
 
 } // namespace polypcad

@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+class vtkRenderWindow;
+
 namespace polypcad {
 
 /** Family colours of the renderings and plots (RGB in [0, 1]). */
@@ -40,7 +42,7 @@ constexpr std::array<double, 3> BackgroundColour{ { 0.06, 0.06, 0.08 } };
  * - IsoValue: HU of the wall's iso-surface, default -650.
  * - Streamlines: the lines of the patch; ShowMaximum / ShowMinimum pick the families drawn.
  * - Selected: indices into Streamlines drawn highlighted (thicker, yellow) instead of in their family colour.
- * - Caption: one line written in the top right corner (may be empty). */
+ * - Caption: one line written in the bottom right corner (may be empty). */
 struct PatchView
 {
   std::array<double, 3>                          Center{ { 0.0, 0.0, 0.0 } };
@@ -73,6 +75,10 @@ RenderPatchPNG(const itk::LinesOfCurvature::CTImageType * image,
                int                                        width,
                int                                        height,
                const std::string &                        fileName);
+
+/** Grabs the window's back buffer (RGB) into a PNG, written under a temporary name and renamed into place. */
+void
+WriteRenderWindowPNG(vtkRenderWindow * window, const std::string & fileName);
 
 /** Writes the patch's iso-surface (flying edges on the voxels within the patch sphere, clipped to it, with
  * point normals; LPS mm) as VTK XML polydata, atomically. */
