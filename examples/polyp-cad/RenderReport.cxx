@@ -179,7 +179,31 @@ RenderDetectCandidates(AtomicOutputFolder &       folder,
     view.Center = c.Candidate.Center;
     view.Radius = parameters.TracerDefaults ? 16.0 : parameters.Tracer.PatchRadius;
     view.IsoValue = parameters.IsoValue;
-    view.Normal = PatchViewNormal(image, view.Center, parameters.Sigma, parameters.IsoValue);
+    try
+    {
+      view.Normal = PatchViewNormal(image, view.Center, parameters.Sigma, parameters.IsoValue);
+    }
+    catch (const std::exception &)
+    {
+      // No surface within reach of the centre (e.g. a candidate under tagged fluid): look along the mean
+      // normal of the candidate's streamlines; a candidate without any is not drawn.
+      std::array<double, 3> sum{ { 0.0, 0.0, 0.0 } };
+      for (const auto & line : c.Streamlines)
+      {
+        for (const auto & p : line.Points)
+        {
+          for (unsigned int a = 0; a < 3; ++a)
+          {
+            sum[a] += p.Normal[a];
+          }
+        }
+      }
+      if (!(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2] > 0.0))
+      {
+        continue;
+      }
+      view.Normal = sum;
+    }
     view.Streamlines = c.Streamlines;
     view.Selected = c.Features.Selected;
     view.ShowSelectedLegend = true;

@@ -34,7 +34,9 @@ ReadRenderOption(const CommandLine & cli);
 
 /** For every CAD mark (or every candidate with `allCandidates`): candidate-<id>.png (640 x 480, the patch as
  * `polyp-cad render --selected` draws it, with the candidate's own streamlines and selection) and
- * candidate-<id>-surface.vtp (the patch's iso-surface) into the folder. */
+ * candidate-<id>-surface.vtp (the patch's iso-surface) into the folder.  The camera looks along the wall normal
+ * at the centre, or along the mean normal of the candidate's streamlines when no surface is near the centre; a
+ * candidate with neither is not drawn. */
 void
 RenderDetectCandidates(itk::LinesOfCurvature::AtomicOutputFolder &       folder,
                        const itk::LinesOfCurvature::PolypCadResult &     result,

@@ -59,6 +59,43 @@ check "surface.vtp: polydata with normals" $?
 grep -q 'NumberOfPolys="[1-9]' surface.vtp; check "surface.vtp has triangles" $?
 grep -q 'NumberOfLines="[1-9]' lines.vtp; check "lines.vtp has lines" $?
 
+# detect: one PNG (and surface .vtp) per candidate with --render all, per mark by default, none with none.
+"$cad" detect --image scan/volume.nrrd --out det-all --render all --quiet > /dev/null 2>&1; check "detect --render all" $?
+# Every candidate with lines of curvature is drawn (one without any has no surface to look at).
+rows=$($py -c "
+import csv; r = list(csv.DictReader(open('det-all/candidates.csv')))
+print(sum(1 for c in r if float(c['streamlines']) + float(c['streamlines_min']) > 0))")
+check "one image per candidate with streamlines ($rows)" "$([ "$(ls det-all/candidate-*.png | grep -vc surface)" -eq "$rows" ] && [ "$(ls det-all/candidate-*-surface.vtp | wc -l)" -eq "$rows" ]; echo $?)"
+"$cad" detect --image scan/volume.nrrd --out det-marks --quiet > /dev/null 2>&1
+marks=$($py -c "import json; print(len(json.load(open('det-marks/marks.json'))['marks']))")
+check "one image per CAD mark by default ($marks)" "$([ "$(ls det-marks | grep -c '^candidate-[0-9]*\.png$')" -eq "$marks" ]; echo $?)"
+"$cad" detect --image scan/volume.nrrd --out det-none --render none --quiet > /dev/null 2>&1
+check "no images with --render none" "$(! ls det-none | grep -q png; echo $?)"
+cmp -s det-marks/candidates.csv det-none/candidates.csv; check "rendering does not change the results" $?
+first=$(ls det-all | grep -m1 '^candidate-[0-9]*\.png$')
+measure "det-all/$first" > cand.json
+check "candidate image 640 x 480 with the wall" "$([ "$(field cand.json width)" = 640 ] && $py -c "exit(0 if $(field cand.json covered) > 0.05 else 1)"; echo $?)"
+
+# study: the plots and index.html (relative links to files that exist, nothing external).
+mkdir -p cohort && cp -r scan cohort/scan && cp -r det-marks cohort/scan/detect
+"$cad" study --cohort cohort --out study --quiet > /dev/null 2>&1; check "study runs" $?
+measure study/scatter.png > scatter.json
+check "scatter.png 800 x 600" "$([ "$(field scatter.json width)" = 800 ] && [ "$(field scatter.json height)" = 600 ]; echo $?)"
+check "froc.png and roc-winding_angle.png" "$([ -s study/froc.png ] && [ -s study/roc-winding_angle.png ]; echo $?)"
+$py - study/index.html << 'PY'
+import os, re, sys
+html = open(sys.argv[1]).read()
+links = re.findall(r'(?:src|href)="([^"]+)"', html)
+base = os.path.dirname(sys.argv[1])
+bad = [l for l in links if "://" in l or l.startswith("/") or not os.path.exists(os.path.join(base, l))]
+images = [l for l in links if l.startswith("images/") and l.endswith(".png")]
+sys.exit(0 if links and not bad and "<script" not in html and len(images) >= 1 else 1)
+PY
+check "index.html: relative links to existing files, candidate images, no scripts" $?
+check "index.html shows the scatter, FROC and the 6.1 table" "$(grep -q 'scatter.png' study/index.html && grep -q 'froc.png' study/index.html && grep -q 'winding angle, true positives' study/index.html; echo $?)"
+"$cad" study --cohort cohort --out study-none --render none --quiet > /dev/null 2>&1
+check "study --render none: no plots" "$([ -s study-none/study.json ] && [ ! -e study-none/scatter.png ]; echo $?)"
+
 expect_error "bad size" 2 "WxH" "$cad" render --image scan/volume.nrrd --center "$centre" --size 10x10000 --out bad.png
 expect_error "not a png name" 2 ".png" "$cad" render --image scan/volume.nrrd --center "$centre" --out bad.jpg
 expect_error "centre far outside the volume" 1 "error" "$cad" render --image scan/volume.nrrd --center 900,900,900 --out bad.png
