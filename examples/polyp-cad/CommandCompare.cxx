@@ -213,7 +213,7 @@ RunCompare(const std::vector<std::string> & arguments)
                 triangles / n);
   std::cout << line;
   std::cout << "paper: 2.6 GHz Pentium 4, curvature estimation excluded (preprocessing); here: everything from the "
-               "volume, one thread per patch\n";
+               "volume, the two families in parallel on both surfaces\n";
 
   if (cli.Has("out") && !cli.Get("out").empty())
   {

@@ -11,6 +11,7 @@
  *=========================================================================*/
 #include "MeshBridge.h"
 #include "itkLinearInterpolateImageFunction.h"
+#include "itkMultiThreaderBase.h"
 
 #include <vtkCellArray.h>
 #include <vtkFlyingEdges3D.h>
@@ -202,15 +203,23 @@ TraceMeshPatch(const itk::Image<float, 3> *                                 imag
   const auto                    t2 = Clock::now();
   const MeshCurvatureLineTracer tracer(mesh, vertexCurvature, tracing);
   result.Streamlines = itk::StreamlineSet::New();
+  // The families in parallel, as CurvatureStreamlineSource does (the tracer is read-only; each family is
+  // traced sequentially, so the result does not depend on the threads).
+  std::vector<MeshCurvatureLineTracer::FamilyResult> traced(families.size());
+  auto                                               threader = itk::MultiThreaderBase::New();
+  threader->ParallelizeArray(
+    0,
+    families.size(),
+    [&](itk::SizeValueType i) { traced[i] = tracer.TraceFamily(families[i], { centre }); },
+    nullptr);
   std::vector<Streamline> all;
-  for (const StreamlineFamily family : families)
+  for (std::size_t i = 0; i < families.size(); ++i)
   {
-    auto traced = tracer.TraceFamily(family, { centre });
-    result.Streamlines->GetSummary(family) = traced.Summary;
-    result.MeshStops.BoundaryEdges += traced.MeshStops.BoundaryEdges;
-    result.MeshStops.NonManifoldEdges += traced.MeshStops.NonManifoldEdges;
-    result.MeshStops.DegenerateTriangles += traced.MeshStops.DegenerateTriangles;
-    for (auto & line : traced.Streamlines)
+    result.Streamlines->GetSummary(families[i]) = traced[i].Summary;
+    result.MeshStops.BoundaryEdges += traced[i].MeshStops.BoundaryEdges;
+    result.MeshStops.NonManifoldEdges += traced[i].MeshStops.NonManifoldEdges;
+    result.MeshStops.DegenerateTriangles += traced[i].MeshStops.DegenerateTriangles;
+    for (auto & line : traced[i].Streamlines)
     {
       all.push_back(std::move(line));
     }

@@ -53,10 +53,10 @@ struct MeshPatchResult
 
 /** The mesh path on one patch (paper §4.1): ExtractIsoSurfaceMesh on the ball (centre, radius) plus a margin
  * of the NVV geodesic radius (so that the discs at the patch border are whole), Normal Vector Voting
- * curvature, then MeshCurvatureLineTracer for each family from the patch centre.  `tracing` gives the step,
- * seeding and stopping parameters; its patch fields are replaced by (centre, radius) and InitialSeedSearch
- * by the radius.  The streamline set carries the families' summaries (an empty mesh gives empty families
- * with EmptyReason "no surface: the mesh of the patch is empty"). */
+ * curvature, then MeshCurvatureLineTracer for each family from the patch centre (the families in parallel).
+ * `tracing` gives the step, seeding and stopping parameters; its patch fields are replaced by (centre,
+ * radius) and InitialSeedSearch by the radius.  The streamline set carries the families' summaries (an empty
+ * mesh gives empty families with EmptyReason "no surface: the mesh of the patch is empty"). */
 MeshPatchResult
 TraceMeshPatch(const itk::Image<float, 3> *                                 image,
                double                                                       isoValue,
