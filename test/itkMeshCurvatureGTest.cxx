@@ -325,6 +325,49 @@ TEST(MeshCurvatureLineTracer, TorusCrossSectionsClose)
             << worstGap << " mm" << std::endl;
 }
 
+TEST(MeshCurvatureLineTracer, FamiliesTracedConcurrentlyAreTheSame)
+{
+  const TriangleSurfaceMesh     mesh = TorusMesh(0.0);
+  const auto                    curvature = ComputeNormalVectorVotingCurvature(mesh, {});
+  CurvatureLineTracerParameters p = CurvatureLineTracerParameters::Defaults(std::sqrt(3.0));
+  p.PatchCenter = { { 28.0, 0.0, 0.0 } };
+  p.PatchRadius = 10.0;
+  p.InitialSeedSearch = 10.0;
+  const MeshCurvatureLineTracer tracer(mesh, curvature, p);
+  const auto                    sequential = tracer.TraceFamily(StreamlineFamily::Minimum, { p.PatchCenter });
+  std::vector<MeshCurvatureLineTracer::FamilyResult> parallel(2);
+  auto                                               threader = itk::MultiThreaderBase::New();
+  threader->SetNumberOfWorkUnits(2);
+  threader->ParallelizeArray(
+    0,
+    2,
+    [&](itk::SizeValueType i) {
+      parallel[i] = tracer.TraceFamily(i ? StreamlineFamily::Minimum : StreamlineFamily::Maximum, { p.PatchCenter });
+    },
+    nullptr);
+  ASSERT_GT(sequential.Streamlines.size(), 5u);
+  ASSERT_EQ(parallel[1].Streamlines.size(), sequential.Streamlines.size());
+  for (std::size_t i = 0; i < sequential.Streamlines.size(); ++i)
+  {
+    const auto & a = sequential.Streamlines[i];
+    const auto & b = parallel[1].Streamlines[i];
+    ASSERT_EQ(a.Points.size(), b.Points.size());
+    for (std::size_t j = 0; j < a.Points.size(); ++j)
+    {
+      EXPECT_EQ(a.Points[j].Position, b.Points[j].Position);
+    }
+  }
+  // Inside the patch only, and both families present.
+  for (const auto & line : parallel[0].Streamlines)
+  {
+    for (const auto & q : line.Points)
+    {
+      EXPECT_LE(std::hypot(q.Position[0] - 28.0, q.Position[1], q.Position[2]), 10.0 + 1e-9);
+    }
+  }
+  EXPECT_GT(parallel[0].Streamlines.size(), 3u);
+}
+
 TEST(MeshCurvatureLineTracer, HoleAndDegenerateTrianglesAreRecordedStops)
 {
   const TriangleSurfaceMesh closed = TorusMesh(0.0);
