@@ -18,7 +18,7 @@
 #include <cmath>
 #include <queue>
 #include <sstream>
-#include <unordered_map>
+#include <limits>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -70,31 +70,36 @@ ToItk(const Vec3 & v)
   return out;
 }
 
-/** Per-work-unit scratch: geodesic distances of the current disc. */
+/** Per-work-unit scratch: geodesic distances of the current disc (a dense array over the mesh's vertices,
+ * reset after each disc through the list of the vertices reached). */
 class DiscSearch
 {
 public:
   explicit DiscSearch(const TriangleSurfaceMesh & mesh)
       : m_Mesh(mesh)
+      , m_Distance(mesh.GetNumberOfVertices(), std::numeric_limits<double>::infinity())
   {}
 
-  /** Dijkstra from v cut at radius; fills Distance (vertex -> geodesic distance) and Order (reached
-   * vertices in order of distance, v first). */
+  /** Dijkstra from v cut at radius; fills Order (reached vertices in order of distance, v first). */
   void
   Run(std::uint32_t v, double radius)
   {
-    Distance.clear();
+    for (const std::uint32_t q : m_Touched)
+    {
+      m_Distance[q] = std::numeric_limits<double>::infinity();
+    }
+    m_Touched.clear();
     Order.clear();
     using Item = std::pair<double, std::uint32_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-    Distance[v] = 0.0;
+    m_Distance[v] = 0.0;
+    m_Touched.push_back(v);
     heap.push({ 0.0, v });
     while (!heap.empty())
     {
       const Item top = heap.top();
       heap.pop();
-      const auto found = Distance.find(top.second);
-      if (top.first > found->second)
+      if (top.first > m_Distance[top.second])
       {
         continue; // stale entry
       }
@@ -104,25 +109,38 @@ public:
       for (const std::uint32_t * q = range.first; q != range.second; ++q)
       {
         const double d = top.first + (ToEigen(m_Mesh.GetVertex(*q)) - p).norm();
-        if (d > radius)
+        if (d > radius || !(d < m_Distance[*q]))
         {
           continue;
         }
-        const auto it = Distance.find(*q);
-        if (it == Distance.end() || d < it->second)
+        if (m_Distance[*q] == std::numeric_limits<double>::infinity())
         {
-          Distance[*q] = d;
-          heap.push({ d, *q });
+          m_Touched.push_back(*q);
         }
+        m_Distance[*q] = d;
+        heap.push({ d, *q });
       }
     }
   }
 
-  std::unordered_map<std::uint32_t, double> Distance;
-  std::vector<std::uint32_t>                Order;
+  /** Geodesic distance of a reached vertex (infinity otherwise). */
+  double
+  Distance(std::uint32_t q) const
+  {
+    return m_Distance[q];
+  }
+  bool
+  Reached(std::uint32_t q) const
+  {
+    return m_Distance[q] < std::numeric_limits<double>::infinity();
+  }
+
+  std::vector<std::uint32_t> Order;
 
 private:
   const TriangleSurfaceMesh & m_Mesh;
+  std::vector<double>         m_Distance;
+  std::vector<std::uint32_t>  m_Touched;
 };
 
 SurfaceGeometry
@@ -164,7 +182,7 @@ EstimateAtVertex(const TriangleSurfaceMesh &          mesh,
       {
         continue; // listed once: from its lowest corner
       }
-      if (disc.Distance.count(tri[0]) && disc.Distance.count(tri[1]) && disc.Distance.count(tri[2]))
+      if (disc.Reached(tri[0]) && disc.Reached(tri[1]) && disc.Reached(tri[2]))
       {
         triangles.push_back(*t);
       }
@@ -194,7 +212,7 @@ EstimateAtVertex(const TriangleSurfaceMesh &          mesh,
     double       s = 0.0;
     for (unsigned int i = 0; i < 3; ++i)
     {
-      s += disc.Distance[tri[i]] / 3.0;
+      s += disc.Distance(tri[i]) / 3.0;
     }
     const double weight = mesh.GetTriangleArea(t) / largestArea * std::exp(-s / sigma);
     votes += weight * vote * vote.transpose();
@@ -224,7 +242,7 @@ EstimateAtVertex(const TriangleSurfaceMesh &          mesh,
     double       s = 0.0;
     for (unsigned int i = 0; i < 3; ++i)
     {
-      s += disc.Distance[tri[i]] / 3.0;
+      s += disc.Distance(tri[i]) / 3.0;
     }
     const double                weight = mesh.GetTriangleArea(t) / largestArea * std::exp(-s / sigma);
     Eigen::Matrix<double, 5, 1> r1, r2;
