@@ -6,7 +6,7 @@ packages=(
   libinsighttoolkit5-dev libvtk9-dev libgdcm-dev libgdcm-tools dcmtk
   libgtest-dev libgmock-dev libbenchmark-dev libcgal-dev
   pybind11-dev python3-dev python3-numpy python3-pydicom
-  clang libclang-rt-14-dev xvfb xauth
+  clang libclang-rt-14-dev xvfb xauth libx11-dev
 )
 missing=()
 for p in "${packages[@]}"; do
