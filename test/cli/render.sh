@@ -69,6 +69,10 @@ check "one image per candidate with streamlines ($rows)" "$([ "$(ls det-all/cand
 "$cad" detect --image scan/volume.nrrd --out det-marks --quiet > /dev/null 2>&1
 marks=$($py -c "import json; print(len(json.load(open('det-marks/marks.json'))['marks']))")
 check "one image per CAD mark by default ($marks)" "$([ "$(ls det-marks | grep -c '^candidate-[0-9]*\.png$')" -eq "$marks" ]; echo $?)"
+"$cad" detect --image scan/volume.nrrd --out det-marks1 --threads 1 --quiet > /dev/null 2>&1
+same=0
+for f in det-marks/candidate-*.png; do cmp -s "$f" "det-marks1/$(basename "$f")" || same=1; done
+check "mark images identical for 1 thread and all threads" $same
 "$cad" detect --image scan/volume.nrrd --out det-none --render none --quiet > /dev/null 2>&1
 check "no images with --render none" "$(! ls det-none | grep -q png; echo $?)"
 cmp -s det-marks/candidates.csv det-none/candidates.csv; check "rendering does not change the results" $?
