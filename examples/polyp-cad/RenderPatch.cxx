@@ -56,6 +56,14 @@ namespace polypcad {
 namespace {
 using namespace itk::LinesOfCurvature;
 
+std::string
+HU(double value)
+{
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g HU", value);
+  return text;
+}
+
 vtkSmartPointer<vtkPolyData>
 PatchSurface(const CTImageType * image, const PatchView & view)
 {
@@ -133,7 +141,7 @@ PatchSurface(const CTImageType * image, const PatchView & view)
   vtkSmartPointer<vtkPolyData> surface = clip->GetOutput();
   if (surface->GetNumberOfCells() == 0)
   {
-    throw std::runtime_error("no iso-surface at " + std::to_string(view.IsoValue) + " HU within the patch");
+    throw std::runtime_error("no iso-surface at " + HU(view.IsoValue) + " within the patch");
   }
   return surface;
 }
@@ -294,7 +302,7 @@ PatchViewNormal(const CTImageType * image, const std::array<double, 3> & center,
   const auto              g = evaluator.Evaluate(projected.Success ? projected.Point : center);
   if (!projected.Success || g.Status == GeometryStatus::Outside || g.Status == GeometryStatus::Flat)
   {
-    throw std::runtime_error("no iso-surface at " + std::to_string(isoValue) + " HU near the patch centre");
+    throw std::runtime_error("no iso-surface at " + HU(isoValue) + " near the patch centre");
   }
   return Unit({ { g.Normal[0], g.Normal[1], g.Normal[2] } });
 }
