@@ -270,6 +270,11 @@ RunStudy(const std::vector<std::string> & arguments)
     figures.MinimumMeanRadius = settings.Parameters.MinimumMeanRadius;
     figures.MaximumMeanRadius = settings.Parameters.MaximumMeanRadius;
     figures.Images = images;
+    if (settings.Parameters.Scoring == ScoringMode::Logistic && !cli.Has("cross-validate"))
+    {
+      figures.Model = &settings.Parameters.Model;
+      figures.ProbabilityThreshold = settings.Parameters.ProbabilityThreshold;
+    }
     WriteStudyFigures(folder.GetTemporaryPath(), figures);
   }
   folder.Commit();

@@ -312,11 +312,70 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
   boundary.Y = {
     figures.MinimumMeanRadius, figures.MinimumMeanRadius, figures.MaximumMeanRadius, figures.MaximumMeanRadius
   };
+  // The logistic model's decision boundary in this plane: the other features at their cohort medians, the
+  // linear predictor equal to logit(threshold), solved for the mean radius along the winding axis.
+  Series logistic;
+  if (figures.Model != nullptr && !candidates.empty())
+  {
+    const auto & m = *figures.Model;
+    double       constant = m.Bias - std::log(figures.ProbabilityThreshold / (1.0 - figures.ProbabilityThreshold));
+    double       slopeW = 0.0, slopeR = 0.0;
+    for (std::size_t i = 0; i < m.Features.size(); ++i)
+    {
+      const double weight = m.Weights[i] / m.Scale[i];
+      if (m.Features[i] == "winding_angle")
+      {
+        slopeW = weight;
+        constant -= weight * m.Mean[i];
+      }
+      else if (m.Features[i] == "mean_radius_mm")
+      {
+        slopeR = weight;
+        constant -= weight * m.Mean[i];
+      }
+      else
+      {
+        std::vector<double> values;
+        for (const auto & c : candidates)
+        {
+          values.push_back(feature(c, m.Features[i]));
+        }
+        constant += weight * (ComputeMedianIQR(values).Median - m.Mean[i]);
+      }
+    }
+    // constant + slopeW w + slopeR r = 0
+    if (std::abs(slopeR) > 1e-12)
+    {
+      for (int k = 0; k <= 200; ++k)
+      {
+        const double w = maxWinding * k / 200.0, r = -(constant + slopeW * w) / slopeR;
+        if (r >= 0.0 && r <= maxRadius)
+        {
+          logistic.X.push_back(w);
+          logistic.Y.push_back(r);
+        }
+      }
+    }
+    else if (std::abs(slopeW) > 1e-12)
+    {
+      const double w = -constant / slopeW;
+      if (w >= 0.0 && w <= maxWinding)
+      {
+        logistic.X = { w, w };
+        logistic.Y = { 0.0, maxRadius };
+      }
+    }
+    logistic.Name =
+      "logistic model, p = " + Format("%.2g", figures.ProbabilityThreshold) + " (other features at their medians)";
+    logistic.Colour[0] = 20;
+    logistic.Colour[1] = 150;
+    logistic.Colour[2] = 60;
+  }
   PlotPNG(folder + "/scatter.png",
           "Mean radius vs winding angle of the selected streamline (paper Fig. 11)",
           "winding angle (rad)",
           "mean radius (mm)",
-          { falsePositives, truePositives, boundary },
+          { falsePositives, truePositives, boundary, logistic },
           { { 0.0, maxWinding, 0.0, maxRadius } },
           800,
           600,

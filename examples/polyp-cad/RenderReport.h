@@ -78,11 +78,17 @@ struct StudyFigures
   double                                             MinimumMeanRadius{ 1.5 };  ///< mm
   double                                             MaximumMeanRadius{ 10.0 }; ///< mm
   std::vector<StudyImage>                            Images;
+  /** The logistic model that scored the candidates (null when another score was used) and its probability
+   * threshold: the scatter then also shows where that model's boundary crosses the plane, the other features
+   * held at their cohort medians. */
+  const itk::LinesOfCurvature::LogisticModel * Model{ nullptr };
+  double                                       ProbabilityThreshold{ 0.5 };
 };
 
 /** Writes scatter.png (paper Fig. 11: mean radius against winding angle, true and false positives, the
- * two-feature decision boundary), froc.png (>= 6 mm and >= 10 mm), roc-<feature>.png per feature and for the
- * score, and index.html (tables, plots, candidate images; relative links only) into `folder`. */
+ * two-feature decision boundary and, with a logistic Model, its boundary in this plane), froc.png (>= 6 mm and >= 10
+ * mm), roc-<feature>.png per feature and for the score, and index.html (tables, plots, candidate images; relative links
+ * only) into `folder`. */
 void
 WriteStudyFigures(const std::string & folder, const StudyFigures & figures);
 
