@@ -85,6 +85,11 @@ mkdir -p cohort && cp -r scan cohort/scan && cp -r det-marks cohort/scan/detect
 "$cad" study --cohort cohort --out study --quiet > /dev/null 2>&1; check "study runs" $?
 measure study/scatter.png > scatter.json
 check "scatter.png 800 x 600" "$([ "$(field scatter.json width)" = 800 ] && [ "$(field scatter.json height)" = 600 ]; echo $?)"
+labels=$($py -c "
+import csv; r = list(csv.DictReader(open('study/candidates.csv'))); print(sum(c['label'] == '1' for c in r), sum(c['label'] == '0' for c in r))")
+set -- $labels
+check "scatter: red dots for the $1 true positives, blue crosses for the $2 false ones" \
+  "$({ [ "$1" -eq 0 ] || [ "$(field scatter.json red)" -gt 20 ]; } && { [ "$2" -eq 0 ] || [ "$(field scatter.json blue)" -gt 20 ]; }; echo $?)"
 check "froc.png and roc-winding_angle.png" "$([ -s study/froc.png ] && [ -s study/roc-winding_angle.png ]; echo $?)"
 $py - study/index.html << 'PY'
 import os, re, sys
