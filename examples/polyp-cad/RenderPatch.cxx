@@ -379,7 +379,7 @@ RenderPatchPNG(const CTImageType * image, const PatchView & view, int width, int
 
   // Camera on the lumen side, on the normal through the centre, the patch filling the view.
   const double viewAngle = 40.0;
-  const double distance = 1.1 * view.Radius / std::tan(0.5 * viewAngle * M_PI / 180.0);
+  const double distance = 1.25 * view.Radius / std::tan(0.5 * viewAngle * M_PI / 180.0);
   const auto   n = Unit(view.Normal);
   // Up: the superior direction (+z in LPS) in the image plane, or posterior (+y) when looking along z.
   std::array<double, 3> up{ { 0.0, 0.0, 1.0 } };
@@ -397,7 +397,7 @@ RenderPatchPNG(const CTImageType * image, const PatchView & view, int width, int
   camera->SetViewAngle(viewAngle);
   camera->SetClippingRange(std::max(0.5, distance - 2.0 * view.Radius), distance + 2.0 * view.Radius);
 
-  // Legend: family swatches (top left), scale bar at the focal plane (bottom left), caption (bottom right).
+  // Caption (top left) over the family swatches, scale bar at the focal plane (bottom left).
   std::vector<std::array<double, 4>> boxes;
   std::vector<std::array<double, 3>> colours;
   std::vector<std::string>           labels;
@@ -416,10 +416,25 @@ RenderPatchPNG(const CTImageType * image, const PatchView & view, int width, int
     labels.push_back("selected neck lines (paper 5.1)");
     colours.push_back(SelectedLineColour);
   }
-  const int font = std::max(10, height / 40);
+  const int         font = std::max(10, height / 40);
+  const std::size_t first = view.Caption.empty() ? 1 : 2; // the caption takes the first line
+  {
+    // Dark panels under the legend and the scale bar keep the text readable over the wall.
+    std::size_t characters = view.Caption.size();
+    for (const auto & label : labels)
+    {
+      characters = std::max(characters, label.size() + 4);
+    }
+    const double lines = static_cast<double>(labels.size() + first - 1);
+    const double panelWidth = std::min(static_cast<double>(width) - 4.0, 16.0 + 0.58 * font * characters);
+    AddRectangles(renderer,
+                  { { { 4.0, height - 1.6 * font * lines - 0.5 * font, panelWidth, height - 2.0 } },
+                    { { 4.0, 2.0, std::min(width - 4.0, 24.0 + 15.0 * font), 26.0 + 1.2 * font } } },
+                  { BackgroundColour, BackgroundColour });
+  }
   for (std::size_t i = 0; i < labels.size(); ++i)
   {
-    const double y = height - 1.6 * font * (i + 1);
+    const double y = height - 1.6 * font * (i + first);
     boxes.push_back({ { 10.0, y, 10.0 + 1.8 * font, y + 0.7 * font } });
     AddText(renderer, labels[i], 16.0 + 2.0 * font, y - 0.15 * font, font);
   }
@@ -447,7 +462,7 @@ RenderPatchPNG(const CTImageType * image, const PatchView & view, int width, int
   AddRectangles(renderer, boxes, colours);
   if (!view.Caption.empty())
   {
-    AddText(renderer, view.Caption, width - 10.0, 10.0, font, true);
+    AddText(renderer, view.Caption, 10.0, height - 1.6 * font, font);
   }
 
   vtkNew<vtkRenderWindow> window;

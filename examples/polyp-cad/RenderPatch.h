@@ -42,7 +42,7 @@ constexpr std::array<double, 3> BackgroundColour{ { 0.06, 0.06, 0.08 } };
  * - IsoValue: HU of the wall's iso-surface, default -650.
  * - Streamlines: the lines of the patch; ShowMaximum / ShowMinimum pick the families drawn.
  * - Selected: indices into Streamlines drawn highlighted (thicker, yellow) instead of in their family colour.
- * - Caption: one line written in the bottom right corner (may be empty). */
+ * - Caption: one line written in the top left corner, above the legend (may be empty). */
 struct PatchView
 {
   std::array<double, 3>                          Center{ { 0.0, 0.0, 0.0 } };

@@ -62,7 +62,7 @@ r, g, b = image[:, :, 0], image[:, :, 1], image[:, :, 2]
 background = (np.abs(r - 15) <= 6) & (np.abs(g - 15) <= 6) & (np.abs(b - 20) <= 6)
 # The legend is in the top rows, the scale bar in the bottom rows: the scene is what lies between.
 scene = np.zeros((height, width), dtype=bool)
-scene[int(0.16 * height):int(0.88 * height), :] = True
+scene[int(0.20 * height):int(0.88 * height), :] = True
 red = scene & (r > 110) & (r > 2 * g) & (r > 2 * b)
 blue = scene & (b > 110) & (b > 1.6 * r) & (b > 1.25 * g)
 yellow = scene & (r > 150) & (g > 110) & (b < 0.45 * g)
