@@ -5,6 +5,7 @@ add_library(PolypCadCli STATIC
   polyp-cad/CommandLine.cxx
   polyp-cad/VolumeOptions.cxx
   polyp-cad/Progress.cxx
+  polyp-cad/Interrupt.cxx
   )
 target_include_directories(PolypCadCli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/polyp-cad)
 target_link_libraries(PolypCadCli PUBLIC LinesOfCurvature)

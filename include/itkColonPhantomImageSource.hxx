@@ -14,6 +14,7 @@
 
 #include "itkColonPhantomImageSource.h"
 #include "itkImageScanlineIterator.h"
+#include "itkMemoryBudget.h"
 
 #include <algorithm>
 #include <cmath>
@@ -98,6 +99,9 @@ ColonPhantomImageSource<TOutputImage>::GenerateOutputInformation()
   }
   typename OutputImageType::DirectionType direction;
   direction.SetIdentity();
+  LinesOfCurvature::CheckMemoryBudget(static_cast<double>(sizeof(typename OutputImageType::PixelType)) * m_Size[0] *
+                                        m_Size[1] * m_Size[2],
+                                      "the phantom volume");
   output->SetLargestPossibleRegion(OutputImageRegionType(m_Size));
   output->SetSpacing(m_Spacing);
   output->SetOrigin(origin3);

@@ -109,8 +109,12 @@ public:
   double
   Value(const PointType & point) const;
 
+  /** The march of Project() takes at most this many steps (the search then ends early when
+   * maximumDistance / step is larger): every projection is bounded. */
+  static constexpr unsigned int MaximumProjectionSteps = 100000;
+
   /** Projects `point` onto the iso-surface `isoValue` with marching step `step` (mm), searching at most
-   * `maximumDistance` mm. */
+   * `maximumDistance` mm and at most MaximumProjectionSteps steps. */
   ProjectionResult
   Project(const PointType & point, double isoValue, double step, double maximumDistance) const;
 

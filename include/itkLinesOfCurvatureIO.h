@@ -120,6 +120,14 @@ private:
   bool        m_Committed{ false };
 };
 
+/** Removes the temporary file or folder of every AtomicFileWriter and AtomicOutputFolder of this process
+ * that is not committed yet, and refuses every later Commit() (it throws): the process is about to stop.
+ * Thread-safe; a Commit() in progress on another thread is finished first, so a target is never left
+ * half-replaced.  For an interrupt handler running on its own thread (polyp-cad: SIGINT, SIGTERM,
+ * SIGHUP), not for a signal handler proper.  Returns how many temporaries were removed. */
+LinesOfCurvature_EXPORT std::size_t
+                        RemoveUncommittedOutputs();
+
 /** Writes `contents` to `fileName` through an AtomicFileWriter. */
 LinesOfCurvature_EXPORT void
 WriteTextFileAtomically(const std::string & fileName, const std::string & contents);

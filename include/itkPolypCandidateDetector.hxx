@@ -13,12 +13,14 @@
 #define itkPolypCandidateDetector_hxx
 
 #include "itkPolypCandidateDetector.h"
+#include "itkMemoryBudget.h"
 #include "itkNarrowBandVoxels.h"
 #include "itkPrincipalCurvatureImageFilter.h"
 #include "itkProgressAccumulator.h"
 #include "itkVolumeGeometryFromImage.h"
 
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 namespace itk {
@@ -176,8 +178,13 @@ PolypCandidateDetector<TInputImage>::GenerateData()
   {
     itkExceptionMacro(<< "the CT volume and the lumen mask must be fully buffered");
   }
-  const auto         geometry = LinesOfCurvature::MakeVolumeGeometry(input);
-  const std::size_t  numberOfVoxels = geometry.NumberOfVoxels();
+  const auto        geometry = LinesOfCurvature::MakeVolumeGeometry(input);
+  const std::size_t numberOfVoxels = geometry.NumberOfVoxels();
+  // Band masks (3 bytes), a float copy of a non-float input, and the curvature filter's k1, k2 and status.
+  LinesOfCurvature::CheckMemoryBudget(
+    static_cast<double>(numberOfVoxels) *
+      (3.0 + (std::is_same<typename InputImageType::PixelType, float>::value ? 0.0 : 4.0) + 9.0),
+    "candidate detection");
   std::vector<float> converted;
   const float *      voxels = LinesOfCurvature::FloatVoxels(input, converted);
 

@@ -14,6 +14,7 @@
 
 #include "itkPrincipalCurvatureImageFilter.h"
 #include "itkGaussianDerivativeField.h"
+#include "itkMemoryBudget.h"
 #include "itkNarrowBandVoxels.h"
 #include "itkVolumeGeometryFromImage.h"
 #include "itkGradientRecursiveGaussianImageFilter.h"
@@ -146,7 +147,14 @@ void
 PrincipalCurvatureImageFilter<TInputImage, TOutputImage>::AllocateOutputs()
 {
   const typename InputImageType::RegionType region = this->GetInput()->GetLargestPossibleRegion();
-  auto                                      allocate = [&region](ImageBase<ImageDimension> * image, bool wanted) {
+  // Outputs, plus in whole-volume mode the float gradient and Hessian images and a float copy of the input.
+  const double bytesPerVoxel = sizeof(typename OutputImageType::PixelType) + 1.0 +
+                               (m_ComputeDirections ? 2.0 : 0.0) * sizeof(typename DirectionImageType::PixelType) +
+                               (m_ComputeNormals ? 1.0 : 0.0) * sizeof(typename DirectionImageType::PixelType) +
+                               (m_UseNarrowBand ? 0.0 : (1.0 + 3.0 + 6.0) * sizeof(float));
+  LinesOfCurvature::CheckMemoryBudget(bytesPerVoxel * static_cast<double>(region.GetNumberOfPixels()),
+                                      "PrincipalCurvatureImageFilter");
+  auto allocate = [&region](ImageBase<ImageDimension> * image, bool wanted) {
     if (wanted)
     {
       image->SetBufferedRegion(region);

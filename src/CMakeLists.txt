@@ -4,6 +4,8 @@ set(LinesOfCurvature_SRCS
   itkIsoSurfaceEvaluator.cxx
   itkNarrowBandVoxels.cxx
   itkLinesOfCurvatureIO.cxx
+  itkMemoryBudget.cxx
+  itkDicomFileCheck.cxx
   itkCTVolumeReader.cxx
   itkColonPhantomModel.cxx
   itkDicomSeriesWriter.cxx

@@ -11,9 +11,11 @@
  *=========================================================================*/
 #include "itkCTVolumeReader.h"
 
+#include "itkDicomFileCheck.h"
 #include "itkGDCMImageIO.h"
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
+#include "itkMemoryBudget.h"
 #include "itksys/Directory.hxx"
 #include "itksys/SystemTools.hxx"
 
@@ -23,6 +25,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -41,6 +44,24 @@ ReadFile(const std::string & path)
   {
     itkGenericExceptionMacro(<< path << ": not an image file ITK can read");
   }
+  std::string problem;
+  if (std::string(io->GetNameOfClass()) == "GDCMImageIO")
+  {
+    // What GDCM 3.0 would abort on (see ReadDicomFolder) is refused first.
+    if (!DicomElementLengthsFit(path, problem))
+    {
+      itkGenericExceptionMacro(<< path << ": a damaged DICOM file: " << problem);
+    }
+    gdcm::Scanner   scanner;
+    const gdcm::Tag samples(0x0028, 0x0002);
+    scanner.AddTag(samples);
+    scanner.Scan({ path });
+    const char * value = scanner.GetValue(path.c_str(), samples);
+    if (value != nullptr && std::atoi(value) != 1)
+    {
+      itkGenericExceptionMacro(<< path << ": " << value << " samples per pixel; a grayscale image (1) is needed");
+    }
+  }
   io->SetFileName(path);
   io->ReadImageInformation();
   if (io->GetNumberOfDimensions() != 3 && !(io->GetNumberOfDimensions() == 4 && io->GetDimensions(3) == 1))
@@ -53,6 +74,14 @@ ReadFile(const std::string & path)
     itkGenericExceptionMacro(<< path << ": pixels have " << io->GetNumberOfComponents()
                              << " components; a scalar volume is needed");
   }
+  // The file's own pixels while they are read, and the float volume.
+  double voxels = 1.0;
+  for (unsigned int d = 0; d < io->GetNumberOfDimensions(); ++d)
+  {
+    voxels *= static_cast<double>(io->GetDimensions(d));
+  }
+  CheckMemoryBudget(voxels * (sizeof(float) + static_cast<double>(io->GetComponentSize())),
+                    path + ": reading the volume");
   auto reader = ImageFileReader<CTImageType>::New();
   reader->SetFileName(path);
   reader->SetImageIO(io);
@@ -169,14 +198,35 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
 
   const gdcm::Tag tSeries(0x0020, 0x000e), tModality(0x0008, 0x0060), tPosition(0x0020, 0x0032),
     tOrientation(0x0020, 0x0037), tRows(0x0028, 0x0010), tColumns(0x0028, 0x0011), tInstance(0x0020, 0x0013),
-    tTilt(0x0018, 0x1120), tDescription(0x0008, 0x103e), tFrames(0x0028, 0x0008), tPixels(0x7fe0, 0x0010);
+    tTilt(0x0018, 0x1120), tDescription(0x0008, 0x103e), tFrames(0x0028, 0x0008), tPixels(0x7fe0, 0x0010),
+    tSamples(0x0028, 0x0002);
   gdcm::Scanner scanner;
-  for (const auto & t :
-       { tSeries, tModality, tPosition, tOrientation, tRows, tColumns, tInstance, tTilt, tDescription, tFrames })
+  for (const auto & t : { tSeries,
+                          tModality,
+                          tPosition,
+                          tOrientation,
+                          tRows,
+                          tColumns,
+                          tInstance,
+                          tTilt,
+                          tDescription,
+                          tFrames,
+                          tSamples })
   {
     scanner.AddTag(t);
   }
-  scanner.Scan(files);
+  // GDCM allocates each element by its declared length: files whose elements do not fit inside them are
+  // not handed to it (they count as damaged or as not DICOM below).
+  std::vector<std::string> walkable;
+  for (const auto & f : files)
+  {
+    std::string problem;
+    if (DicomElementLengthsFit(f, problem))
+    {
+      walkable.push_back(f);
+    }
+  }
+  scanner.Scan(walkable);
 
   std::vector<std::string>                        notDicom, damaged;
   std::map<std::string, std::vector<std::string>> bySeries;
@@ -272,7 +322,24 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
           ", the CT series with the most slices; skipped: " + others);
     }
   }
-  const auto & members = bySeries[chosen];
+  // Grayscale files only: GDCM 3.0 asserts (aborts) on a SamplesPerPixel other than 1, 3 or 4 (found by
+  // fuzzing), and a CT slice has one sample per pixel.
+  std::vector<std::string> members, colour;
+  for (const auto & f : bySeries[chosen])
+  {
+    double       samples = 1;
+    const char * value = scanner.GetValue(f.c_str(), tSamples);
+    (value == nullptr || (ParseNumbers(value, &samples, 1) && samples == 1) ? members : colour).push_back(f);
+  }
+  if (!colour.empty())
+  {
+    log("dropped " + std::to_string(colour.size()) + " file(s) with other than one sample per pixel (" +
+        NameList(colour) + ")");
+  }
+  if (members.empty())
+  {
+    itkGenericExceptionMacro(<< folder << ": series " << chosen << " holds no grayscale image (SamplesPerPixel 1)");
+  }
 
   // A single multi-frame file is a volume by itself.
   if (members.size() == 1)
@@ -394,7 +461,11 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     return a.Along < b.Along || (a.Along == b.Along && a.Instance < b.Instance);
   });
 
-  // Pixels (HU through the rescale tags); unreadable slices are dropped.
+  // Pixels (HU through the rescale tags); unreadable slices are dropped.  Held twice at the end: the
+  // slices as read (float) and the assembled volume.
+  CheckMemoryBudget(2.0 * sizeof(float) * static_cast<double>(slices.size()) * slices[0].Rows * slices[0].Columns,
+                    folder + ": reading " + std::to_string(slices.size()) + " slices of " +
+                      std::to_string(slices[0].Columns) + " x " + std::to_string(slices[0].Rows));
   {
     std::vector<std::string> broken;
     std::vector<SliceFile>   kept;

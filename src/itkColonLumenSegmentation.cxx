@@ -18,6 +18,7 @@
 #include "itkRelabelComponentImageFilter.h"
 #include "itkSignedMaurerDistanceMapImageFilter.h"
 #include "itkMacro.h"
+#include "itkMemoryBudget.h"
 
 #include <algorithm>
 #include <array>
@@ -231,6 +232,9 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
   {
     itkGenericExceptionMacro(<< "SegmentColonLumen: the input image is empty or not fully buffered");
   }
+  // The input, the air mask, the component labels and their relabelled copy, the lumen mask.
+  CheckMemoryBudget(static_cast<double>(region.GetNumberOfPixels()) * (4.0 + 1.0 + 4.0 + 4.0 + 1.0),
+                    "lumen segmentation");
   if (!std::isfinite(p.AirThreshold) || !(p.MinimumComponentVolume >= 0.0) ||
       !std::isfinite(p.MinimumComponentVolume) || !(p.CoarseCellSize > 0.0) || !std::isfinite(p.MaximumLumenRadius))
   {

@@ -277,7 +277,12 @@ IsoSurfaceEvaluator::Project(const PointType & point, double isoValue, double st
     return p;
   };
 
-  const unsigned int maximumSteps = static_cast<unsigned int>(std::ceil(maximumDistance / step));
+  // At most MaximumProjectionSteps marching steps, whatever the ratio of distance to step (a tiny step must
+  // not turn into billions of steps, nor a huge or NaN ratio into an out-of-range conversion).
+  const double       ratio = maximumDistance / step;
+  const unsigned int maximumSteps =
+    ratio > 0.0 ? static_cast<unsigned int>(std::ceil(std::min(ratio, static_cast<double>(MaximumProjectionSteps))))
+                : 0u;
   double             t1 = 0.0;
   double             v1 = start;
   for (unsigned int s = 1; s <= maximumSteps; ++s)

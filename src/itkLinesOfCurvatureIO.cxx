@@ -20,6 +20,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
 
 #include <unistd.h>
@@ -28,6 +30,34 @@ namespace itk {
 namespace LinesOfCurvature {
 
 namespace {
+/** The uncommitted temporaries of this process, for RemoveUncommittedOutputs(). */
+struct TemporaryRegistry
+{
+  std::mutex            Mutex;
+  std::set<std::string> Paths;
+  bool                  Closed{ false };
+};
+TemporaryRegistry &
+Temporaries()
+{
+  static TemporaryRegistry * registry = new TemporaryRegistry; // never destroyed: usable until _exit
+  return *registry;
+}
+void
+Register(const std::string & path)
+{
+  auto &                      r = Temporaries();
+  std::lock_guard<std::mutex> lock(r.Mutex);
+  r.Paths.insert(path);
+}
+void
+Unregister(const std::string & path)
+{
+  auto &                      r = Temporaries();
+  std::lock_guard<std::mutex> lock(r.Mutex);
+  r.Paths.erase(path);
+}
+
 std::vector<std::string>
 SplitFields(const std::string & line)
 {
@@ -212,6 +242,7 @@ AtomicFileWriter::AtomicFileWriter(std::string target)
   std::ostringstream                name;
   name << dir << "." << base << ".tmp." << ::getpid() << "." << counter++;
   m_Temporary = name.str();
+  Register(m_Temporary);
 }
 
 AtomicFileWriter::~AtomicFileWriter()
@@ -220,19 +251,28 @@ AtomicFileWriter::~AtomicFileWriter()
   {
     std::remove(m_Temporary.c_str());
   }
+  Unregister(m_Temporary);
 }
 
 void
 AtomicFileWriter::Commit()
 {
+  auto &                      registry = Temporaries();
+  std::lock_guard<std::mutex> lock(registry.Mutex);
+  if (registry.Closed)
+  {
+    itkGenericExceptionMacro(<< m_Target << ": not written (the program is being stopped)");
+  }
   if (std::rename(m_Temporary.c_str(), m_Target.c_str()) != 0)
   {
     const std::string reason = std::strerror(errno);
     std::remove(m_Temporary.c_str());
     m_Committed = true;
+    registry.Paths.erase(m_Temporary);
     itkGenericExceptionMacro(<< m_Target << ": cannot write (" << reason << ")");
   }
   m_Committed = true;
+  registry.Paths.erase(m_Temporary);
 }
 
 AtomicOutputFolder::AtomicOutputFolder(std::string target)
@@ -256,8 +296,10 @@ AtomicOutputFolder::AtomicOutputFolder(std::string target)
   }
   m_Temporary = (parent / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
   fs::remove_all(m_Temporary, error);
+  Register(m_Temporary);
   if (!fs::create_directory(m_Temporary, error))
   {
+    Unregister(m_Temporary);
     itkGenericExceptionMacro(<< m_Target << ": cannot create a folder beside it (" << error.message() << ")");
   }
 }
@@ -269,12 +311,19 @@ AtomicOutputFolder::~AtomicOutputFolder()
     std::error_code error;
     std::filesystem::remove_all(m_Temporary, error);
   }
+  Unregister(m_Temporary);
 }
 
 void
 AtomicOutputFolder::Commit()
 {
   namespace fs = std::filesystem;
+  auto &                      registry = Temporaries();
+  std::lock_guard<std::mutex> lock(registry.Mutex);
+  if (registry.Closed)
+  {
+    itkGenericExceptionMacro(<< m_Target << ": not written (the program is being stopped)");
+  }
   std::error_code error;
   std::string     old;
   if (fs::exists(m_Target, error))
@@ -298,10 +347,28 @@ AtomicOutputFolder::Commit()
     itkGenericExceptionMacro(<< m_Target << ": cannot move the result into place (" << error.message() << ")");
   }
   m_Committed = true;
+  registry.Paths.erase(m_Temporary);
   if (!old.empty())
   {
     fs::remove_all(old, error);
   }
+}
+
+std::size_t
+RemoveUncommittedOutputs()
+{
+  auto &                      registry = Temporaries();
+  std::lock_guard<std::mutex> lock(registry.Mutex);
+  registry.Closed = true;
+  std::size_t removed = 0;
+  // Longest paths first: a temporary inside another temporary folder goes before its parent.
+  for (auto p = registry.Paths.rbegin(); p != registry.Paths.rend(); ++p)
+  {
+    std::error_code error;
+    removed += std::filesystem::remove_all(*p, error) > 0 ? 1 : 0;
+  }
+  registry.Paths.clear();
+  return removed;
 }
 
 void

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkPolypCadPipeline.h"
+#include "itkMemoryBudget.h"
 #include "itkPolypCandidateDetector.h"
 #include "itkGaussianDerivativeField.h"
 #include "itkIsoSurfaceEvaluator.h"
@@ -163,6 +164,11 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
   if (parameters.Scoring == ScoringMode::Logistic)
   {
     ModelRow(parameters.Model, PolypCandidateFeatures{}); // fail early on a model that does not fit
+  }
+  if (image != nullptr)
+  {
+    // Measured peak of the whole run (README: 1.5 GB for 512 x 512 x 300): about 20 bytes per voxel.
+    CheckMemoryBudget(20.0 * static_cast<double>(image->GetLargestPossibleRegion().GetNumberOfPixels()), "the CAD run");
   }
 
   // 1. Lumen.

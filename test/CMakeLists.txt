@@ -89,3 +89,23 @@ if(TARGET PolypCadMesh)
   add_executable(itkMeshCohortComparison itkMeshCohortComparison.cxx)
   target_link_libraries(itkMeshCohortComparison ${LinesOfCurvature-Test_LIBRARIES})
 endif()
+
+# Fuzz harnesses replayed on committed inputs; the libFuzzer programs with LinesOfCurvature_BUILD_FUZZERS.
+add_subdirectory(fuzz)
+
+# Hardening (issue 9): odd real-world DICOM files (python3-pydicom's test files) alone and mixed into a
+# series; polyp-cad detect interrupted mid-run, 1 vs 2 threads on a default-size phantom, --max-memory.
+add_executable(itkDicomCorpusTest itkDicomCorpusTest.cxx)
+target_link_libraries(itkDicomCorpusTest ${LinesOfCurvature-Test_LIBRARIES})
+find_path(LOC_PYDICOM_TEST_FILES CT_small.dcm PATHS /usr/lib/python3/dist-packages/pydicom/data/test_files
+  NO_DEFAULT_PATH)
+if(LOC_PYDICOM_TEST_FILES)
+  itk_add_test(NAME dicomOddFilesCorpus
+    COMMAND itkDicomCorpusTest ${LOC_PYDICOM_TEST_FILES} ${CMAKE_CURRENT_BINARY_DIR}/dicom-corpus)
+endif()
+if(TARGET polyp-cad)
+  itk_add_test(NAME polypCadInterruptCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt.sh $<TARGET_FILE:polyp-cad> ${CMAKE_CURRENT_BINARY_DIR}/cli-interrupt)
+endif()
+set(LinesOfCurvatureHardeningGTests itkHardeningGTest.cxx)
+CreateGoogleTestDriver(LinesOfCurvatureHardening "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureHardeningGTests}")

@@ -39,6 +39,7 @@ RunPhantom(const std::vector<std::string> & arguments)
   cli.AddOption("noise-correlation", "MM", "in-plane correlation length of the noise (0 = white)", "0");
   cli.AddOption("fluid", "MM", "depth of tagged fluid (450 HU) pooled on the posterior wall (0 = none)", "0");
   cli.AddOption("format", "dicom|nrrd", "volume format", "dicom");
+  AddMemoryOption(cli);
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -53,6 +54,7 @@ RunPhantom(const std::vector<std::string> & arguments)
   const double      correlation = cli.GetDouble("noise-correlation", 0.0, 5.0);
   const double      fluid = cli.GetDouble("fluid", 0.0, 40.0);
   const std::string format = cli.GetChoice("format", { "dicom", "nrrd" });
+  ApplyMemoryOption(cli);
 
   using Source = itk::ColonPhantomImageSource<CTImageType>;
   auto                source = Source::New();

@@ -160,6 +160,7 @@ RunStudy(const std::vector<std::string> & arguments)
   cli.AddOption("folds", "K", "folds of the cross-validation (by scan)", "5");
   cli.AddOption("train-model", "MODEL.json", "fit the logistic model on all candidates and write it here");
   AddDetectOptions(cli);
+  AddMemoryOption(cli);
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -168,8 +169,9 @@ RunStudy(const std::vector<std::string> & arguments)
   const std::string cohort = cli.Require("cohort");
   const std::string outDir = cli.Require("out");
   DetectSettings    settings = ReadDetectOptions(cli);
-  const auto        scans = ListCohort(cohort);
-  const long        folds = cli.GetInteger("folds", 2, 100);
+  ApplyMemoryOption(cli);
+  const auto scans = ListCohort(cohort);
+  const long folds = cli.GetInteger("folds", 2, 100);
 
   AtomicOutputFolder          folder(outDir);
   std::vector<ScanTruth>      truths;

@@ -55,6 +55,12 @@ RunCompare(const std::vector<std::string> & arguments);
 /** Declares --image IMG, --dicom DIR and --series UID on a command. */
 void
 AddVolumeOptions(CommandLine & cli);
+/** Declares --max-memory SIZE (AddVolumeOptions does too); ApplyMemoryOption sets the process's memory
+ * budget from it (itkMemoryBudget.h), throwing UsageError on a bad size. */
+void
+AddMemoryOption(CommandLine & cli);
+void
+ApplyMemoryOption(const CommandLine & cli);
 /** Reads the volume named by --image or --dicom (exactly one of them); decisions go to stderr. */
 itk::LinesOfCurvature::CTImageType::Pointer
 ReadVolume(const CommandLine & cli);

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "Commands.h"
+#include "itkMemoryBudget.h"
 
 #include <iostream>
 
@@ -21,6 +22,34 @@ AddVolumeOptions(CommandLine & cli)
   cli.AddOption("image", "IMG", "input volume: any file ITK reads (.nrrd, .mha, .nii.gz) or a DICOM series folder");
   cli.AddOption("dicom", "DIR", "input DICOM series folder");
   cli.AddOption("series", "UID", "with --dicom: the series to read (default: the CT series with the most slices)");
+  AddMemoryOption(cli);
+}
+
+void
+AddMemoryOption(CommandLine & cli)
+{
+  const auto megabytes = itk::LinesOfCurvature::DefaultMemoryBudget() >> 20;
+  cli.AddOption("max-memory",
+                "SIZE",
+                "memory budget (4G, 512M; a plain number is MB): larger volumes are refused before they are "
+                "allocated (default: half the physical memory, here " +
+                  std::to_string(megabytes) + "M)");
+}
+
+void
+ApplyMemoryOption(const CommandLine & cli)
+{
+  if (cli.Has("max-memory"))
+  {
+    try
+    {
+      itk::LinesOfCurvature::SetMemoryBudget(itk::LinesOfCurvature::ParseMemorySize(cli.Get("max-memory")));
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      throw UsageError("--max-memory: " + std::string(e.GetDescription()));
+    }
+  }
 }
 
 itk::LinesOfCurvature::CTImageType::Pointer
@@ -30,6 +59,7 @@ ReadVolume(const CommandLine & cli)
   {
     throw UsageError("give exactly one of --image IMG and --dicom DIR");
   }
+  ApplyMemoryOption(cli);
   itk::LinesOfCurvature::CTReadOptions options;
   options.SeriesUID = cli.Get("series");
   options.Log = &std::cerr;

@@ -11,6 +11,7 @@
  *=========================================================================*/
 // polyp-cad: computer-aided detection of colonic polyps in CT colonography with lines of curvature.
 #include "Commands.h"
+#include "Interrupt.h"
 #include "itkMacro.h"
 
 #include <iostream>
@@ -78,6 +79,7 @@ PrintOverview(std::ostream & out)
 int
 main(int argc, char * argv[])
 {
+  polypcad::InstallInterruptHandler(); // before any thread starts
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help")
   {
     PrintOverview(argc < 2 ? std::cerr : std::cout);

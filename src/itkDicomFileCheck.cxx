@@ -1,0 +1,398 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkDicomFileCheck.h"
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+
+namespace itk {
+namespace LinesOfCurvature {
+
+namespace {
+constexpr std::uint32_t Undefined = 0xFFFFFFFFu;
+constexpr int           MaximumDepth = 32;
+
+/** Random access to the file's bytes. */
+class Bytes
+{
+public:
+  explicit Bytes(const std::string & fileName)
+      : m_In(fileName, std::ios::binary)
+  {
+    if (m_In)
+    {
+      m_In.seekg(0, std::ios::end);
+      const auto end = m_In.tellg();
+      m_Size = end > 0 ? static_cast<std::uint64_t>(end) : 0;
+    }
+  }
+  bool
+  Good() const
+  {
+    return static_cast<bool>(m_In);
+  }
+  std::uint64_t
+  Size() const
+  {
+    return m_Size;
+  }
+  bool
+  Read(std::uint64_t at, unsigned char * out, std::size_t n)
+  {
+    if (at > m_Size || n > m_Size - at)
+    {
+      return false;
+    }
+    m_In.clear();
+    m_In.seekg(static_cast<std::streamoff>(at));
+    m_In.read(reinterpret_cast<char *>(out), static_cast<std::streamsize>(n));
+    return static_cast<bool>(m_In);
+  }
+
+private:
+  std::ifstream m_In;
+  std::uint64_t m_Size{ 0 };
+};
+
+/** A value representation of the standard (PS3.5 6.2); GDCM asserts on others in the meta group. */
+bool
+KnownVR(char a, char b)
+{
+  static const char * const known[] = { "AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD", "IS", "LO", "LT",
+                                        "OB", "OD", "OF", "OL", "OV", "OW", "PN", "SH", "SL", "SQ", "SS", "ST",
+                                        "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV" };
+  for (const char * vr : known)
+  {
+    if (vr[0] == a && vr[1] == b)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string
+TagName(std::uint16_t group, std::uint16_t element)
+{
+  char text[16];
+  std::snprintf(text, sizeof(text), "(%04x,%04x)", group, element);
+  return text;
+}
+
+/** A walk of data elements in one encoding. */
+class Walker
+{
+public:
+  Walker(Bytes & bytes, bool explicitVR, bool bigEndian)
+      : m_Bytes(bytes)
+      , m_Explicit(explicitVR)
+      , m_Big(bigEndian)
+  {}
+
+  std::string Problem;
+
+  std::uint16_t
+  U16(const unsigned char * b) const
+  {
+    return static_cast<std::uint16_t>(m_Big ? (b[0] << 8) | b[1] : b[0] | (b[1] << 8));
+  }
+  std::uint32_t
+  U32(const unsigned char * b) const
+  {
+    return m_Big ? (std::uint32_t{ b[0] } << 24) | (std::uint32_t{ b[1] } << 16) | (std::uint32_t{ b[2] } << 8) | b[3]
+                 : b[0] | (std::uint32_t{ b[1] } << 8) | (std::uint32_t{ b[2] } << 16) | (std::uint32_t{ b[3] } << 24);
+  }
+
+  /** Elements from `pos` to `end`.  Inside an item of undefined length the walk ends at the item
+   * delimiter; at the top level up to 7 trailing bytes are tolerated. */
+  bool
+  Elements(std::uint64_t & pos, std::uint64_t end, bool untilItemDelimiter, bool topLevel, int depth)
+  {
+    if (topLevel && pos >= end)
+    {
+      return Fail("no data elements");
+    }
+    while (pos < end)
+    {
+      unsigned char b[12];
+      if (end - pos < 8 || !m_Bytes.Read(pos, b, 8))
+      {
+        // GDCM asserts (aborts) on a cut-off element header: such a file is refused.
+        return Fail("an element header is cut off at byte " + std::to_string(pos));
+      }
+      const std::uint16_t group = U16(b), element = U16(b + 2);
+      if (group == 0xFFFE)
+      {
+        if (element == 0xE00D && untilItemDelimiter)
+        {
+          pos += 8;
+          return true;
+        }
+        return Fail("unexpected item tag " + TagName(group, element) + " at byte " + std::to_string(pos));
+      }
+      std::uint64_t length = 0, header = 8;
+      bool          sequence = false, mayBeUndefined = true;
+      if (m_Explicit)
+      {
+        const char v0 = static_cast<char>(b[4]), v1 = static_cast<char>(b[5]);
+        if (!KnownVR(v0, v1))
+        {
+          return Fail("element " + TagName(group, element) + " has no valid VR");
+        }
+        const std::string vr{ v0, v1 };
+        if (vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" || vr == "UN" || vr == "OD" ||
+            vr == "OL" || vr == "OV" || vr == "UC" || vr == "UR" || vr == "SV" || vr == "UV")
+        {
+          if (end - pos < 12 || !m_Bytes.Read(pos, b, 12))
+          {
+            return Fail("the header of element " + TagName(group, element) + " is cut off");
+          }
+          length = U32(b + 8);
+          header = 12;
+          sequence = vr == "SQ";
+          mayBeUndefined = vr == "SQ" || vr == "UN" || vr == "OB" || vr == "OW";
+        }
+        else
+        {
+          length = U16(b + 6);
+          mayBeUndefined = false;
+        }
+      }
+      else
+      {
+        length = U32(b + 4);
+      }
+      pos += header;
+      if (length == Undefined && mayBeUndefined)
+      {
+        if (depth >= MaximumDepth)
+        {
+          return Fail("sequences nested deeper than " + std::to_string(MaximumDepth) + " levels");
+        }
+        const bool fragments = group == 0x7FE0 && element == 0x0010;
+        if (!Items(pos, end, true, fragments, depth + 1))
+        {
+          return false;
+        }
+        continue;
+      }
+      if (length > end - pos)
+      {
+        return Fail("element " + TagName(group, element) + " declares " + std::to_string(length) + " bytes, only " +
+                    std::to_string(end - pos) + " are left");
+      }
+      // A value of defined length that holds items is a sequence: its items must fit too.
+      unsigned char first[4];
+      if (!sequence && !m_Explicit && length >= 8 && m_Bytes.Read(pos, first, 4))
+      {
+        sequence = U16(first) == 0xFFFE && U16(first + 2) == 0xE000;
+      }
+      if (sequence)
+      {
+        if (depth >= MaximumDepth)
+        {
+          return Fail("sequences nested deeper than " + std::to_string(MaximumDepth) + " levels");
+        }
+        std::uint64_t inside = pos;
+        if (!Items(inside, pos + length, false, false, depth + 1))
+        {
+          return false;
+        }
+      }
+      pos += length;
+    }
+    return untilItemDelimiter ? Fail("an item of undefined length has no delimiter") : true;
+  }
+
+  /** The items of a sequence (or the fragments of encapsulated pixel data) from `pos`. */
+  bool
+  Items(std::uint64_t & pos, std::uint64_t end, bool undefinedLength, bool fragments, int depth)
+  {
+    while (true)
+    {
+      if (!undefinedLength && pos == end)
+      {
+        return true;
+      }
+      unsigned char b[8];
+      if (end - pos < 8 || !m_Bytes.Read(pos, b, 8))
+      {
+        return Fail("a sequence is cut off at byte " + std::to_string(pos));
+      }
+      const std::uint16_t group = U16(b), element = U16(b + 2);
+      const std::uint32_t length = U32(b + 4);
+      pos += 8;
+      if (group == 0xFFFE && element == 0xE0DD)
+      {
+        return true; // sequence delimiter
+      }
+      if (group != 0xFFFE || element != 0xE000)
+      {
+        return Fail("expected an item, found " + TagName(group, element));
+      }
+      if (length == Undefined)
+      {
+        if (fragments)
+        {
+          return Fail("a pixel data fragment of undefined length");
+        }
+        if (!Elements(pos, end, true, false, depth + 1))
+        {
+          return false;
+        }
+        continue;
+      }
+      if (length > end - pos)
+      {
+        return Fail("an item declares " + std::to_string(length) + " bytes, only " + std::to_string(end - pos) +
+                    " are left");
+      }
+      if (!fragments)
+      {
+        std::uint64_t inside = pos;
+        if (!Elements(inside, pos + length, false, false, depth + 1))
+        {
+          return false;
+        }
+      }
+      pos += length;
+    }
+  }
+
+private:
+  bool
+  Fail(const std::string & problem)
+  {
+    Problem = problem;
+    return false;
+  }
+
+  Bytes & m_Bytes;
+  bool    m_Explicit;
+  bool    m_Big;
+};
+} // namespace
+
+bool
+DicomElementLengthsFit(const std::string & fileName, std::string & problem)
+{
+  Bytes bytes(fileName);
+  if (!bytes.Good())
+  {
+    problem = "cannot be opened";
+    return false;
+  }
+  const std::uint64_t size = bytes.Size();
+  std::uint64_t       pos = 0;
+  unsigned char       magic[4];
+  if (size >= 132 && bytes.Read(128, magic, 4) && std::memcmp(magic, "DICM", 4) == 0)
+  {
+    pos = 132;
+  }
+  // The file meta group (0002,xxxx): explicit VR little endian.
+  std::string transferSyntax;
+  bool        haveMeta = false;
+  {
+    Walker meta(bytes, true, false);
+    while (size - pos >= 8)
+    {
+      unsigned char b[12];
+      bytes.Read(pos, b, 8);
+      if (meta.U16(b) != 0x0002)
+      {
+        break;
+      }
+      haveMeta = true;
+      const std::uint16_t element = meta.U16(b + 2);
+      const std::string   vr{ static_cast<char>(b[4]), static_cast<char>(b[5]) };
+      if (!KnownVR(vr[0], vr[1]))
+      {
+        problem = "meta element " + TagName(0x0002, element) + " has no valid VR";
+        return false;
+      }
+      std::uint64_t length = meta.U16(b + 6), header = 8;
+      if (vr == "OB" || vr == "OD" || vr == "OF" || vr == "OL" || vr == "OV" || vr == "OW" || vr == "SQ" ||
+          vr == "SV" || vr == "UC" || vr == "UN" || vr == "UR" || vr == "UT" || vr == "UV")
+      {
+        if (size - pos < 12 || !bytes.Read(pos, b, 12))
+        {
+          problem = "the file meta group is cut off";
+          return false;
+        }
+        length = meta.U32(b + 8);
+        header = 12;
+      }
+      pos += header;
+      if (length > size - pos)
+      {
+        problem = "meta element " + TagName(0x0002, element) + " declares " + std::to_string(length) + " bytes, only " +
+                  std::to_string(size - pos) + " are left";
+        return false;
+      }
+      if (element == 0x0010)
+      {
+        transferSyntax.resize(static_cast<std::size_t>(length));
+        if (length > 0)
+        {
+          bytes.Read(pos, reinterpret_cast<unsigned char *>(&transferSyntax[0]), static_cast<std::size_t>(length));
+        }
+        while (!transferSyntax.empty() && (transferSyntax.back() == '\0' || transferSyntax.back() == ' '))
+        {
+          transferSyntax.pop_back();
+        }
+      }
+      pos += length;
+    }
+  }
+  if (transferSyntax == "1.2.840.10008.1.2.1.99")
+  {
+    return true; // deflated: not walked
+  }
+  bool explicitVR = true, bigEndian = false;
+  if (haveMeta && !transferSyntax.empty())
+  {
+    explicitVR = transferSyntax != "1.2.840.10008.1.2";
+    bigEndian = transferSyntax == "1.2.840.10008.1.2.2";
+  }
+  else if (size - pos >= 8)
+  {
+    // No transfer syntax: guess from the first element, as readers do.
+    unsigned char b[8];
+    bytes.Read(pos, b, 8);
+    const unsigned little = b[0] | (b[1] << 8), big = (b[0] << 8) | b[1];
+    bigEndian = little > 0x00FF && big <= 0x00FF;
+    explicitVR = KnownVR(static_cast<char>(b[4]), static_cast<char>(b[5]));
+  }
+  const std::uint64_t start = pos;
+  Walker              declared(bytes, explicitVR, bigEndian);
+  if (declared.Elements(pos, size, false, true, 0))
+  {
+    return true;
+  }
+  if (explicitVR || bigEndian)
+  {
+    // GDCM retries an unreadable data set as implicit VR little endian: that reading must fit too.
+    std::uint64_t again = start;
+    Walker        implicit(bytes, false, false);
+    if (implicit.Elements(again, size, false, true, 0))
+    {
+      return true;
+    }
+  }
+  problem = declared.Problem;
+  return false;
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk

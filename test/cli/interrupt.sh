@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Crash-safe outputs and determinism of polyp-cad detect on a default-size phantom (320 x 320 x 200;
+# 200 x 200 x 120 under the sanitizers, LOC_SANITIZER=1):
+# - SIGTERM / SIGINT while detect runs: exit 143 / 130, one line, no temporary folder left, the output
+#   folder absent (first run) or untouched (an existing result), or whole when the run had finished;
+# - kills at a range of moments through the run: the folder is always absent or whole;
+# - identical candidates.csv and marks.json for --threads 1 and --threads 2;
+# - --max-memory: a budget below what the scan needs is refused with a one-line message, no folder.
+# usage: interrupt.sh POLYP_CAD WORKDIR
+source "$(dirname "$0")/lib.sh"
+cad=$1
+cli_start "$2"
+size=320,320,200
+[ "${LOC_SANITIZER:-0}" = 1 ] && size=200,200,120
+
+"$cad" phantom --out scan --seed 5 --size "$size" --format nrrd > /dev/null; check "phantom" $?
+
+# Starts detect in the background into $1, waits until its temporary folder exists and then $2 seconds,
+# sends signal $3; sets rc to the exit status and msg to standard error.
+interrupt() {
+  local out=$1 delay=$2 signal=$3
+  "$cad" detect --image scan/volume.nrrd --out "$out" --threads 2 --quiet > /dev/null 2> kill-err.txt &
+  local pid=$!
+  for _ in $(seq 1 600); do
+    [ -d ".$out.tmp.$pid" ] || ! kill -0 "$pid" 2> /dev/null && break
+    sleep 0.05
+  done
+  sleep "$delay"
+  kill "-$signal" "$pid" 2> /dev/null
+  wait "$pid"
+  rc=$?
+  msg=$(cat kill-err.txt)
+}
+no_temporaries() { ! ls -a | grep -q '\.tmp\.'; }
+whole() { # the folder holds every output, and the candidates are those of the reference run
+  for f in candidates.csv marks.json streamlines.vtp summary.json; do [ -s "$1/$f" ] || return 1; done
+  cmp -s "$1/candidates.csv" ref1/candidates.csv && python3 -c "import json; json.load(open('$1/marks.json'))"
+}
+
+# Reference runs; 1 and 2 threads give the same result.
+"$cad" detect --image scan/volume.nrrd --out ref1 --threads 1 --quiet > /dev/null; check "detect, 1 thread" $?
+"$cad" detect --image scan/volume.nrrd --out ref2 --threads 2 --quiet > /dev/null; check "detect, 2 threads" $?
+cmp -s ref1/candidates.csv ref2/candidates.csv && cmp -s ref1/marks.json ref2/marks.json
+check "identical candidates.csv and marks.json for 1 and 2 threads ($size)" $?
+[ "$(wc -l < ref1/candidates.csv)" -gt 2 ]; check "the phantom gives candidates" $?
+
+interrupt new1 1 TERM
+[ "$rc" -eq 143 ] && [ "$(echo "$msg" | wc -l)" -eq 1 ] && echo "$msg" | grep -q "interrupted (SIGTERM)"
+check "SIGTERM mid-run: exit 143, one line (exit $rc: $msg)" $?
+[ ! -e new1 ] && no_temporaries; check "SIGTERM mid-run: no output folder, no temporary" $?
+
+interrupt new2 1 INT
+[ "$rc" -eq 130 ] && echo "$msg" | grep -q "interrupted (SIGINT)"; check "SIGINT mid-run: exit 130 (exit $rc)" $?
+[ ! -e new2 ] && no_temporaries; check "SIGINT mid-run: no output folder, no temporary" $?
+
+# An existing result survives an interrupted rerun unchanged.
+cp -r ref2 keep && echo marker > keep/marker
+interrupt keep 1 TERM
+[ "$rc" -eq 143 ] && [ -f keep/marker ] && cmp -s keep/candidates.csv ref2/candidates.csv &&
+  cmp -s keep/marks.json ref2/marks.json && no_temporaries
+check "interrupted rerun leaves the existing folder as it was (exit $rc)" $?
+
+# Kills spread over the run (and after it): absent or whole, every time.
+bad=0
+for delay in 0 0.3 0.8 1.5 2.5 4 6 9 15; do
+  rm -rf spread
+  interrupt spread "$delay" TERM
+  if [ -e spread ]; then
+    whole spread || { bad=1; echo "  kill after $delay s: a folder that is not whole"; }
+  else
+    [ "$rc" -ne 0 ] || { bad=1; echo "  kill after $delay s: exit 0 but no folder"; }
+  fi
+  no_temporaries || { bad=1; echo "  kill after $delay s: temporary left"; }
+done
+check "kills through the run: the output folder is absent or whole" $bad
+
+# The memory budget.
+expect_error "--max-memory below the scan's need" 1 "memory budget" \
+  "$cad" detect --image scan/volume.nrrd --out small --max-memory 64M --quiet
+[ ! -e small ] && no_temporaries; check "refused by the budget: no output folder" $?
+expect_error "--max-memory that is not a size" 2 "max-memory" \
+  "$cad" detect --image scan/volume.nrrd --out small --max-memory lots --quiet
+expect_error "phantom beyond the budget" 1 "memory budget" \
+  "$cad" phantom --out huge --size 4096,4096,4096 --max-memory 1G
+[ ! -e huge/volume.nrrd ] && [ ! -e huge/dicom ]; check "no phantom written beyond the budget" $?
+
+cli_finish interrupt.sh

@@ -1,0 +1,31 @@
+# Fuzzing (issue 9).  Every harness is also built as a plain program that replays committed inputs
+# (regressions/<harness>/: inputs that once crashed or hung), registered with CTest in every build.
+# With LinesOfCurvature_BUILD_FUZZERS=ON (clang; test/fuzz/run.sh configures build-fuzz so) the libFuzzer
+# programs locFuzz<harness> and the seed-corpus generator locFuzzSeeds are built as well.
+set(LOC_FUZZ_HARNESSES DicomFile PointsCsv TruthJson ModelJson CommandLine)
+option(LinesOfCurvature_BUILD_FUZZERS "Build the libFuzzer harnesses (clang with -fsanitize=fuzzer-no-link)" OFF)
+foreach(harness ${LOC_FUZZ_HARNESSES})
+  if(harness STREQUAL "CommandLine" AND NOT TARGET PolypCadCli)
+    continue()
+  endif()
+  set(_libs ${LinesOfCurvature-Test_LIBRARIES})
+  if(harness STREQUAL "CommandLine")
+    list(APPEND _libs PolypCadCli)
+  endif()
+  add_executable(locFuzzReplay${harness} Fuzz${harness}.cxx FuzzReplayMain.cxx)
+  target_link_libraries(locFuzzReplay${harness} ${_libs})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${harness})
+    itk_add_test(NAME fuzzRegression${harness}
+      COMMAND locFuzzReplay${harness} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${harness})
+  endif()
+  if(LinesOfCurvature_BUILD_FUZZERS)
+    add_executable(locFuzz${harness} Fuzz${harness}.cxx)
+    target_link_libraries(locFuzz${harness} ${_libs})
+    target_compile_options(locFuzz${harness} PRIVATE -fsanitize=fuzzer)
+    target_link_options(locFuzz${harness} PRIVATE -fsanitize=fuzzer)
+  endif()
+endforeach()
+if(LinesOfCurvature_BUILD_FUZZERS)
+  add_executable(locFuzzSeeds MakeFuzzSeeds.cxx)
+  target_link_libraries(locFuzzSeeds ${LinesOfCurvature-Test_LIBRARIES})
+endif()

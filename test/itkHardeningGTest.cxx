@@ -1,0 +1,209 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+// Hardening (issue 9): the memory budget and its checks in the reader, the removal of unfinished outputs
+// on an interrupt, and the bound on the projection march.
+#include "itkCTVolumeReader.h"
+#include "itkDicomSeriesWriter.h"
+#include "itkGaussianDerivativeField.h"
+#include "itkImageFileWriter.h"
+#include "itkIsoSurfaceEvaluator.h"
+#include "itkLinesOfCurvatureIO.h"
+#include "itkMemoryBudget.h"
+
+#include "gtest/gtest.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+using namespace itk::LinesOfCurvature;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path
+Scratch(const std::string & name)
+{
+  const fs::path  p = fs::temp_directory_path() / ("loc-hardening-" + std::to_string(::getpid()) + "-" + name);
+  std::error_code error;
+  fs::remove_all(p, error);
+  fs::create_directories(p);
+  return p;
+}
+
+CTImageType::Pointer
+SmallVolume()
+{
+  auto                  image = CTImageType::New();
+  CTImageType::SizeType size = { { 32, 24, 8 } };
+  image->SetRegions(size);
+  image->Allocate();
+  image->FillBuffer(-500.0f);
+  return image;
+}
+
+/** Restores the default budget when a test ends. */
+struct BudgetGuard
+{
+  ~BudgetGuard() { SetMemoryBudget(0); }
+};
+} // namespace
+
+TEST(MemoryBudget, ParsesSizes)
+{
+  EXPECT_EQ(ParseMemorySize("4G"), std::uint64_t{ 4 } << 30);
+  EXPECT_EQ(ParseMemorySize("512M"), std::uint64_t{ 512 } << 20);
+  EXPECT_EQ(ParseMemorySize("512mb"), std::uint64_t{ 512 } << 20);
+  EXPECT_EQ(ParseMemorySize("2048"), std::uint64_t{ 2048 } << 20);
+  EXPECT_EQ(ParseMemorySize("1.5g"), std::uint64_t{ 3 } << 29);
+  EXPECT_EQ(ParseMemorySize("100KiB"), std::uint64_t{ 102400 });
+  EXPECT_EQ(ParseMemorySize("2T"), std::uint64_t{ 2 } << 40);
+  for (const char * bad : { "", "lots", "0", "-1", "4X", "4GG", "inf", "nan", "1e30G", "G", " " })
+  {
+    EXPECT_THROW(ParseMemorySize(bad), itk::ExceptionObject) << bad;
+  }
+}
+
+TEST(MemoryBudget, DefaultIsHalfThePhysicalMemory)
+{
+  BudgetGuard guard;
+  SetMemoryBudget(0);
+  const std::uint64_t physical = PhysicalMemoryBytes();
+  ASSERT_GT(physical, std::uint64_t{ 0 });
+  EXPECT_EQ(GetMemoryBudget(), physical / 2);
+  SetMemoryBudget(12345);
+  EXPECT_EQ(GetMemoryBudget(), 12345u);
+}
+
+TEST(MemoryBudget, CheckRefusesMoreThanTheBudget)
+{
+  BudgetGuard guard;
+  SetMemoryBudget(std::uint64_t{ 10 } << 20);
+  EXPECT_NO_THROW(CheckMemoryBudget(9.0 * 1024 * 1024, "a buffer"));
+  EXPECT_NO_THROW(CheckMemoryBudget(10.0 * 1024 * 1024, "a buffer"));
+  try
+  {
+    CheckMemoryBudget(11.0 * 1024 * 1024, "a buffer");
+    FAIL() << "11 MB passed a 10 MB budget";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string m = e.GetDescription();
+    EXPECT_NE(m.find("a buffer needs about 11 MB, more than the memory budget of 10 MB"), std::string::npos) << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos);
+  }
+  EXPECT_THROW(CheckMemoryBudget(std::numeric_limits<double>::quiet_NaN(), "NaN"), itk::ExceptionObject);
+  EXPECT_THROW(CheckMemoryBudget(std::numeric_limits<double>::infinity(), "inf"), itk::ExceptionObject);
+}
+
+TEST(MemoryBudget, ReaderRefusesAVolumeAboveTheBudget)
+{
+  BudgetGuard    guard;
+  const fs::path dir = Scratch("reader");
+  const auto     image = SmallVolume(); // 6144 voxels
+  const auto     nrrd = (dir / "v.nrrd").string();
+  auto           writer = itk::ImageFileWriter<CTImageType>::New();
+  writer->SetInput(image);
+  writer->SetFileName(nrrd);
+  writer->Update();
+  WriteCTDicomSeries(image, (dir / "dicom").string());
+
+  // Within the budget both read; below what they need (float volume + the file's pixels, or the slices
+  // and the volume: 8 bytes per voxel, 48 KiB) both are refused with a message naming the budget.
+  SetMemoryBudget(1 << 20);
+  EXPECT_EQ(ReadCTVolume(nrrd)->GetLargestPossibleRegion().GetNumberOfPixels(), 6144u);
+  EXPECT_EQ(ReadCTVolume((dir / "dicom").string())->GetLargestPossibleRegion().GetNumberOfPixels(), 6144u);
+  SetMemoryBudget(40 << 10);
+  for (const auto & path : { nrrd, (dir / "dicom").string() })
+  {
+    try
+    {
+      ReadCTVolume(path);
+      FAIL() << path << " read within a 40 KiB budget";
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      EXPECT_NE(std::string(e.GetDescription()).find("memory budget"), std::string::npos) << e.GetDescription();
+    }
+  }
+  fs::remove_all(dir);
+}
+
+TEST(UncommittedOutputs, CommittedOutputsStayAndOthersGo)
+{
+  const fs::path dir = Scratch("commit");
+  {
+    AtomicOutputFolder folder((dir / "done").string());
+    WriteTextFileAtomically(folder.File("a.txt"), "a");
+    folder.Commit();
+  }
+  EXPECT_TRUE(fs::exists(dir / "done" / "a.txt"));
+  // In a child process: RemoveUncommittedOutputs closes the registry for the rest of the process.
+  EXPECT_EXIT(
+    {
+      AtomicOutputFolder folder((dir / "open").string());
+      WriteTextFileAtomically(folder.File("b.txt"), "b");
+      AtomicFileWriter file((dir / "single.txt").string());
+      std::ofstream(file.GetTemporaryPath()) << "partial";
+      const bool present = fs::exists(folder.GetTemporaryPath()) && fs::exists(file.GetTemporaryPath());
+      const auto removed = RemoveUncommittedOutputs();
+      const bool gone = !fs::exists(folder.GetTemporaryPath()) && !fs::exists(file.GetTemporaryPath());
+      bool       refused = false;
+      try
+      {
+        folder.Commit();
+      }
+      catch (const itk::ExceptionObject &)
+      {
+        refused = true;
+      }
+      ::_exit(present && removed == 2 && gone && refused && !fs::exists(dir / "open") ? 0 : 1);
+    },
+    ::testing::ExitedWithCode(0),
+    "");
+  EXPECT_TRUE(fs::exists(dir / "done" / "a.txt"));
+  fs::remove_all(dir);
+}
+
+TEST(ProjectionBound, MarchTakesBoundedSteps)
+{
+  // A ramp of 10 HU per mm along x: the iso-value 50 lies 5 mm from x = 0.
+  VolumeGeometry geometry;
+  geometry.Size = { { 24, 12, 12 } };
+  geometry.Origin = { { -12.0, -6.0, -6.0 } };
+  std::vector<float> voxels(geometry.NumberOfVoxels());
+  for (std::size_t k = 0; k < 12; ++k)
+    for (std::size_t j = 0; j < 12; ++j)
+      for (std::size_t i = 0; i < 24; ++i)
+      {
+        voxels[(k * 12 + j) * 24 + i] = static_cast<float>(10.0 * (static_cast<double>(i) - 12.0));
+      }
+  GaussianDerivativeField              field(voxels.data(), geometry, 1.0);
+  IsoSurfaceEvaluator                  evaluator(field);
+  const IsoSurfaceEvaluator::PointType start = { { 0.0, 0.0, 0.0 } };
+  const auto                           found = evaluator.Project(start, 50.0, 0.1, 10.0);
+  ASSERT_TRUE(found.Success);
+  EXPECT_NEAR(found.Point[0], 5.0, 1e-3);
+  EXPECT_LE(found.Steps, 51u);
+  // 5 mm in steps of 1e-12 mm would be 5e12 steps: the march stops after MaximumProjectionSteps.
+  const auto tiny = evaluator.Project(start, 50.0, 1e-12, 10.0);
+  EXPECT_FALSE(tiny.Success);
+  // Huge, infinite and NaN search distances: no out-of-range conversion, a bounded answer.
+  EXPECT_TRUE(evaluator.Project(start, 50.0, 0.1, 1e300).Success);
+  EXPECT_FALSE(evaluator.Project(start, 50.0, 1e-300, std::numeric_limits<double>::infinity()).Success);
+  EXPECT_FALSE(evaluator.Project(start, 50.0, 0.1, std::numeric_limits<double>::quiet_NaN()).Success);
+  EXPECT_FALSE(evaluator.Project(start, 50.0, 0.1, -1.0).Success);
+}
