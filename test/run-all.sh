@@ -7,4 +7,5 @@ cd "$top"
 bash examples/install-dependencies.sh
 bash examples/build.sh
 (cd build && ctest --output-on-failure --timeout 600 -j "$(nproc)")
+bash test/sanitizers/run.sh && bash test/fuzz/run.sh # ASan+UBSan suite (build-asan/), libFuzzer (build-fuzz/)
 bash test/consumer/run.sh
