@@ -61,17 +61,20 @@ interrupt keep 1 TERM
 check "interrupted rerun leaves the existing folder as it was (exit $rc)" $?
 
 # Kills spread over the run (and after it): absent or whole, every time.
-bad=0
+bad=0 absent=0 complete=0
 for delay in 0 0.3 0.8 1.5 2.5 4 6 9 15; do
   rm -rf spread
   interrupt spread "$delay" TERM
   if [ -e spread ]; then
+    complete=$((complete + 1))
     whole spread || { bad=1; echo "  kill after $delay s: a folder that is not whole"; }
   else
+    absent=$((absent + 1))
     [ "$rc" -ne 0 ] || { bad=1; echo "  kill after $delay s: exit 0 but no folder"; }
   fi
   no_temporaries || { bad=1; echo "  kill after $delay s: temporary left"; }
 done
+echo "kills through the run: $absent x absent, $complete x whole"
 check "kills through the run: the output folder is absent or whole" $bad
 
 # The memory budget.
