@@ -47,7 +47,17 @@ ParseScanTruth(const JsonValue & json, const std::string & context)
   {
     const std::string where = context + ": polyps[" + std::to_string(i) + "]";
     TruthPolyp        p;
-    p.Id = polyps[i].Has("id") ? static_cast<long>(polyps[i].Get("id", where).AsNumber(where + ".id")) : long(i + 1);
+    p.Id = long(i + 1);
+    if (polyps[i].Has("id"))
+    {
+      // A whole number that a long holds: converting anything else is undefined (found by fuzzing).
+      const double id = polyps[i].Get("id", where).AsNumber(where + ".id");
+      if (!(std::abs(id) <= 1e15) || id != std::floor(id))
+      {
+        itkGenericExceptionMacro(<< where << ".id: must be a whole number (got " << id << ")");
+      }
+      p.Id = static_cast<long>(id);
+    }
     p.Shape = polyps[i].Has("shape") ? polyps[i].Get("shape", where).AsString(where + ".shape") : std::string();
     p.Centre = Triple(polyps[i].Get("centre", where), where + ".centre");
     p.Diameter = polyps[i].Get("diameter", where).AsNumber(where + ".diameter");

@@ -10,7 +10,7 @@
  *
  *=========================================================================*/
 // Hardening (issue 9): the memory budget and its checks in the reader, the removal of unfinished outputs
-// on an interrupt, and the bound on the projection march.
+// on an interrupt, the bound on the projection march, and a truth.json defect found by fuzzing.
 #include "itkCTVolumeReader.h"
 #include "itkDicomSeriesWriter.h"
 #include "itkGaussianDerivativeField.h"
@@ -18,6 +18,7 @@
 #include "itkIsoSurfaceEvaluator.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkMemoryBudget.h"
+#include "itkPolypStudy.h"
 
 #include "gtest/gtest.h"
 
@@ -206,4 +207,20 @@ TEST(ProjectionBound, MarchTakesBoundedSteps)
   EXPECT_FALSE(evaluator.Project(start, 50.0, 1e-300, std::numeric_limits<double>::infinity()).Success);
   EXPECT_FALSE(evaluator.Project(start, 50.0, 0.1, std::numeric_limits<double>::quiet_NaN()).Success);
   EXPECT_FALSE(evaluator.Project(start, 50.0, 0.1, -1.0).Success);
+}
+
+TEST(TruthJson, PolypIdMustBeAWholeNumberALongHolds)
+{
+  // Found by fuzzing: an id of 3.1e19 was converted to long (undefined behaviour).
+  const auto truth = [](const std::string & id) {
+    return ParseScanTruth(
+      ParseJson("{\"polyps\": [{\"id\": " + id + ", \"centre\": [1, 2, 3], \"diameter\": 6}]}", "truth.json"),
+      "truth.json");
+  };
+  EXPECT_EQ(truth("7").Polyps.at(0).Id, 7);
+  EXPECT_EQ(truth("-3").Polyps.at(0).Id, -3);
+  for (const char * bad : { "31111111111111111111", "-1e300", "2.5" })
+  {
+    EXPECT_THROW(truth(bad), itk::ExceptionObject) << bad;
+  }
 }
