@@ -5,11 +5,12 @@
 # timeout (10 s per input) or running out of memory (2 GB) fails the run; the input that did it is left
 # in build-fuzz/fuzz-artifacts/<harness>/ (commit it under test/fuzz/regressions/<harness>/ with the fix).
 #   bash test/fuzz/run.sh [BUILD_DIR]      LOC_FUZZ_SECONDS=N per harness (default 30),
-#   LOC_FUZZ_HARNESSES="DicomFile ..." to run some of them
+#   LOC_FUZZ_HARNESSES="DicomFile ..." to run some of them, LOC_FUZZ_SEED=N (default 1; 0 = random)
 set -euo pipefail
 top=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$top/build-fuzz}
 seconds=${LOC_FUZZ_SECONDS:-30}
+seed=${LOC_FUZZ_SEED:-1}
 read -r -a harnesses <<< "${LOC_FUZZ_HARNESSES:-DicomFile PointsCsv TruthJson ModelJson CommandLine}"
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 flags="$flags -fsanitize-ignorelist=$top/test/sanitizers/ignorelist.txt"
@@ -42,7 +43,7 @@ for h in "${harnesses[@]}"; do
   result=ok
   # The corpus folder keeps what earlier runs found; the seeds are read, never written.
   if ! (cd "$artifacts" && "$build/bin/locFuzz$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-      -malloc_limit_mb=2048 -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" \
+      -malloc_limit_mb=2048 -max_len=65536 -print_final_stats=1 -seed="$seed" -artifact_prefix="$artifacts/" \
       "$corpus" "$seeds/$h") >"$log" 2>&1; then
     result="FAILED (see $log; input in $artifacts/)"
     status=1
