@@ -50,6 +50,7 @@ public:
   using ResultObjectType = SimpleDataObjectDecorator<std::shared_ptr<const ResultType>>;
   using DataObjectPointerArraySizeType = Superclass::DataObjectPointerArraySizeType;
   using Superclass::MakeOutput;
+  using Superclass::SetInput;
 
   void
   SetInput(const ImageType * image);

@@ -83,6 +83,7 @@ public:
   using CandidateListObjectType = SimpleDataObjectDecorator<CandidateListType>;
   using DataObjectPointerArraySizeType = typename Superclass::DataObjectPointerArraySizeType;
   using Superclass::MakeOutput;
+  using Superclass::SetInput;
 
   /** The CT volume. */
   void
