@@ -120,11 +120,30 @@ private:
   bool        m_Committed{ false };
 };
 
+/** \class OutputWriteScope
+ * \brief Marks a stretch of writing into a temporary output that must not have the folder removed from
+ * under it.  Some writers do not survive that: GDCM (built with assertions, as Debian's is) aborts the
+ * process when it cannot open a slice file.  While any scope is alive RemoveUncommittedOutputs() waits;
+ * once it has run, constructing a scope blocks for good (the process is being ended).  Scopes may be
+ * alive on several threads at once; keep each short (one file or one series). */
+class LinesOfCurvature_EXPORT OutputWriteScope
+{
+public:
+  OutputWriteScope();
+  ~OutputWriteScope();
+  OutputWriteScope(const OutputWriteScope &) = delete;
+  OutputWriteScope &
+  operator=(const OutputWriteScope &) = delete;
+};
+
 /** Removes the temporary file or folder of every AtomicFileWriter and AtomicOutputFolder of this process
  * that is not committed yet, and refuses every later Commit() (it throws): the process is about to stop.
  * Thread-safe; a Commit() in progress on another thread is finished first, so a target is never left
- * half-replaced.  For an interrupt handler running on its own thread (polyp-cad: SIGINT, SIGTERM,
- * SIGHUP), not for a signal handler proper.  Returns how many temporaries were removed. */
+ * half-replaced, and so is every OutputWriteScope alive (later ones block: end the process after this
+ * call).  A temporary folder is renamed before it is removed, so that writers still using its name fail
+ * at once instead of racing the removal.  For an interrupt handler running on its own thread
+ * (polyp-cad: SIGINT, SIGTERM, SIGHUP), not for a signal handler proper.  Returns how many temporaries
+ * were removed. */
 LinesOfCurvature_EXPORT std::size_t
                         RemoveUncommittedOutputs();
 

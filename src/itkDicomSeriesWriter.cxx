@@ -15,6 +15,7 @@
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkImageSeriesWriter.h"
+#include "itkLinesOfCurvatureIO.h"
 #include "itkMetaDataObject.h"
 #include "itksys/SystemTools.hxx"
 
@@ -24,7 +25,6 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
-#include <unistd.h>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -45,70 +45,6 @@ NewUID()
   return generator.Generate();
 }
 
-/** A temporary folder beside `target` that is removed unless released. */
-class TemporaryFolder
-{
-public:
-  explicit TemporaryFolder(const std::string & target)
-  {
-    static int counter = 0;
-    m_Path = target + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(++counter);
-    itksys::SystemTools::RemoveADirectory(m_Path);
-    if (!itksys::SystemTools::MakeDirectory(m_Path))
-    {
-      itkGenericExceptionMacro(<< target << ": cannot create the temporary folder " << m_Path);
-    }
-  }
-  ~TemporaryFolder()
-  {
-    if (!m_Path.empty())
-    {
-      itksys::SystemTools::RemoveADirectory(m_Path);
-    }
-  }
-  TemporaryFolder(const TemporaryFolder &) = delete;
-  TemporaryFolder &
-  operator=(const TemporaryFolder &) = delete;
-  const std::string &
-  Path() const
-  {
-    return m_Path;
-  }
-  /** Moves the folder onto `target` (replacing an existing folder there). */
-  void
-  Commit(const std::string & target)
-  {
-    std::string old;
-    if (itksys::SystemTools::FileExists(target))
-    {
-      if (!itksys::SystemTools::FileIsDirectory(target))
-      {
-        itkGenericExceptionMacro(<< target << ": exists and is not a folder");
-      }
-      old = m_Path + ".old";
-      if (std::rename(target.c_str(), old.c_str()) != 0)
-      {
-        itkGenericExceptionMacro(<< target << ": cannot move the existing folder aside");
-      }
-    }
-    if (std::rename(m_Path.c_str(), target.c_str()) != 0)
-    {
-      if (!old.empty())
-      {
-        std::rename(old.c_str(), target.c_str());
-      }
-      itkGenericExceptionMacro(<< target << ": cannot rename the written series into place");
-    }
-    m_Path.clear();
-    if (!old.empty())
-    {
-      itksys::SystemTools::RemoveADirectory(old);
-    }
-  }
-
-private:
-  std::string m_Path;
-};
 } // namespace
 
 std::string
@@ -175,7 +111,14 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
   std::vector<MetaDataDictionary> dictionaries(size[2]);
   DictionaryArray                 pointers;
   std::vector<std::string>        names;
-  TemporaryFolder                 temporary(folder);
+  // The parent folders are made first; the series itself goes through an AtomicOutputFolder, so that an
+  // interrupt (polyp-cad's handler) or a failure removes the unfinished folder.
+  const std::string parent = itksys::SystemTools::GetParentDirectory(folder);
+  if (!parent.empty() && !itksys::SystemTools::FileIsDirectory(parent) && !itksys::SystemTools::MakeDirectory(parent))
+  {
+    itkGenericExceptionMacro(<< folder << ": cannot create the parent folder " << parent);
+  }
+  AtomicOutputFolder temporary(folder);
   const std::string orientation = Format("%.6f\\%.6f\\%.6f", direction(0, 0), direction(1, 0), direction(2, 0)) + "\\" +
                                   Format("%.6f\\%.6f\\%.6f", direction(0, 1), direction(1, 1), direction(2, 1));
   for (unsigned int k = 0; k < size[2]; ++k)
@@ -224,7 +167,7 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
     pointers.push_back(&d);
     char name[32];
     std::snprintf(name, sizeof(name), "/IM%05u.dcm", k + 1);
-    names.push_back(temporary.Path() + name);
+    names.push_back(temporary.GetTemporaryPath() + name);
   }
 
   try
@@ -236,13 +179,15 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
     writer->SetImageIO(io);
     writer->SetFileNames(names);
     writer->SetMetaDataDictionaryArray(&pointers);
+    // GDCM aborts when a slice file cannot be opened: an interrupt waits until the series is written.
+    OutputWriteScope writing;
     writer->Update();
   }
   catch (const ExceptionObject & e)
   {
     itkGenericExceptionMacro(<< folder << ": writing the DICOM series failed: " << e.GetDescription());
   }
-  temporary.Commit(folder);
+  temporary.Commit();
   return series;
 }
 

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <shared_mutex>
 #include <set>
 #include <sstream>
 
@@ -42,6 +43,13 @@ Temporaries()
 {
   static TemporaryRegistry * registry = new TemporaryRegistry; // never destroyed: usable until _exit
   return *registry;
+}
+/** Shared by the OutputWriteScopes alive, taken exclusively (for good) by RemoveUncommittedOutputs. */
+std::shared_mutex &
+WriteGate()
+{
+  static auto * gate = new std::shared_mutex; // never destroyed: usable until _exit
+  return *gate;
 }
 void
 Register(const std::string & path)
@@ -354,18 +362,43 @@ AtomicOutputFolder::Commit()
   }
 }
 
+OutputWriteScope::OutputWriteScope()
+{
+  WriteGate().lock_shared();
+}
+
+OutputWriteScope::~OutputWriteScope()
+{
+  WriteGate().unlock_shared();
+}
+
 std::size_t
 RemoveUncommittedOutputs()
 {
+  WriteGate().lock(); // waits for the writes in progress; never released: the process is being ended
   auto &                      registry = Temporaries();
   std::lock_guard<std::mutex> lock(registry.Mutex);
   registry.Closed = true;
   std::size_t removed = 0;
   // Longest paths first: a temporary inside another temporary folder goes before its parent.
+  // A folder is first renamed: threads still writing into it by name then fail to create files there
+  // instead of racing the removal (which would leave a folder that is not empty behind).
   for (auto p = registry.Paths.rbegin(); p != registry.Paths.rend(); ++p)
   {
+    namespace fs = std::filesystem;
     std::error_code error;
-    removed += std::filesystem::remove_all(*p, error) > 0 ? 1 : 0;
+    std::string     doomed = *p;
+    if (fs::is_directory(doomed, error))
+    {
+      const std::string renamed = doomed + ".removing";
+      fs::remove_all(renamed, error);
+      fs::rename(doomed, renamed, error);
+      if (!error)
+      {
+        doomed = renamed;
+      }
+    }
+    removed += fs::remove_all(doomed, error) > 0 ? 1 : 0;
   }
   registry.Paths.clear();
   return removed;

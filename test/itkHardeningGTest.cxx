@@ -22,11 +22,14 @@
 
 #include "gtest/gtest.h"
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <unistd.h>
@@ -176,6 +179,45 @@ TEST(UncommittedOutputs, CommittedOutputsStayAndOthersGo)
     ::testing::ExitedWithCode(0),
     "");
   EXPECT_TRUE(fs::exists(dir / "done" / "a.txt"));
+  fs::remove_all(dir);
+}
+
+TEST(UncommittedOutputs, RemovalWaitsForWritesInProgress)
+{
+  const fs::path dir = Scratch("scope");
+  // In a child process (the removal ends the process's outputs for good): a thread writes 20 files into a
+  // temporary folder inside an OutputWriteScope; the removal, started while it writes, waits for it, so the
+  // writer never finds its folder gone, and then removes the folder.
+  EXPECT_EXIT(
+    {
+      AtomicOutputFolder folder((dir / "series").string());
+      std::atomic<bool>  started{ false };
+      std::atomic<int>   written{ 0 };
+      bool               failed = false;
+      std::thread        writer([&] {
+        OutputWriteScope scope;
+        started = true;
+        for (int i = 0; i < 20; ++i)
+        {
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+          std::ofstream out(folder.File("slice" + std::to_string(i)));
+          out << i;
+          failed = failed || !out;
+          ++written;
+        }
+      });
+      while (!started)
+      {
+        std::this_thread::yield();
+      }
+      RemoveUncommittedOutputs();
+      const int  atRemoval = written;
+      const bool gone = !fs::exists(folder.GetTemporaryPath()) && !fs::exists(folder.GetTemporaryPath() + ".removing");
+      writer.join();
+      ::_exit(atRemoval == 20 && !failed && gone && !fs::exists(dir / "series") ? 0 : 1);
+    },
+    ::testing::ExitedWithCode(0),
+    "");
   fs::remove_all(dir);
 }
 

@@ -5,6 +5,8 @@
 #   folder absent (first run) or untouched (an existing result), or whole when the run had finished;
 # - kills at a range of moments through the run: the folder is always absent or whole;
 # - identical candidates.csv and marks.json for --threads 1 and --threads 2;
+# - study killed mid-run: the study folder absent or whole; phantom killed while it writes a DICOM series:
+#   no half series, no temporary folder;
 # - --max-memory: a budget below what the scan needs is refused with a one-line message, no folder.
 # usage: interrupt.sh POLYP_CAD WORKDIR
 source "$(dirname "$0")/lib.sh"
@@ -76,6 +78,56 @@ for delay in 0 0.3 0.8 1.5 2.5 4 6 9 15; do
 done
 echo "kills through the run: $absent x absent, $complete x whole"
 check "kills through the run: the output folder is absent or whole" $bad
+
+# study: killed while it runs detect on the scans of a cohort, the study folder is absent or whole.
+mkdir -p cohort
+"$cad" phantom --out cohort/s1 --seed 6 --size 200,200,120 --format nrrd > /dev/null &&
+  "$cad" phantom --out cohort/s2 --seed 7 --size 200,200,120 --format nrrd > /dev/null
+check "cohort phantoms" $?
+bad=0 absent=0 complete=0
+for delay in 0.2 1 3; do
+  rm -rf study
+  "$cad" study --cohort cohort --out study --quiet > /dev/null 2> kill-err.txt &
+  pid=$!
+  for _ in $(seq 1 600); do
+    [ -d ".study.tmp.$pid" ] || ! kill -0 "$pid" 2> /dev/null && break
+    sleep 0.05
+  done
+  sleep "$delay"
+  kill -TERM "$pid" 2> /dev/null
+  wait "$pid"
+  rc=$?
+  if [ -e study ]; then
+    complete=$((complete + 1))
+    [ -s study/study.json ] && [ -s study/index.html ] ||
+      { bad=1; echo "  study killed after $delay s: a folder that is not whole"; }
+  else
+    absent=$((absent + 1))
+    [ "$rc" -eq 143 ] || { bad=1; echo "  study killed after $delay s: exit $rc but no folder"; }
+  fi
+  no_temporaries || { bad=1; echo "  study killed after $delay s: temporary left"; }
+done
+echo "study kills: $absent x absent, $complete x whole"
+check "study killed mid-run: the folder is absent or whole" $bad
+
+# phantom writing a DICOM series: killed while the slices are written, no half series, no temporary.
+mkdir -p dcm
+"$cad" phantom --out dcm --seed 3 --size "$size" > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do
+  [ -d "dcm/.dicom.tmp.$pid" ] || ! kill -0 "$pid" 2> /dev/null && break
+  sleep 0.02
+done
+kill -INT "$pid" 2> /dev/null
+wait "$pid"
+rc=$?
+if [ -e dcm/dicom ]; then
+  [ "$(ls dcm/dicom | wc -l)" -eq "${size##*,}" ]
+else
+  [ "$rc" -eq 130 ]
+fi
+check "phantom DICOM series interrupted: absent or all ${size##*,} slices (exit $rc)" $?
+(cd dcm && no_temporaries); check "phantom DICOM series interrupted: no temporary folder" $?
 
 # The memory budget.
 expect_error "--max-memory below the scan's need" 1 "memory budget" \
