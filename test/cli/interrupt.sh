@@ -17,21 +17,27 @@ size=320,320,200
 
 "$cad" phantom --out scan --seed 5 --size "$size" --format nrrd > /dev/null; check "phantom" $?
 
-# Starts detect in the background into $1, waits until its temporary folder exists and then $2 seconds,
-# sends signal $3; sets rc to the exit status and msg to standard error.
-interrupt() {
-  local out=$1 delay=$2 signal=$3
-  "$cad" detect --image scan/volume.nrrd --out "$out" --threads 2 --quiet > /dev/null 2> kill-err.txt &
+# kill_when TEMPORARY DELAY SIGNAL COMMAND...: starts COMMAND in the background, waits until it has made
+# TEMPORARY (a path with %p for its process id) and then DELAY seconds, sends SIGNAL; sets rc to the exit
+# status and msg to standard error.
+kill_when() {
+  local temporary=$1 delay=$2 signal=$3
+  shift 3
+  "$@" > /dev/null 2> kill-err.txt &
   local pid=$!
-  for _ in $(seq 1 600); do
-    [ -d ".$out.tmp.$pid" ] || ! kill -0 "$pid" 2> /dev/null && break
-    sleep 0.05
+  for _ in $(seq 1 1200); do
+    [ -d "${temporary//%p/$pid}" ] || ! kill -0 "$pid" 2> /dev/null && break
+    sleep 0.02
   done
   sleep "$delay"
   kill "-$signal" "$pid" 2> /dev/null
   wait "$pid"
   rc=$?
   msg=$(cat kill-err.txt)
+}
+# Starts detect into $1, kills it with signal $3 $2 seconds after its temporary folder appears.
+interrupt() {
+  kill_when ".$1.tmp.%p" "$2" "$3" "$cad" detect --image scan/volume.nrrd --out "$1" --threads 2 --quiet
 }
 no_temporaries() { ! ls -a | grep -q '\.tmp\.'; }
 whole() { # the folder holds every output, and the candidates are those of the reference run
@@ -87,16 +93,7 @@ check "cohort phantoms" $?
 bad=0 absent=0 complete=0
 for delay in 0.2 1 3; do
   rm -rf study
-  "$cad" study --cohort cohort --out study --quiet > /dev/null 2> kill-err.txt &
-  pid=$!
-  for _ in $(seq 1 600); do
-    [ -d ".study.tmp.$pid" ] || ! kill -0 "$pid" 2> /dev/null && break
-    sleep 0.05
-  done
-  sleep "$delay"
-  kill -TERM "$pid" 2> /dev/null
-  wait "$pid"
-  rc=$?
+  kill_when ".study.tmp.%p" "$delay" TERM "$cad" study --cohort cohort --out study --quiet
   if [ -e study ]; then
     complete=$((complete + 1))
     [ -s study/study.json ] && [ -s study/index.html ] ||
@@ -112,15 +109,7 @@ check "study killed mid-run: the folder is absent or whole" $bad
 
 # phantom writing a DICOM series: killed while the slices are written, no half series, no temporary.
 mkdir -p dcm
-"$cad" phantom --out dcm --seed 3 --size "$size" > /dev/null 2>&1 &
-pid=$!
-for _ in $(seq 1 600); do
-  [ -d "dcm/.dicom.tmp.$pid" ] || ! kill -0 "$pid" 2> /dev/null && break
-  sleep 0.02
-done
-kill -INT "$pid" 2> /dev/null
-wait "$pid"
-rc=$?
+kill_when "dcm/.dicom.tmp.%p" 0 INT "$cad" phantom --out dcm --seed 3 --size "$size"
 if [ -e dcm/dicom ]; then
   [ "$(ls dcm/dicom | wc -l)" -eq "${size##*,}" ]
 else
