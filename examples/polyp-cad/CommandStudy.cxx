@@ -96,15 +96,17 @@ ReadDetectCandidates(const std::string & file, std::size_t scan, const ScanTruth
     {
       c.Features[name] = ParseCsvNumber(row[table.Column(name, file)], where);
     }
-    c.Polyp = MatchPolyp(
-      { { ParseCsvNumber(row[x], where), ParseCsvNumber(row[y], where), ParseCsvNumber(row[z], where) } }, truth);
+    c.Centre = { { ParseCsvNumber(row[x], where), ParseCsvNumber(row[y], where), ParseCsvNumber(row[z], where) } };
+    c.Polyp = MatchPolyp(c.Centre, truth);
     out.push_back(c);
   }
   return out;
 }
 
 std::string
-LabelledCsv(const std::vector<StudyCandidate> & candidates, const std::vector<CohortScan> & scans)
+LabelledCsv(const std::vector<StudyCandidate> & candidates,
+            const std::vector<CohortScan> &     scans,
+            const std::vector<ScanTruth> &      truths)
 {
   std::ostringstream out;
   out << "scan,x,y,z";
@@ -112,16 +114,32 @@ LabelledCsv(const std::vector<StudyCandidate> & candidates, const std::vector<Co
   {
     out << "," << name;
   }
-  out << ",score,polyp,label\n";
+  out << ",score,polyp,polyp_shape,polyp_diameter_mm,label\n";
   for (const auto & c : candidates)
   {
-    out << scans[c.Scan].Name << "," << c.Centre[0] << "," << c.Centre[1] << "," << c.Centre[2];
+    out << scans[c.Scan].Name;
+    for (const double x : c.Centre)
+    {
+      char number[40];
+      std::snprintf(number, sizeof(number), ",%.3f", x); // mm, as detect's candidates.csv gives them
+      out << number;
+    }
     for (const auto & name : CandidateFeatureNames())
     {
       const auto f = c.Features.find(name);
       out << "," << (f == c.Features.end() ? 0.0 : f->second);
     }
-    out << "," << c.Score << "," << c.Polyp << "," << (c.Polyp >= 0 ? 1 : 0) << "\n";
+    // The matched polyp as truth.json names it (its id), or -1 for a false positive.
+    out << "," << c.Score;
+    if (c.Polyp >= 0)
+    {
+      const auto & polyp = truths[c.Scan].Polyps[static_cast<std::size_t>(c.Polyp)];
+      out << "," << polyp.Id << "," << polyp.Shape << "," << polyp.Diameter << ",1\n";
+    }
+    else
+    {
+      out << ",-1,,,0\n";
+    }
   }
   return out.str();
 }
@@ -256,7 +274,7 @@ RunStudy(const std::vector<std::string> & arguments)
                                                            : ScoringModeName(settings.Parameters.Scoring)));
   WriteTextFileAtomically(folder.File("study.json"), json.Write());
   WriteTextFileAtomically(folder.File("table.txt"), StudyReportTable(report));
-  WriteTextFileAtomically(folder.File("candidates.csv"), LabelledCsv(candidates, scans));
+  WriteTextFileAtomically(folder.File("candidates.csv"), LabelledCsv(candidates, scans, truths));
   WriteTextFileAtomically(folder.File("froc_6mm.csv"), FrocCsv(report.Froc6));
   WriteTextFileAtomically(folder.File("froc_10mm.csv"), FrocCsv(report.Froc10));
   if (settings.Render != "none")
@@ -266,8 +284,8 @@ RunStudy(const std::vector<std::string> & arguments)
     figures.Candidates = candidates;
     figures.Report = report;
     figures.Table = StudyReportTable(report);
-    figures.Scoring = cli.Has("cross-validate") ? "logistic, cross-validated by scan"
-                                                : ScoringModeName(settings.Parameters.Scoring);
+    figures.Scoring =
+      cli.Has("cross-validate") ? "logistic, cross-validated by scan" : ScoringModeName(settings.Parameters.Scoring);
     figures.WindingThreshold = settings.Parameters.WindingThreshold;
     figures.MinimumMeanRadius = settings.Parameters.MinimumMeanRadius;
     figures.MaximumMeanRadius = settings.Parameters.MaximumMeanRadius;

@@ -49,6 +49,27 @@ json study/study.json "d['scans'] == 2 and d['candidates'] > 0 and 'froc_6mm' in
 check "study.json" $?
 [ -s study/detect/scanB/marks.json ] && [ ! -e study/detect/scanA ]; check "detect run for B only" $?
 grep -q "winding angle, true positives" table.txt; check "table printed" $?
+# The labelled candidates: every scan's centres as its detect run wrote them (read or run), and the truth's
+# polyp ids, shapes and diameters on the true ones.
+python3 - << 'PY'
+import csv, json, math, sys
+rows = list(csv.DictReader(open("study/candidates.csv")))
+for scan, detect in (("scanA", "cohort/scanA/detect"), ("scanB", "study/detect/scanB")):
+    mine = [(float(r["x"]), float(r["y"]), float(r["z"])) for r in rows if r["scan"] == scan]
+    theirs = [(float(r["x"]), float(r["y"]), float(r["z"])) for r in csv.DictReader(open(detect + "/candidates.csv"))]
+    if not mine or sorted(mine) != sorted(theirs):
+        sys.exit("%s: centres differ from %s/candidates.csv" % (scan, detect))
+    polyps = {p["id"]: p for p in json.load(open("cohort/%s/truth.json" % scan))["polyps"]}
+    for r in rows:
+        if r["scan"] == scan and r["label"] == "1":
+            p = polyps[int(r["polyp"])]
+            centre = (float(r["x"]), float(r["y"]), float(r["z"]))
+            if r["polyp_shape"] != p["shape"] or math.dist(centre, p["centre"]) > p["diameter"]:
+                sys.exit("%s: candidate at %s does not match polyp %s" % (scan, centre, r["polyp"]))
+        elif r["scan"] == scan and (r["polyp"] != "-1" or r["polyp_shape"] != ""):
+            sys.exit("%s: a false positive names a polyp" % scan)
+PY
+check "labelled candidates.csv: centres of read and run scans, polyp ids and shapes of the truth" $?
 cp -r cohort/scanB cohort2 2> /dev/null; mkdir -p badcohort/scanB && cp cohort/scanB/volume.nrrd badcohort/scanB/
 echo '{"polyps": [' > badcohort/scanB/truth.json
 expect_error "truth that does not parse" 1 "invalid JSON" "$cad" study --cohort badcohort --out bad5 --quiet
