@@ -19,6 +19,7 @@ itk_module(LinesOfCurvature
   PRIVATE_DEPENDS
     ITKEigen3
     ITKGDCM
+    ITKZLIB
   COMPILE_DEPENDS
     ITKImageGradient
     ITKImageIntensity
@@ -34,6 +35,7 @@ itk_module(LinesOfCurvature
     ITKIONRRD
     ITKIOMeta
     ITKIONIFTI
+    ITKZLIB
   DESCRIPTION
     "${DOCUMENTATION}"
   EXCLUDE_FROM_DEFAULT

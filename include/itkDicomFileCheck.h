@@ -28,8 +28,10 @@ namespace LinesOfCurvature {
  * and "DICM" when present), then the data set in the transfer syntax the meta group names (implicit or
  * explicit VR, little or big endian; guessed from the first element when there is no meta group),
  * descending into sequences and items of defined and undefined length and into encapsulated pixel data
- * (fragments).  The walk is bounded: every element advances by at least 8 bytes.  Like GDCM it falls back to implicit VR little endian when the declared encoding does not
- * walk.  A deflated data set (1.2.840.10008.1.2.1.99) is not walked (accepted).
+ * (fragments).  The walk is bounded: every element advances by at least 8 bytes.  Like GDCM it falls back to implicit
+ * VR little endian when the declared encoding does not walk.  A deflated data set (1.2.840.10008.1.2.1.99) is inflated
+ * in memory (refused when it does not inflate or would inflate beyond the memory budget) and walked as explicit VR
+ * little endian.
  *
  * \param fileName  the file
  * \param problem   receives, when the file is refused, one line saying which element does not fit

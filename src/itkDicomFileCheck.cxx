@@ -10,11 +10,16 @@
  *
  *=========================================================================*/
 #include "itkDicomFileCheck.h"
+#include "itkMemoryBudget.h"
+#include "itk_zlib.h"
+
+#include <algorithm>
 
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <vector>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -23,7 +28,7 @@ namespace {
 constexpr std::uint32_t Undefined = 0xFFFFFFFFu;
 constexpr int           MaximumDepth = 32;
 
-/** Random access to the file's bytes. */
+/** Random access to the bytes of a file, or of a buffer in memory (an inflated data set). */
 class Bytes
 {
 public:
@@ -37,10 +42,15 @@ public:
       m_Size = end > 0 ? static_cast<std::uint64_t>(end) : 0;
     }
   }
+  explicit Bytes(std::vector<unsigned char> data)
+      : m_Data(std::move(data))
+      , m_InMemory(true)
+      , m_Size(m_Data.size())
+  {}
   bool
   Good() const
   {
-    return static_cast<bool>(m_In);
+    return m_InMemory || static_cast<bool>(m_In);
   }
   std::uint64_t
   Size() const
@@ -54,6 +64,11 @@ public:
     {
       return false;
     }
+    if (m_InMemory)
+    {
+      std::copy_n(m_Data.begin() + static_cast<std::ptrdiff_t>(at), n, out);
+      return true;
+    }
     m_In.clear();
     m_In.seekg(static_cast<std::streamoff>(at));
     m_In.read(reinterpret_cast<char *>(out), static_cast<std::streamsize>(n));
@@ -61,9 +76,70 @@ public:
   }
 
 private:
-  std::ifstream m_In;
-  std::uint64_t m_Size{ 0 };
+  std::ifstream              m_In;
+  std::vector<unsigned char> m_Data;
+  bool                       m_InMemory{ false };
+  std::uint64_t              m_Size{ 0 };
 };
+
+/** Inflates the raw deflate stream (RFC 1951, as the deflated transfer syntax stores the data set) of
+ * `bytes` from `pos` on.  Refuses (false, `problem` set) a stream that does not inflate or that would
+ * inflate to more than `limit` bytes (a deflate bomb). */
+bool
+InflateDataSet(Bytes &                      bytes,
+               std::uint64_t                pos,
+               std::uint64_t                limit,
+               std::vector<unsigned char> & out,
+               std::string &                problem)
+{
+  z_stream stream{};
+  if (inflateInit2(&stream, -MAX_WBITS) != Z_OK)
+  {
+    problem = "the deflated data set cannot be inflated (zlib does not start)";
+    return false;
+  }
+  std::vector<unsigned char> in(1 << 16), chunk(1 << 16);
+  int                        status = Z_OK;
+  bool                       ok = true;
+  while (status != Z_STREAM_END && ok)
+  {
+    if (stream.avail_in == 0)
+    {
+      const std::uint64_t n = std::min<std::uint64_t>(in.size(), bytes.Size() - pos);
+      if (n == 0)
+      {
+        problem = "the deflated data set is cut off";
+        ok = false;
+        break;
+      }
+      bytes.Read(pos, in.data(), static_cast<std::size_t>(n));
+      pos += n;
+      stream.next_in = in.data();
+      stream.avail_in = static_cast<uInt>(n);
+    }
+    stream.next_out = chunk.data();
+    stream.avail_out = static_cast<uInt>(chunk.size());
+    status = inflate(&stream, Z_NO_FLUSH);
+    if (status != Z_OK && status != Z_STREAM_END)
+    {
+      problem =
+        std::string("the deflated data set does not inflate (") + (stream.msg ? stream.msg : "zlib error") + ")";
+      ok = false;
+      break;
+    }
+    const std::size_t produced = chunk.size() - stream.avail_out;
+    if (out.size() + produced > limit)
+    {
+      problem =
+        "the deflated data set inflates to more than " + std::to_string(limit >> 20) + " MB (the memory budget)";
+      ok = false;
+      break;
+    }
+    out.insert(out.end(), chunk.begin(), chunk.begin() + static_cast<std::ptrdiff_t>(produced));
+  }
+  inflateEnd(&stream);
+  return ok;
+}
 
 /** A value representation of the standard (PS3.5 6.2); GDCM asserts on others in the meta group. */
 bool
@@ -357,7 +433,21 @@ DicomElementLengthsFit(const std::string & fileName, std::string & problem)
   }
   if (transferSyntax == "1.2.840.10008.1.2.1.99")
   {
-    return true; // deflated: not walked
+    // Deflated explicit VR little endian: the data set after the meta group is one deflate stream.
+    std::vector<unsigned char> inflated;
+    if (!InflateDataSet(bytes, pos, GetMemoryBudget(), inflated, problem))
+    {
+      return false;
+    }
+    Bytes         data(std::move(inflated));
+    std::uint64_t at = 0;
+    Walker        walker(data, true, false);
+    if (walker.Elements(at, data.Size(), false, true, 0))
+    {
+      return true;
+    }
+    problem = "in the inflated data set: " + walker.Problem;
+    return false;
   }
   bool explicitVR = true, bigEndian = false;
   if (haveMeta && !transferSyntax.empty())

@@ -12,6 +12,7 @@
 // Hardening (issue 9): the memory budget and its checks in the reader, the removal of unfinished outputs
 // on an interrupt, the bound on the projection march, and a truth.json defect found by fuzzing.
 #include "itkCTVolumeReader.h"
+#include "itkDicomFileCheck.h"
 #include "itkDicomSeriesWriter.h"
 #include "itkGaussianDerivativeField.h"
 #include "itkImageFileWriter.h"
@@ -19,12 +20,14 @@
 #include "itkLinesOfCurvatureIO.h"
 #include "itkMemoryBudget.h"
 #include "itkPolypStudy.h"
+#include "itk_zlib.h"
 
 #include "gtest/gtest.h"
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -64,6 +67,74 @@ struct BudgetGuard
 {
   ~BudgetGuard() { SetMemoryBudget(0); }
 };
+/** An explicit VR little endian element with a 2-byte length (short VRs) or 4-byte length (OB, SQ ...). */
+std::string
+Element(std::uint16_t       group,
+        std::uint16_t       element,
+        const char *        vr,
+        const std::string & value,
+        bool                longForm,
+        std::uint32_t       declared = 0xFFFFFFFEu)
+{
+  std::string       e;
+  const std::size_t n = declared == 0xFFFFFFFEu ? value.size() : declared;
+  auto              u16 = [&e](std::uint32_t v) {
+    e += static_cast<char>(v & 0xFF);
+    e += static_cast<char>((v >> 8) & 0xFF);
+  };
+  u16(group);
+  u16(element);
+  e += vr;
+  if (longForm)
+  {
+    u16(0);
+    u16(static_cast<std::uint32_t>(n & 0xFFFF));
+    u16(static_cast<std::uint32_t>(n >> 16));
+  }
+  else
+  {
+    u16(static_cast<std::uint32_t>(n));
+  }
+  return e + value;
+}
+
+/** A Part-10 file: preamble, "DICM", a meta group naming `transferSyntax`, then `dataSet` as given. */
+std::string
+Part10(const std::string & transferSyntax, const std::string & dataSet)
+{
+  std::string uid = transferSyntax;
+  if (uid.size() % 2 != 0)
+  {
+    uid += '\0';
+  }
+  return std::string(128, '\0') + "DICM" + Element(0x0002, 0x0010, "UI", uid, false) + dataSet;
+}
+
+/** Raw deflate (no zlib header), as the deflated transfer syntax stores the data set. */
+std::string
+Deflate(const std::string & data)
+{
+  z_stream stream{};
+  EXPECT_EQ(deflateInit2(&stream, 9, Z_DEFLATED, -MAX_WBITS, 8, Z_DEFAULT_STRATEGY), Z_OK);
+  std::string out(deflateBound(&stream, static_cast<uLong>(data.size())), '\0');
+  stream.next_in = reinterpret_cast<Bytef *>(const_cast<char *>(data.data()));
+  stream.avail_in = static_cast<uInt>(data.size());
+  stream.next_out = reinterpret_cast<Bytef *>(&out[0]);
+  stream.avail_out = static_cast<uInt>(out.size());
+  EXPECT_EQ(deflate(&stream, Z_FINISH), Z_STREAM_END);
+  out.resize(stream.total_out);
+  deflateEnd(&stream);
+  return out;
+}
+
+bool
+Fits(const fs::path & dir, const std::string & name, const std::string & bytes, std::string & problem)
+{
+  const fs::path file = dir / name;
+  std::ofstream(file, std::ios::binary) << bytes;
+  problem.clear();
+  return DicomElementLengthsFit(file.string(), problem);
+}
 } // namespace
 
 TEST(MemoryBudget, ParsesSizes)
@@ -218,6 +289,45 @@ TEST(UncommittedOutputs, RemovalWaitsForWritesInProgress)
     },
     ::testing::ExitedWithCode(0),
     "");
+  fs::remove_all(dir);
+}
+
+TEST(DicomFileCheck, ElementsThatDoNotFitAreRefusedInEveryEncoding)
+{
+  const fs::path    dir = Scratch("dicomcheck");
+  const std::string explicitLE = "1.2.840.10008.1.2.1", deflated = "1.2.840.10008.1.2.1.99";
+  // A data set: patient name, then pixel data (OW) whose value is there, or declared as 3 GB.
+  const std::string name = Element(0x0010, 0x0010, "PN", "DOE^JANE", false);
+  const std::string pixels(64, '\x11');
+  const std::string good = name + Element(0x7FE0, 0x0010, "OW", pixels, true);
+  const std::string huge = name + Element(0x7FE0, 0x0010, "OW", pixels, true, 3000000000u);
+  std::string       problem;
+
+  EXPECT_TRUE(Fits(dir, "good.dcm", Part10(explicitLE, good), problem)) << problem;
+  EXPECT_FALSE(Fits(dir, "huge.dcm", Part10(explicitLE, huge), problem));
+  EXPECT_NE(problem.find("(7fe0,0010)"), std::string::npos) << problem;
+
+  // Deflated: the same data sets inside a raw deflate stream.
+  EXPECT_TRUE(Fits(dir, "good-deflated.dcm", Part10(deflated, Deflate(good)), problem)) << problem;
+  EXPECT_FALSE(Fits(dir, "huge-deflated.dcm", Part10(deflated, Deflate(huge)), problem));
+  EXPECT_NE(problem.find("inflated data set"), std::string::npos) << problem;
+  EXPECT_NE(problem.find("(7fe0,0010)"), std::string::npos) << problem;
+  // A stream that is not deflate data, and one cut off half way.
+  EXPECT_FALSE(Fits(dir, "garbage-deflated.dcm", Part10(deflated, std::string(200, '\xff')), problem));
+  EXPECT_NE(problem.find("does not inflate"), std::string::npos) << problem;
+  const std::string stream = Deflate(good + good + good);
+  EXPECT_FALSE(Fits(dir, "cut-deflated.dcm", Part10(deflated, stream.substr(0, stream.size() / 2)), problem));
+  EXPECT_NE(problem.find("cut off"), std::string::npos) << problem;
+  {
+    // A deflate bomb: 64 MB of zeros in a pixel element, inflating beyond a 16 MB budget.
+    BudgetGuard       guard;
+    const std::string zeros(64u << 20, '\0');
+    const std::string bomb = Part10(deflated, Deflate(name + Element(0x7FE0, 0x0010, "OW", zeros, true)));
+    EXPECT_LT(bomb.size(), 1u << 20);
+    SetMemoryBudget(16u << 20);
+    EXPECT_FALSE(Fits(dir, "bomb-deflated.dcm", bomb, problem));
+    EXPECT_NE(problem.find("memory budget"), std::string::npos) << problem;
+  }
   fs::remove_all(dir);
 }
 
