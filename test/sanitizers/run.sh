@@ -28,10 +28,13 @@ mapfile -t targets < <(ninja -C "$build" -t targets all | sed -n 's/^\(bin\/[^:]
   grep -v -E 'Benchmark|Evaluation|Comparison')
 ninja -C "$build" -j "$(nproc)" "${targets[@]}"
 built=$(date +%s)
-# The GoogleTest drivers and programs with LeakSanitizer; the command-line tests (*Cli) without it: polyp-cad
-# detect (and render) leave a few 56-byte blocks allocated from an unsymbolised module at exit (thread
-# bookkeeping of worker threads, not traced to this project's code); ASan and UBSan stay on there.
-(cd "$build" && ctest --output-on-failure --timeout 900 -j "$(nproc)" -E 'Cli$')
-(cd "$build" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure --timeout 900 -j "$(nproc)" -R 'Cli$')
+# Everything with LeakSanitizer except the command-line tests that render (render, detect and its
+# interrupt test: detect renders its marks by default): with rendering a few 56-byte blocks are left at
+# exit, allocated from a module no longer loaded by then (most likely Mesa's GL driver), which LeakSanitizer
+# cannot name nor a suppression match; polyp-cad with --render none is leak-free.
+# ASan and UBSan stay on there.
+rendering='^polypCad(Render|Detect|Interrupt)Cli$'
+(cd "$build" && ctest --output-on-failure --timeout 900 -j "$(nproc)" -E "$rendering")
+(cd "$build" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure --timeout 900 -j "$(nproc)" -R "$rendering")
 done_at=$(date +%s)
 echo "sanitizers: build $((built - start)) s, tests $((done_at - built)) s"
