@@ -11,16 +11,21 @@
  *=========================================================================*/
 // Writes the seed corpora of the fuzz harnesses, one folder per harness, from the project's own writers:
 //   locFuzzSeeds OUTDIR  ->  OUTDIR/{DicomFile,PointsCsv,TruthJson,ModelJson,CommandLine}/...
-// DICOM: the slices of a small CT series written by WriteCTDicomSeries; truth.json: the phantom model's
-// truth of two scenes; the model: the built-in scoring model; CSV and command lines: typical inputs.
+// DICOM: the slices of a small CT series written by WriteCTDicomSeries, and one of them deflated;
+// truth.json: the phantom model's truth of two scenes; the model: the built-in scoring model; CSV and
+// command lines: typical inputs.
 #include "itkColonPhantomModel.h"
 #include "itkDicomSeriesWriter.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkPolypCadPipeline.h"
+#include "gdcmFileExplicitFilter.h"
+#include "gdcmReader.h"
+#include "gdcmWriter.h"
 
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 namespace {
@@ -32,6 +37,31 @@ Write(const std::string & file, const std::string & text)
   if (!out)
   {
     throw std::runtime_error(file + ": cannot write");
+  }
+}
+/** `from` rewritten by GDCM in the deflated transfer syntax (explicit VR little endian, deflated). */
+void
+WriteDeflated(const std::string & from, const std::string & to)
+{
+  gdcm::Reader reader;
+  reader.SetFileName(from.c_str());
+  if (!reader.Read())
+  {
+    throw std::runtime_error(from + ": GDCM cannot read it");
+  }
+  gdcm::FileExplicitFilter toExplicit;
+  toExplicit.SetFile(reader.GetFile());
+  if (!toExplicit.Change())
+  {
+    throw std::runtime_error(from + ": cannot be made explicit VR");
+  }
+  reader.GetFile().GetHeader().SetDataSetTransferSyntax(gdcm::TransferSyntax::DeflatedExplicitVRLittleEndian);
+  gdcm::Writer writer;
+  writer.SetFile(reader.GetFile());
+  writer.SetFileName(to.c_str());
+  if (!writer.Write())
+  {
+    throw std::runtime_error(to + ": GDCM cannot write it");
   }
 }
 } // namespace
@@ -98,6 +128,8 @@ main(int argc, char * argv[])
         fs::copy_file(
           entry.path(), out + "/DicomFile/slice" + std::to_string(++n) + ".dcm", fs::copy_options::overwrite_existing);
       }
+      // The first slice once more, deflated (1.2.840.10008.1.2.1.99).
+      WriteDeflated(out + "/DicomFile/slice1.dcm", out + "/DicomFile/slice1-deflated.dcm");
       fs::remove_all(series);
     }
   }
