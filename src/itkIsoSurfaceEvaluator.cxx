@@ -283,8 +283,8 @@ IsoSurfaceEvaluator::Project(const PointType & point, double isoValue, double st
   const unsigned int maximumSteps =
     ratio > 0.0 ? static_cast<unsigned int>(std::ceil(std::min(ratio, static_cast<double>(MaximumProjectionSteps))))
                 : 0u;
-  double             t1 = 0.0;
-  double             v1 = start;
+  double t1 = 0.0;
+  double v1 = start;
   for (unsigned int s = 1; s <= maximumSteps; ++s)
   {
     const double    t2 = s * step;
