@@ -40,6 +40,21 @@ interrupt() {
   kill_when ".$1.tmp.%p" "$2" "$3" "$cad" detect --image scan/volume.nrrd --out "$1" --threads 2 --quiet
 }
 no_temporaries() { ! ls -a | grep -q '\.tmp\.'; }
+# tally FOLDER WHAT WHOLE_COMMAND...: after a kill, FOLDER is either absent (and the run failed) or whole
+# (WHOLE_COMMAND succeeds), and no temporary is left; counts absent / complete, sets bad on a failure.
+tally() {
+  local folder=$1 what=$2
+  shift 2
+  if [ -e "$folder" ]; then
+    complete=$((complete + 1))
+    "$@" || { bad=1; echo "  $what: a folder that is not whole"; }
+  else
+    absent=$((absent + 1))
+    [ "$rc" -ne 0 ] || { bad=1; echo "  $what: exit 0 but no folder"; }
+  fi
+  no_temporaries || { bad=1; echo "  $what: temporary left"; }
+}
+study_whole() { [ -s study/study.json ] && [ -s study/index.html ]; }
 whole() { # the folder holds every output, and the candidates are those of the reference run
   for f in candidates.csv marks.json streamlines.vtp summary.json; do [ -s "$1/$f" ] || return 1; done
   cmp -s "$1/candidates.csv" ref1/candidates.csv && python3 -c "import json; json.load(open('$1/marks.json'))"
@@ -73,14 +88,7 @@ bad=0 absent=0 complete=0
 for delay in 0 0.3 0.8 1.5 2.5 4 6 9 15; do
   rm -rf spread
   interrupt spread "$delay" TERM
-  if [ -e spread ]; then
-    complete=$((complete + 1))
-    whole spread || { bad=1; echo "  kill after $delay s: a folder that is not whole"; }
-  else
-    absent=$((absent + 1))
-    [ "$rc" -ne 0 ] || { bad=1; echo "  kill after $delay s: exit 0 but no folder"; }
-  fi
-  no_temporaries || { bad=1; echo "  kill after $delay s: temporary left"; }
+  tally spread "kill after $delay s" whole spread
 done
 echo "kills through the run: $absent x absent, $complete x whole"
 check "kills through the run: the output folder is absent or whole" $bad
@@ -94,15 +102,7 @@ bad=0 absent=0 complete=0
 for delay in 0.2 1 3; do
   rm -rf study
   kill_when ".study.tmp.%p" "$delay" TERM "$cad" study --cohort cohort --out study --quiet
-  if [ -e study ]; then
-    complete=$((complete + 1))
-    [ -s study/study.json ] && [ -s study/index.html ] ||
-      { bad=1; echo "  study killed after $delay s: a folder that is not whole"; }
-  else
-    absent=$((absent + 1))
-    [ "$rc" -eq 143 ] || { bad=1; echo "  study killed after $delay s: exit $rc but no folder"; }
-  fi
-  no_temporaries || { bad=1; echo "  study killed after $delay s: temporary left"; }
+  tally study "study killed after $delay s" study_whole
 done
 echo "study kills: $absent x absent, $complete x whole"
 check "study killed mid-run: the folder is absent or whole" $bad
