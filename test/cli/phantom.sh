@@ -50,4 +50,18 @@ expect_error "out is a file" 1 "cannot create" "$cad" phantom --out afile $small
 mkdir -p junk && echo hello > junk/notes.txt
 expect_error "folder without DICOM" 1 "no DICOM files" "$cad" curvature --dicom junk --points centres.csv
 
+# A file system that takes no more files (40 inodes, a series of 120 slices): one line, no abort (GDCM
+# asserts when it cannot open a slice file; ITK's GDCMImageIO opens it first and throws), nothing left
+# behind.  Needs permission to mount a tmpfs.
+mkdir -p small-fs
+if mount -t tmpfs -o size=64m,nr_inodes=40 tmpfs small-fs 2> /dev/null; then
+  expect_error "DICOM series on a file system without inodes" 1 "No space left" \
+    "$cad" phantom --out small-fs/scan --size 200,200,120 --polyps 2
+  [ -z "$(ls -A small-fs/scan 2> /dev/null | grep -v truth.json)" ]
+  check "no half-written series on the full file system" $?
+  umount small-fs
+else
+  echo "  (no permission to mount a tmpfs: the full-file-system case is not run)"
+fi
+
 cli_finish "phantom cli"
