@@ -397,6 +397,12 @@ DicomElementLengthsFit(const std::string & fileName, std::string & problem)
         problem = "meta element " + TagName(0x0002, element) + " has no valid VR";
         return false;
       }
+      if (vr == "SQ")
+      {
+        // The file meta group holds no sequences; GDCM asserts on one (found by fuzzing).
+        problem = "meta element " + TagName(0x0002, element) + " is a sequence (SQ)";
+        return false;
+      }
       std::uint64_t length = meta.U16(b + 6), header = 8;
       if (vr == "OB" || vr == "OD" || vr == "OF" || vr == "OL" || vr == "OV" || vr == "OW" || vr == "SQ" ||
           vr == "SV" || vr == "UC" || vr == "UN" || vr == "UR" || vr == "UT" || vr == "UV")

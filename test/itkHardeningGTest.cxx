@@ -307,6 +307,14 @@ TEST(DicomFileCheck, ElementsThatDoNotFitAreRefusedInEveryEncoding)
   EXPECT_FALSE(Fits(dir, "huge.dcm", Part10(explicitLE, huge), problem));
   EXPECT_NE(problem.find("(7fe0,0010)"), std::string::npos) << problem;
 
+  // A sequence in the file meta group (GDCM asserts on one): refused, with and without the preamble.
+  const std::string metaSequence = Element(0x0002, 0x0000, "SQ", "", true) +
+                                   Element(0x0002, 0x0010, "UI", explicitLE + std::string(1, '\0'), false) + good;
+  EXPECT_FALSE(Fits(dir, "meta-sq.dcm", std::string(128, '\0') + "DICM" + metaSequence, problem));
+  EXPECT_NE(problem.find("(0002,0000) is a sequence"), std::string::npos) << problem;
+  EXPECT_FALSE(Fits(dir, "meta-sq-bare.dcm", metaSequence, problem));
+  EXPECT_NE(problem.find("is a sequence"), std::string::npos) << problem;
+
   // Deflated: the same data sets inside a raw deflate stream.
   EXPECT_TRUE(Fits(dir, "good-deflated.dcm", Part10(deflated, Deflate(good)), problem)) << problem;
   EXPECT_FALSE(Fits(dir, "huge-deflated.dcm", Part10(deflated, Deflate(huge)), problem));
