@@ -158,6 +158,14 @@ KnownVR(char a, char b)
   return false;
 }
 
+/** A VR whose explicit-VR header has 2 reserved bytes and a 32-bit length (PS3.5 7.1.2). */
+bool
+HasLongLength(const std::string & vr)
+{
+  return vr == "OB" || vr == "OD" || vr == "OF" || vr == "OL" || vr == "OV" || vr == "OW" || vr == "SQ" || vr == "SV" ||
+         vr == "UC" || vr == "UN" || vr == "UR" || vr == "UT" || vr == "UV";
+}
+
 std::string
 TagName(std::uint16_t group, std::uint16_t element)
 {
@@ -227,8 +235,7 @@ public:
           return Fail("element " + TagName(group, element) + " has no valid VR");
         }
         const std::string vr{ v0, v1 };
-        if (vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" || vr == "UN" || vr == "OD" ||
-            vr == "OL" || vr == "OV" || vr == "UC" || vr == "UR" || vr == "SV" || vr == "UV")
+        if (HasLongLength(vr))
         {
           if (end - pos < 12 || !m_Bytes.Read(pos, b, 12))
           {
@@ -404,8 +411,7 @@ DicomElementLengthsFit(const std::string & fileName, std::string & problem)
         return false;
       }
       std::uint64_t length = meta.U16(b + 6), header = 8;
-      if (vr == "OB" || vr == "OD" || vr == "OF" || vr == "OL" || vr == "OV" || vr == "OW" || vr == "SQ" ||
-          vr == "SV" || vr == "UC" || vr == "UN" || vr == "UR" || vr == "UT" || vr == "UV")
+      if (HasLongLength(vr))
       {
         if (size - pos < 12 || !bytes.Read(pos, b, 12))
         {

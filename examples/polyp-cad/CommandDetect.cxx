@@ -65,12 +65,7 @@ CandidatesCsv(const PolypCadResult & result)
   };
   for (const auto & c : result.Candidates)
   {
-    out << c.Candidate.Id;
-    for (unsigned int a = 0; a < 3; ++a)
-    {
-      std::snprintf(number, sizeof(number), ",%.3f", c.Candidate.Center[a]);
-      out << number;
-    }
+    out << c.Candidate.Id << CentreCsvFields(c.Candidate.Center);
     out << "," << c.Candidate.Voxels;
     const auto values = CandidateFeatureValues(c.Features);
     for (const auto & name : CandidateFeatureNames())
@@ -97,6 +92,14 @@ MarkDiameter(const PolypCadCandidate & c)
   return c.Features.BestStreamline >= 0 ? 2.0 * c.Features.MeanRadius : c.Candidate.ExtentMM;
 }
 } // namespace
+
+std::string
+CentreCsvFields(const std::array<double, 3> & centre)
+{
+  char number[96];
+  std::snprintf(number, sizeof(number), ",%.3f,%.3f,%.3f", centre[0], centre[1], centre[2]);
+  return number;
+}
 
 void
 AddDetectOptions(CommandLine & cli)

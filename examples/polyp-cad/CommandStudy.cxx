@@ -117,13 +117,7 @@ LabelledCsv(const std::vector<StudyCandidate> & candidates,
   out << ",score,polyp,polyp_shape,polyp_diameter_mm,label\n";
   for (const auto & c : candidates)
   {
-    out << scans[c.Scan].Name;
-    for (const double x : c.Centre)
-    {
-      char number[40];
-      std::snprintf(number, sizeof(number), ",%.3f", x); // mm, as detect's candidates.csv gives them
-      out << number;
-    }
+    out << scans[c.Scan].Name << CentreCsvFields(c.Centre);
     for (const auto & name : CandidateFeatureNames())
     {
       const auto f = c.Features.find(name);

@@ -18,6 +18,7 @@
 #include "itkLinesOfCurvatureIO.h"
 #include "itkPolypCadPipeline.h"
 
+#include <array>
 #include <string>
 
 namespace polypcad {
@@ -40,6 +41,10 @@ ReadDetectOptions(const CommandLine & cli);
 /** The CAD run on a volume, with a progress bar named `task`. */
 itk::LinesOfCurvature::PolypCadResult
 RunDetectOn(const itk::LinesOfCurvature::CTImageType * image, DetectSettings & settings, const std::string & task);
+
+/** ",x,y,z" of a candidate centre in mm with three decimals, as every candidates.csv gives it. */
+std::string
+CentreCsvFields(const std::array<double, 3> & centre);
 
 /** candidates.csv, marks.json, streamlines.vtp and summary.json into the (uncommitted) folder. */
 void
