@@ -58,7 +58,10 @@ struct CTReadOptions
  *   outside the scanned field -1024 HU).
  * - Values are HU through each file's RescaleSlope / RescaleIntercept.  Origin = position of the first
  *   slice, direction = (row, column, normal), spacing = (PixelSpacing column, row, slice spacing).
- * - A single multi-frame file is read as a volume as it is.  Fewer than two usable slices is an error. */
+ * - A single multi-frame file is read as a volume as it is.  Fewer than two usable slices is an error.
+ * - Every file is walked by DicomElementLengthsFit before GDCM sees it; GDCM's header scan and its pixel
+ *   decoding then run in a child process (RunIsolated), so a file GDCM 3.0 aborts on (Debian builds it with
+ *   assertions) is reported and dropped instead of ending the caller. */
 LinesOfCurvature_EXPORT CTImageType::Pointer
                         ReadCTVolume(const std::string & path, const CTReadOptions & options = {});
 

@@ -32,6 +32,12 @@ struct DicomSeriesOptions
   std::string SeriesDescription{ "colon phantom" };
   std::string Modality{ "CT" };
   int         SeriesNumber{ 1 };
+  /** When set, SOP instance k (from 1) gets the UID `SOPInstanceUIDRoot.k` instead of a generated one:
+   * with the three UIDs above and SeriesDateTime, a series written twice is the same byte for byte
+   * (reproducible test data, fuzz seeds). */
+  std::string SOPInstanceUIDRoot;
+  /** Series / study date and time as YYYYMMDDHHMMSS (UTC); empty: the time of writing. */
+  std::string SeriesDateTime;
   /** Stored value = round(HU) - RescaleIntercept as signed 16 bit, RescaleSlope 1. */
   int RescaleIntercept{ -1024 };
 };

@@ -6,6 +6,7 @@ set(LinesOfCurvature_SRCS
   itkLinesOfCurvatureIO.cxx
   itkMemoryBudget.cxx
   itkDicomFileCheck.cxx
+  itkIsolatedProcess.cxx
   itkCTVolumeReader.cxx
   itkColonPhantomModel.cxx
   itkDicomSeriesWriter.cxx

@@ -15,6 +15,7 @@
 #include "itkGDCMImageIO.h"
 #include "itkImageFileReader.h"
 #include "itkImageIOFactory.h"
+#include "itkIsolatedProcess.h"
 #include "itkMemoryBudget.h"
 #include "itksys/Directory.hxx"
 #include "itksys/SystemTools.hxx"
@@ -28,6 +29,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -36,8 +38,68 @@ namespace itk {
 namespace LinesOfCurvature {
 
 namespace {
+/** Runs `work(k)` for k = 0 .. n-1, in order, in child processes (RunIsolated): GDCM 3.0 as Debian builds it
+ * asserts (aborts) on many kinds of damaged file, and a file it aborts on must cost the reader that file,
+ * not the process.  Returns per item 'o' (done), 'x' (work threw: the item is refused) or 'c' (the child
+ * died in it: GDCM aborted or faulted on it).  After a death the items left go to a new child. */
+std::vector<char>
+RunEachIsolated(std::size_t n, const std::function<void(std::size_t)> & work)
+{
+  SharedMemoryBlock block(n);
+  auto * const      state = static_cast<volatile char *>(block.Data());
+  std::size_t       next = 0;
+  while (next < n)
+  {
+    const IsolatedOutcome outcome = RunIsolated([&] {
+      for (std::size_t k = next; k < n; ++k)
+      {
+        state[k] = 's';
+        try
+        {
+          work(k);
+          state[k] = 'o';
+        }
+        catch (const ExceptionObject &)
+        {
+          state[k] = 'x';
+        }
+        catch (const std::exception &)
+        {
+          state[k] = 'x';
+        }
+      }
+    });
+    if (outcome.Completed)
+    {
+      break;
+    }
+    std::size_t k = next;
+    while (k < n && state[k] != 's')
+    {
+      ++k;
+    }
+    if (k == n)
+    {
+      // Died between items (cannot happen but by an outside kill): what is not done is refused.
+      for (k = next; k < n; ++k)
+      {
+        state[k] = state[k] == 0 ? 'c' : state[k];
+      }
+      break;
+    }
+    state[k] = 'c';
+    next = k + 1;
+  }
+  std::vector<char> result(n);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    result[k] = state[k];
+  }
+  return result;
+}
+
 CTImageType::Pointer
-ReadFile(const std::string & path)
+ReadFileHere(const std::string & path)
 {
   ImageIOBase::Pointer io = ImageIOFactory::CreateImageIO(path.c_str(), ImageIOFactory::IOFileModeEnum::ReadMode);
   if (io.IsNull())
@@ -87,6 +149,26 @@ ReadFile(const std::string & path)
   reader->SetImageIO(io);
   reader->Update();
   return reader->GetOutput();
+}
+
+CTImageType::Pointer
+ReadFile(const std::string & path)
+{
+  // A file GDCM may read is read once in a child process first: if GDCM aborts on it, the file is refused.
+  if (IsolationAvailable())
+  {
+    ImageIOBase::Pointer io = ImageIOFactory::CreateImageIO(path.c_str(), ImageIOFactory::IOFileModeEnum::ReadMode);
+    if (io.IsNotNull() && std::string(io->GetNameOfClass()) == "GDCMImageIO")
+    {
+      const IsolatedOutcome trial = RunIsolated([&] { ReadFileHere(path); });
+      if (!trial.Completed)
+      {
+        itkGenericExceptionMacro(<< path << ": a damaged DICOM file: GDCM cannot read it (its reader was "
+                                 << trial.Message << ")");
+      }
+    }
+  }
+  return ReadFileHere(path);
 }
 
 /** One slice file of a series, from its header. */
@@ -200,30 +282,38 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     tOrientation(0x0020, 0x0037), tRows(0x0028, 0x0010), tColumns(0x0028, 0x0011), tInstance(0x0020, 0x0013),
     tTilt(0x0018, 0x1120), tDescription(0x0008, 0x103e), tFrames(0x0028, 0x0008), tPixels(0x7fe0, 0x0010),
     tSamples(0x0028, 0x0002);
-  gdcm::Scanner scanner;
-  for (const auto & t : { tSeries,
-                          tModality,
-                          tPosition,
-                          tOrientation,
-                          tRows,
-                          tColumns,
-                          tInstance,
-                          tTilt,
-                          tDescription,
-                          tFrames,
-                          tSamples })
+  const std::vector<gdcm::Tag> tags{ tSeries,   tModality, tPosition,    tOrientation, tRows,   tColumns,
+                                     tInstance, tTilt,     tDescription, tFrames,      tSamples };
+  gdcm::Scanner                scanner;
+  for (const auto & t : tags)
   {
     scanner.AddTag(t);
   }
   // GDCM allocates each element by its declared length: files whose elements do not fit inside them are
   // not handed to it (they count as damaged or as not DICOM below).
-  std::vector<std::string> walkable;
+  std::vector<std::string> fitting, walkable;
   for (const auto & f : files)
   {
     std::string problem;
     if (DicomElementLengthsFit(f, problem))
     {
-      walkable.push_back(f);
+      fitting.push_back(f);
+    }
+  }
+  // The scan itself runs first in a child process, file by file: a file GDCM aborts on is left out.
+  const std::vector<char> scanned = RunEachIsolated(fitting.size(), [&](std::size_t k) {
+    gdcm::Scanner trial;
+    for (const auto & t : tags)
+    {
+      trial.AddTag(t);
+    }
+    trial.Scan({ fitting[k] });
+  });
+  for (std::size_t k = 0; k < fitting.size(); ++k)
+  {
+    if (scanned[k] != 'c')
+    {
+      walkable.push_back(fitting[k]);
     }
   }
   scanner.Scan(walkable);
@@ -466,35 +556,70 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   CheckMemoryBudget(2.0 * sizeof(float) * static_cast<double>(slices.size()) * slices[0].Rows * slices[0].Columns,
                     folder + ": reading " + std::to_string(slices.size()) + " slices of " +
                       std::to_string(slices[0].Columns) + " x " + std::to_string(slices[0].Rows));
-  {
-    std::vector<std::string> broken;
-    std::vector<SliceFile>   kept;
-    for (auto & s : slices)
+  // The slices are decoded in a child process (RunEachIsolated) into memory shared with it; a slice GDCM
+  // aborts on is dropped like an unreadable one.  The first good slice is read here too, for its spacing
+  // and DICOM attributes.
+  const std::size_t slicePixels = static_cast<std::size_t>(slices[0].Rows) * slices[0].Columns;
+  SharedMemoryBlock decoded(slices.size() * slicePixels * sizeof(float));
+  auto * const      decodedPixels = static_cast<float *>(decoded.Data());
+  auto              readSlice = [](const std::string & name, unsigned columns, unsigned rows) {
+    auto reader = ImageFileReader<Image<float, 2>>::New();
+    reader->SetImageIO(GDCMImageIO::New());
+    reader->SetFileName(name);
+    reader->Update();
+    Image<float, 2>::Pointer pixels = reader->GetOutput();
+    const auto               size = pixels->GetLargestPossibleRegion().GetSize();
+    if (size[0] != columns || size[1] != rows)
     {
-      try
+      itkGenericExceptionMacro(<< name << ": " << size[0] << " x " << size[1] << " pixels, the header says " << columns
+                               << " x " << rows);
+    }
+    return pixels;
+  };
+  const std::vector<char> read = RunEachIsolated(slices.size(), [&](std::size_t k) {
+    const auto pixels = readSlice(slices[k].Name, slices[k].Columns, slices[k].Rows);
+    std::copy_n(pixels->GetBufferPointer(), slicePixels, decodedPixels + k * slicePixels);
+  });
+  {
+    std::vector<std::string> broken, aborted;
+    std::vector<SliceFile>   kept;
+    for (std::size_t k = 0; k < slices.size(); ++k)
+    {
+      auto & s = slices[k];
+      if (read[k] != 'o')
       {
-        auto reader = ImageFileReader<Image<float, 2>>::New();
-        reader->SetImageIO(GDCMImageIO::New());
-        reader->SetFileName(s.Name);
-        reader->Update();
-        s.Pixels = reader->GetOutput();
-        const auto size = s.Pixels->GetLargestPossibleRegion().GetSize();
-        if (size[0] != s.Columns || size[1] != s.Rows)
+        (read[k] == 'c' ? aborted : broken).push_back(s.Name);
+        continue;
+      }
+      if (kept.empty())
+      {
+        try
+        {
+          s.Pixels = readSlice(s.Name, s.Columns, s.Rows);
+        }
+        catch (const ExceptionObject &)
         {
           broken.push_back(s.Name);
           continue;
         }
-        kept.push_back(s);
       }
-      catch (const ExceptionObject &)
+      else
       {
-        broken.push_back(s.Name);
+        s.Pixels = Image<float, 2>::New();
+        s.Pixels->SetRegions(kept.front().Pixels->GetLargestPossibleRegion());
+        s.Pixels->GetPixelContainer()->SetImportPointer(decodedPixels + k * slicePixels, slicePixels, false);
       }
+      kept.push_back(s);
     }
     if (!broken.empty())
     {
       log("dropped " + std::to_string(broken.size()) +
           " slice(s) whose pixels cannot be read (truncated or damaged: " + NameList(broken) + ")");
+    }
+    if (!aborted.empty())
+    {
+      log("dropped " + std::to_string(aborted.size()) + " damaged slice(s) that GDCM's reader aborts on (" +
+          NameList(aborted) + ")");
     }
     slices.swap(kept);
   }

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <vector>
@@ -275,6 +276,10 @@ public:
         return Fail("element " + TagName(group, element) + " declares " + std::to_string(length) + " bytes, only " +
                     std::to_string(end - pos) + " are left");
       }
+      if (depth == 0)
+      {
+        Note(group, element, pos, length);
+      }
       // A value of defined length that holds items is a sequence: its items must fit too.
       unsigned char first[4];
       if (!sequence && !m_Explicit && length >= 8 && m_Bytes.Read(pos, first, 4))
@@ -353,7 +358,80 @@ public:
     }
   }
 
+  /** After a walk of the whole data set: native pixel data (of defined length) must hold the pixels the
+   * header declares.  GDCM 3.0 copies Rows x Columns x samples x frames x BitsAllocated / 8 bytes out of
+   * the value whatever its length (a heap over-read on a short value: found by fuzzing). */
+  bool
+  PixelDataHoldsTheImage()
+  {
+    if (m_PixelLength < 0 || m_Rows < 0 || m_Columns < 0 || m_Bits <= 0)
+    {
+      return true;
+    }
+    const std::uint64_t bits = static_cast<std::uint64_t>(m_Rows) * static_cast<std::uint64_t>(m_Columns) *
+                               static_cast<std::uint64_t>(m_Samples) * static_cast<std::uint64_t>(m_Frames) *
+                               static_cast<std::uint64_t>(m_Bits);
+    const std::uint64_t needed = (bits + 7) / 8;
+    if (static_cast<std::uint64_t>(m_PixelLength) < needed)
+    {
+      return Fail("the pixel data holds " + std::to_string(m_PixelLength) + " bytes; " + std::to_string(m_Columns) +
+                  " x " + std::to_string(m_Rows) + " pixels x " + std::to_string(m_Samples) + " sample(s) x " +
+                  std::to_string(m_Frames) + " frame(s) of " + std::to_string(m_Bits) + " bits need " +
+                  std::to_string(needed));
+    }
+    return true;
+  }
+
 private:
+  /** Keeps what PixelDataHoldsTheImage needs from a top-level element. */
+  void
+  Note(std::uint16_t group, std::uint16_t element, std::uint64_t pos, std::uint64_t length)
+  {
+    if (group == 0x7FE0 && element == 0x0010)
+    {
+      m_PixelLength = static_cast<std::int64_t>(length);
+      return;
+    }
+    if (group != 0x0028)
+    {
+      return;
+    }
+    unsigned char b[16] = {};
+    if (element == 0x0008)
+    {
+      // Number of Frames (IS): a decimal string.
+      const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(length, 15));
+      if (m_Bytes.Read(pos, b, n))
+      {
+        const long frames = std::strtol(reinterpret_cast<const char *>(b), nullptr, 10);
+        m_Frames = frames > 1 ? frames : 1;
+      }
+      return;
+    }
+    if (length < 2 || !m_Bytes.Read(pos, b, 2))
+    {
+      return;
+    }
+    const std::int64_t value = U16(b);
+    switch (element)
+    {
+      case 0x0002:
+        m_Samples = value > 0 ? value : 1;
+        break;
+      case 0x0010:
+        m_Rows = value;
+        break;
+      case 0x0011:
+        m_Columns = value;
+        break;
+      case 0x0100:
+        m_Bits = value;
+        break;
+      default:
+        break;
+    }
+  }
+
   bool
   Fail(const std::string & problem)
   {
@@ -361,9 +439,10 @@ private:
     return false;
   }
 
-  Bytes & m_Bytes;
-  bool    m_Explicit;
-  bool    m_Big;
+  Bytes &      m_Bytes;
+  bool         m_Explicit;
+  bool         m_Big;
+  std::int64_t m_Rows{ -1 }, m_Columns{ -1 }, m_Bits{ -1 }, m_Samples{ 1 }, m_Frames{ 1 }, m_PixelLength{ -1 };
 };
 } // namespace
 
@@ -454,7 +533,7 @@ DicomElementLengthsFit(const std::string & fileName, std::string & problem)
     Bytes         data(std::move(inflated));
     std::uint64_t at = 0;
     Walker        walker(data, true, false);
-    if (walker.Elements(at, data.Size(), false, true, 0))
+    if (walker.Elements(at, data.Size(), false, true, 0) && walker.PixelDataHoldsTheImage())
     {
       return true;
     }
@@ -480,7 +559,12 @@ DicomElementLengthsFit(const std::string & fileName, std::string & problem)
   Walker              declared(bytes, explicitVR, bigEndian);
   if (declared.Elements(pos, size, false, true, 0))
   {
-    return true;
+    if (declared.PixelDataHoldsTheImage())
+    {
+      return true;
+    }
+    problem = declared.Problem;
+    return false;
   }
   if (explicitVR || bigEndian)
   {
@@ -489,7 +573,12 @@ DicomElementLengthsFit(const std::string & fileName, std::string & problem)
     Walker        implicit(bytes, false, false);
     if (implicit.Elements(again, size, false, true, 0))
     {
-      return true;
+      if (implicit.PixelDataHoldsTheImage())
+      {
+        return true;
+      }
+      problem = implicit.Problem;
+      return false;
     }
   }
   problem = declared.Problem;

@@ -96,13 +96,26 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
   const std::string study = options.StudyInstanceUID.empty() ? NewUID() : options.StudyInstanceUID;
   const std::string series = options.SeriesInstanceUID.empty() ? NewUID() : options.SeriesInstanceUID;
   const std::string frame = options.FrameOfReferenceUID.empty() ? NewUID() : options.FrameOfReferenceUID;
-  char              date[16], time[16];
+  std::string       date, time;
+  if (options.SeriesDateTime.empty())
   {
+    char              text[16];
     const std::time_t now = std::time(nullptr);
     std::tm           tm{};
     gmtime_r(&now, &tm);
-    std::strftime(date, sizeof(date), "%Y%m%d", &tm);
-    std::strftime(time, sizeof(time), "%H%M%S", &tm);
+    std::strftime(text, sizeof(text), "%Y%m%d%H%M%S", &tm);
+    date.assign(text, 8);
+    time.assign(text + 8);
+  }
+  else
+  {
+    const std::string & t = options.SeriesDateTime;
+    if (t.size() != 14 || t.find_first_not_of("0123456789") != std::string::npos)
+    {
+      itkGenericExceptionMacro(<< folder << ": the series date and time \"" << t << "\" is not YYYYMMDDHHMMSS");
+    }
+    date = t.substr(0, 8);
+    time = t.substr(8);
   }
 
   const auto size = image->GetLargestPossibleRegion().GetSize();
@@ -135,7 +148,8 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
     }
     set("0008|0008", "ORIGINAL\\PRIMARY\\AXIAL");
     set("0008|0016", "1.2.840.10008.5.1.4.1.1.2"); // CT Image Storage
-    set("0008|0018", NewUID());
+    set("0008|0018",
+        options.SOPInstanceUIDRoot.empty() ? NewUID() : options.SOPInstanceUIDRoot + "." + std::to_string(k + 1));
     set("0008|0020", date);
     set("0008|0021", date);
     set("0008|0030", time);

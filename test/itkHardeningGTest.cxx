@@ -10,13 +10,15 @@
  *
  *=========================================================================*/
 // Hardening (issue 9): the memory budget and its checks in the reader, the removal of unfinished outputs
-// on an interrupt, the bound on the projection march, and a truth.json defect found by fuzzing.
+// on an interrupt, the bound on the projection march, the DICOM checks and the child process GDCM reads
+// in, and a truth.json defect found by fuzzing.
 #include "itkCTVolumeReader.h"
 #include "itkDicomFileCheck.h"
 #include "itkDicomSeriesWriter.h"
 #include "itkGaussianDerivativeField.h"
 #include "itkImageFileWriter.h"
 #include "itkIsoSurfaceEvaluator.h"
+#include "itkIsolatedProcess.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkMemoryBudget.h"
 #include "itkPolypStudy.h"
@@ -26,11 +28,15 @@
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
+#include <cstdlib>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -335,6 +341,116 @@ TEST(DicomFileCheck, ElementsThatDoNotFitAreRefusedInEveryEncoding)
     SetMemoryBudget(16u << 20);
     EXPECT_FALSE(Fits(dir, "bomb-deflated.dcm", bomb, problem));
     EXPECT_NE(problem.find("memory budget"), std::string::npos) << problem;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(DicomFileCheck, PixelDataShorterThanTheImageIsRefused)
+{
+  // Found by fuzzing: GDCM copies Rows x Columns x BitsAllocated / 8 bytes out of native pixel data of any
+  // length (a heap over-read).  266 x 12 pixels of 16 bits need 6384 bytes.
+  const fs::path    dir = Scratch("pixellength");
+  const std::string explicitLE = "1.2.840.10008.1.2.1";
+  auto              us = [](std::uint16_t element, std::uint16_t value) {
+    return Element(
+      0x0028, element, "US", std::string{ static_cast<char>(value & 0xFF), static_cast<char>(value >> 8) }, false);
+  };
+  const std::string header = us(0x0002, 1) + us(0x0010, 266) + us(0x0011, 12) + us(0x0100, 16);
+  std::string       problem;
+  EXPECT_TRUE(Fits(dir,
+                   "whole.dcm",
+                   Part10(explicitLE, header + Element(0x7FE0, 0x0010, "OW", std::string(6384, '\1'), true)),
+                   problem))
+    << problem;
+  EXPECT_FALSE(Fits(dir,
+                    "short.dcm",
+                    Part10(explicitLE, header + Element(0x7FE0, 0x0010, "OW", std::string(240, '\1'), true)),
+                    problem));
+  EXPECT_NE(problem.find("the pixel data holds 240 bytes"), std::string::npos) << problem;
+  EXPECT_NE(problem.find("need 6384"), std::string::npos) << problem;
+  // Three frames need three times as much.
+  const std::string frames = Element(0x0028, 0x0008, "IS", "3 ", false);
+  EXPECT_FALSE(Fits(dir,
+                    "frames.dcm",
+                    Part10(explicitLE, frames + header + Element(0x7FE0, 0x0010, "OW", std::string(6384, '\1'), true)),
+                    problem));
+  EXPECT_NE(problem.find("need 19152"), std::string::npos) << problem;
+  fs::remove_all(dir);
+}
+
+TEST(IsolatedProcess, AnAbortEndsTheChildNotTheCaller)
+{
+  ASSERT_TRUE(IsolationAvailable());
+  SharedMemoryBlock block(sizeof(int));
+  auto *            value = static_cast<int *>(block.Data());
+  EXPECT_EQ(*value, 0);
+
+  // Done: what the child wrote into shared memory is seen here.
+  auto done = RunIsolated([value] { *value = 42; });
+  EXPECT_TRUE(done.Completed);
+  EXPECT_FALSE(done.Failed);
+  EXPECT_EQ(*value, 42);
+
+  // Threw: the message comes back.
+  auto threw = RunIsolated([] { itkGenericExceptionMacro(<< "a refusal with a reason"); });
+  EXPECT_TRUE(threw.Completed);
+  EXPECT_TRUE(threw.Failed);
+  EXPECT_NE(threw.Message.find("a refusal with a reason"), std::string::npos) << threw.Message;
+
+  // Aborted (as GDCM's assertions do): the caller goes on, told which signal ended the child.
+  auto aborted = RunIsolated([value] {
+    *value = 7;
+    std::abort();
+  });
+  EXPECT_FALSE(aborted.Completed);
+  EXPECT_EQ(aborted.Signal, SIGABRT);
+  EXPECT_NE(aborted.Message.find("signal"), std::string::npos) << aborted.Message;
+  EXPECT_EQ(*value, 7);
+
+  // Left early: not done.
+  auto left = RunIsolated([] { ::_exit(3); });
+  EXPECT_FALSE(left.Completed);
+  EXPECT_EQ(left.Signal, 0);
+  EXPECT_NE(left.Message.find("status 3"), std::string::npos) << left.Message;
+}
+
+TEST(DicomIO, SliceThatGdcmAbortsOnIsDropped)
+{
+  // Found by fuzzing: GDCM 3.0 asserts (aborts) on a file whose meta group names an unknown SOP class and
+  // whose data set has a Recognition Code (0008,0010) other than ACR-NEMA's.  One such slice in a series
+  // of eight costs the reader that slice (the gap is interpolated), not the process.
+  const fs::path dir = Scratch("gdcmabort");
+  auto           image = SmallVolume();
+  WriteCTDicomSeries(image, (dir / "series").string());
+  const fs::path victim = dir / "series" / "IM00004.dcm";
+  std::string    bytes;
+  {
+    std::ifstream in(victim, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string sopClass = "1.2.840.10008.5.1.4.1.1.2";
+  const auto        inMeta = bytes.find(sopClass);
+  ASSERT_NE(inMeta, std::string::npos);
+  bytes[inMeta] = '0';
+  // The Series Time (0008,0031) becomes a Recognition Code (0008,0010), implicit or explicit VR alike.
+  const std::string seriesTime{ '\x08', '\x00', '\x31', '\x00' };
+  const auto        at = bytes.find(seriesTime, inMeta + sopClass.size());
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 2] = '\x10';
+  std::ofstream(victim, std::ios::binary | std::ios::trunc) << bytes;
+
+  std::ostringstream log;
+  CTReadOptions      options;
+  options.Log = &log;
+  CTImageType::Pointer volume;
+  ASSERT_NO_THROW(volume = ReadCTVolume((dir / "series").string(), options)) << log.str();
+  EXPECT_NE(log.str().find("GDCM's reader aborts on (IM00004.dcm)"), std::string::npos) << log.str();
+  EXPECT_EQ(volume->GetLargestPossibleRegion().GetSize(), image->GetLargestPossibleRegion().GetSize());
+  // The other slices are the volume as written (HU are whole numbers, -500 everywhere).
+  const float * v = volume->GetBufferPointer();
+  for (std::size_t n = 0; n < volume->GetBufferedRegion().GetNumberOfPixels(); ++n)
+  {
+    ASSERT_NEAR(v[n], -500.0f, 1e-3f) << n;
   }
   fs::remove_all(dir);
 }

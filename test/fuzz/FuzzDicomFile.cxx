@@ -15,6 +15,7 @@
 #include "itkCTVolumeReader.h"
 #include "itkMacro.h"
 #include "itkMemoryBudget.h"
+#include "itkMultiThreaderBase.h"
 
 #include <cstdint>
 #include <cstdio>
@@ -41,6 +42,9 @@ Folder()
     }
     // A fuzzed header may declare a huge image: the reader must refuse it by the budget, not allocate it.
     itk::LinesOfCurvature::SetMemoryBudget(256u << 20);
+    // One thread: the coverage of an input, and so the course of a run of a given seed, does not depend
+    // on how the resampling filters' threads are scheduled.
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
     auto * name = new std::string(pattern);
     std::atexit(RemoveFolder);
     return name;

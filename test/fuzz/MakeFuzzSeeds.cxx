@@ -22,6 +22,7 @@
 #include "gdcmReader.h"
 #include "gdcmWriter.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -121,12 +122,20 @@ main(int argc, char * argv[])
         v[n] = (n % 7 == 0) ? -1000.0f : static_cast<float>(n % 97) - 40.0f;
       }
       const std::string series = out + "/.series";
-      WriteCTDicomSeries(image, series);
-      int n = 0;
-      for (const auto & entry : fs::directory_iterator(series))
+      // Fixed UIDs and date: the seeds, and so a fuzz run of a given seed, are the same on every machine.
+      DicomSeriesOptions options;
+      options.StudyInstanceUID = "2.25.187391146525046721902817346551";
+      options.SeriesInstanceUID = "2.25.187391146525046721902817346551.1";
+      options.FrameOfReferenceUID = "2.25.187391146525046721902817346551.2";
+      options.SOPInstanceUIDRoot = "2.25.187391146525046721902817346551.1";
+      options.SeriesDateTime = "20260101120000";
+      WriteCTDicomSeries(image, series, options);
+      for (unsigned int n = 1; n <= size[2]; ++n)
       {
+        char name[32];
+        std::snprintf(name, sizeof(name), "/IM%05u.dcm", n);
         fs::copy_file(
-          entry.path(), out + "/DicomFile/slice" + std::to_string(++n) + ".dcm", fs::copy_options::overwrite_existing);
+          series + name, out + "/DicomFile/slice" + std::to_string(n) + ".dcm", fs::copy_options::overwrite_existing);
       }
       // The first slice once more, deflated (1.2.840.10008.1.2.1.99).
       WriteDeflated(out + "/DicomFile/slice1.dcm", out + "/DicomFile/slice1-deflated.dcm");

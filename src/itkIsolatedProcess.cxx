@@ -1,0 +1,197 @@
+/*=========================================================================
+ *
+ *  LinesOfCurvature: lines of curvature for polyp detection in CT colonography.
+ *
+ *  Licensed under the Apache License, Version 2.0 (the "License");
+ *  you may not use this file except in compliance with the License.
+ *  You may obtain a copy of the License at
+ *
+ *         http://www.apache.org/licenses/LICENSE-2.0.txt
+ *
+ *=========================================================================*/
+#include "itkIsolatedProcess.h"
+
+#include "itkMacro.h"
+#include "itkMultiThreaderBase.h"
+
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#if defined(__unix__) || defined(__APPLE__)
+#  define LOC_HAVE_FORK 1
+#  include <fcntl.h>
+#  include <sys/mman.h>
+#  include <sys/wait.h>
+#  include <unistd.h>
+#  if defined(__linux__)
+#    include <sys/prctl.h>
+#  endif
+#endif
+
+namespace itk {
+namespace LinesOfCurvature {
+
+SharedMemoryBlock::SharedMemoryBlock(std::size_t bytes)
+    : m_Size(bytes)
+{
+  const std::size_t length = bytes > 0 ? bytes : 1;
+#ifdef LOC_HAVE_FORK
+  void * p = ::mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED)
+  {
+    itkGenericExceptionMacro(<< "cannot map " << bytes << " bytes of shared memory: " << std::strerror(errno));
+  }
+  m_Data = p;
+  m_Mapped = true;
+#else
+  m_Data = std::calloc(length, 1);
+  if (m_Data == nullptr)
+  {
+    itkGenericExceptionMacro(<< "cannot allocate " << bytes << " bytes");
+  }
+#endif
+}
+
+SharedMemoryBlock::~SharedMemoryBlock()
+{
+#ifdef LOC_HAVE_FORK
+  if (m_Mapped)
+  {
+    ::munmap(m_Data, m_Size > 0 ? m_Size : 1);
+    return;
+  }
+#endif
+  std::free(m_Data);
+}
+
+bool
+IsolationAvailable()
+{
+#ifdef LOC_HAVE_FORK
+  return true;
+#else
+  return false;
+#endif
+}
+
+namespace {
+/** The job in this process: what it threw becomes Failed / Message. */
+IsolatedOutcome
+RunHere(const std::function<void()> & job)
+{
+  IsolatedOutcome outcome;
+  outcome.Completed = true;
+  try
+  {
+    job();
+  }
+  catch (const ExceptionObject & e)
+  {
+    outcome.Failed = true;
+    outcome.Message = e.GetDescription();
+  }
+  catch (const std::exception & e)
+  {
+    outcome.Failed = true;
+    outcome.Message = e.what();
+  }
+  return outcome;
+}
+} // namespace
+
+IsolatedOutcome
+RunIsolated(const std::function<void()> & job)
+{
+#ifdef LOC_HAVE_FORK
+  // The child's verdict: 1 done, 2 threw (with the message after it).
+  SharedMemoryBlock verdict(512);
+  const pid_t       pid = ::fork();
+  if (pid < 0)
+  {
+    return RunHere(job);
+  }
+  if (pid == 0)
+  {
+#  if defined(__linux__)
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+#  endif
+    // Default dispositions: an abort or a fault ends this child, and no handler of the parent (a fuzzer's
+    // crash report, polyp-cad's interrupt thread, which does not exist here) runs in it.
+    for (const int s : { SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGINT, SIGTERM, SIGHUP, SIGPIPE })
+    {
+      std::signal(s, SIG_DFL);
+    }
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
+    // What a library prints as it dies (GDCM's assertion text) is not the caller's message: the caller
+    // reports the outcome in its own words.  LOC_ISOLATED_STDERR=1 keeps the child's standard error.
+    const char * keep = std::getenv("LOC_ISOLATED_STDERR");
+    if (keep == nullptr || std::string(keep) != "1")
+    {
+      const int null = ::open("/dev/null", O_WRONLY);
+      if (null >= 0)
+      {
+        ::dup2(null, 2);
+        ::close(null);
+      }
+    }
+    auto *                v = static_cast<char *>(verdict.Data());
+    const IsolatedOutcome here = RunHere(job);
+    if (here.Failed)
+    {
+      std::strncpy(v + 1, here.Message.c_str(), verdict.Size() - 2);
+      v[0] = 2;
+    }
+    else
+    {
+      v[0] = 1;
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+  {
+    if (errno != EINTR)
+    {
+      IsolatedOutcome lost;
+      lost.Message = std::string("the child process was lost: ") + std::strerror(errno);
+      return lost;
+    }
+  }
+  IsolatedOutcome outcome;
+  const auto *    v = static_cast<const char *>(verdict.Data());
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && (v[0] == 1 || v[0] == 2))
+  {
+    outcome.Completed = true;
+    outcome.Failed = v[0] == 2;
+    if (outcome.Failed)
+    {
+      outcome.Message.assign(v + 1, strnlen(v + 1, verdict.Size() - 2));
+    }
+    return outcome;
+  }
+  if (WIFSIGNALED(status))
+  {
+    outcome.Signal = WTERMSIG(status);
+    outcome.Message = std::string("ended by signal ") + std::to_string(outcome.Signal) + " (" +
+                      (strsignal(outcome.Signal) ? strsignal(outcome.Signal) : "unknown") + ")";
+  }
+  else
+  {
+    outcome.Message =
+      "exited with status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + " before the job was done";
+  }
+  return outcome;
+#else
+  return RunHere(job);
+#endif
+}
+
+} // end namespace LinesOfCurvature
+} // end namespace itk
