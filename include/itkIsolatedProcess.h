@@ -65,7 +65,8 @@ struct IsolatedOutcome
   std::string Message;
 };
 
-/** True where jobs run in a child process (POSIX fork); elsewhere RunIsolated runs them in this process. */
+/** True where jobs run in a child process (POSIX fork) and the environment variable LOC_ISOLATION is not
+ * "0"; otherwise RunIsolated runs them in this process. */
 LinesOfCurvature_EXPORT bool
 IsolationAvailable();
 

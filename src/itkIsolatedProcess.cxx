@@ -72,13 +72,39 @@ bool
 IsolationAvailable()
 {
 #ifdef LOC_HAVE_FORK
-  return true;
+  // LOC_ISOLATION=0 runs the jobs in this process (to follow them in a debugger).
+  const char * setting = std::getenv("LOC_ISOLATION");
+  return setting == nullptr || std::string(setting) != "0";
 #else
   return false;
 #endif
 }
 
 namespace {
+#if defined(__clang__) && __clang_major__ >= 13
+// How often waitpid is interrupted (a fuzzer's timers) depends on time, not on the input: without coverage
+// instrumentation here, a fuzz run of a given seed takes the same course on every machine.
+#  define LOC_NO_COVERAGE __attribute__((no_sanitize("coverage")))
+#else
+#  define LOC_NO_COVERAGE
+#endif
+
+#ifdef LOC_HAVE_FORK
+/** Waits for the child; false (errno set) when it cannot be waited for. */
+LOC_NO_COVERAGE bool
+WaitForChild(pid_t pid, int & status)
+{
+  while (::waitpid(pid, &status, 0) < 0)
+  {
+    if (errno != EINTR)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+#endif
+
 /** The job in this process: what it threw becomes Failed / Message. */
 IsolatedOutcome
 RunHere(const std::function<void()> & job)
@@ -108,6 +134,10 @@ RunIsolated(const std::function<void()> & job)
 {
 #ifdef LOC_HAVE_FORK
   // The child's verdict: 1 done, 2 threw (with the message after it).
+  if (!IsolationAvailable())
+  {
+    return RunHere(job);
+  }
   SharedMemoryBlock verdict(512);
   const pid_t       pid = ::fork();
   if (pid < 0)
@@ -155,14 +185,11 @@ RunIsolated(const std::function<void()> & job)
     ::_exit(0);
   }
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
+  if (!WaitForChild(pid, status))
   {
-    if (errno != EINTR)
-    {
-      IsolatedOutcome lost;
-      lost.Message = std::string("the child process was lost: ") + std::strerror(errno);
-      return lost;
-    }
+    IsolatedOutcome lost;
+    lost.Message = std::string("the child process was lost: ") + std::strerror(errno);
+    return lost;
   }
   IsolatedOutcome outcome;
   const auto *    v = static_cast<const char *>(verdict.Data());

@@ -44,8 +44,27 @@ operator new(std::size_t size)
   throw std::bad_alloc();
 }
 
+// The nothrow form (std::stable_sort's temporary buffer) must come from the same allocator as the rest:
+// AddressSanitizer reports a buffer from its own operator new freed by the delete above.
+void *
+operator new(std::size_t size, const std::nothrow_t &) noexcept
+{
+  if (size > (std::size_t{ 1 } << 30))
+  {
+    std::fprintf(stderr, "replay: an allocation of %zu bytes (more than 1 GiB)\n", size);
+    std::abort();
+  }
+  return std::malloc(size > 0 ? size : 1);
+}
+
 void
 operator delete(void * p) noexcept
+{
+  std::free(p);
+}
+
+void
+operator delete(void * p, const std::nothrow_t &) noexcept
 {
   std::free(p);
 }
