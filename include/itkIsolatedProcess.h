@@ -61,6 +61,8 @@ struct IsolatedOutcome
   bool Failed{ false };
   /** The signal that ended the child, 0 if none. */
   int Signal{ 0 };
+  /** The child made no progress (IsolatedHeartbeat) for the idle time given and was killed. */
+  bool TimedOut{ false };
   /** One line: what happened to the child when it did not complete. */
   std::string Message;
 };
@@ -74,12 +76,19 @@ IsolationAvailable();
  * with assertions, and asserts on damaged files) ends the child, not the caller.  The child starts with
  * the default signal dispositions and an empty signal mask, dies with its parent, writes its results
  * only into SharedMemoryBlocks made before the call, and leaves by _exit (no atexit handlers, no flushing
- * of the parent's buffers); its standard error goes to /dev/null (LOC_ISOLATED_STDERR=1 keeps it).  The job must not
- * use threads of a pool made before the fork (ITK's filters run single-threaded in it: the global default number of
- * threads is set to 1 in the child).  Blocks until the child has ended.  Where isolation is not available, or fork
- * fails, the job runs in this process. */
+ * of the parent's buffers); its standard error goes to /dev/null (LOC_ISOLATED_STDERR=1 keeps it).  The
+ * job must not use threads of a pool made before the fork (ITK's filters run single-threaded in it: the
+ * global default number of threads is set to 1 in the child).  Blocks until the child has ended.  With
+ * `idleSeconds` > 0 a child whose job has not called IsolatedHeartbeat for that long (a library stuck on
+ * a file) is killed: TimedOut.  Where isolation is not available, or fork fails, the job runs in this
+ * process (and nothing bounds its time). */
 LinesOfCurvature_EXPORT IsolatedOutcome
-RunIsolated(const std::function<void()> & job);
+RunIsolated(const std::function<void()> & job, double idleSeconds = 0.0);
+
+/** Tells RunIsolated's watchdog, from a job in a child process, that the job is making progress.  Does
+ * nothing outside a child. */
+LinesOfCurvature_EXPORT void
+IsolatedHeartbeat();
 
 } // end namespace LinesOfCurvature
 } // end namespace itk

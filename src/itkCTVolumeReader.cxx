@@ -41,7 +41,18 @@ namespace {
 /** Runs `work(k)` for k = 0 .. n-1, in order, in child processes (RunIsolated): GDCM 3.0 as Debian builds it
  * asserts (aborts) on many kinds of damaged file, and a file it aborts on must cost the reader that file,
  * not the process.  Returns per item 'o' (done), 'x' (work threw: the item is refused) or 'c' (the child
- * died in it: GDCM aborted or faulted on it).  After a death the items left go to a new child. */
+ * died in it: GDCM aborted or faulted on it, or worked on it for IdleSeconds() without finishing).  After a
+ * death the items left go to a new child. */
+/** A file GDCM works on for longer than this without finishing is taken as one it is stuck on
+ * (LOC_ISOLATION_IDLE_SECONDS, default 60). */
+double
+IdleSeconds()
+{
+  const char * text = std::getenv("LOC_ISOLATION_IDLE_SECONDS");
+  const double seconds = text != nullptr ? std::atof(text) : 0.0;
+  return seconds > 0.0 ? seconds : 60.0;
+}
+
 std::vector<char>
 RunEachIsolated(std::size_t n, const std::function<void(std::size_t)> & work)
 {
@@ -50,25 +61,28 @@ RunEachIsolated(std::size_t n, const std::function<void(std::size_t)> & work)
   std::size_t       next = 0;
   while (next < n)
   {
-    const IsolatedOutcome outcome = RunIsolated([&] {
-      for (std::size_t k = next; k < n; ++k)
-      {
-        state[k] = 's';
-        try
+    const IsolatedOutcome outcome = RunIsolated(
+      [&] {
+        for (std::size_t k = next; k < n; ++k)
         {
-          work(k);
-          state[k] = 'o';
+          state[k] = 's';
+          IsolatedHeartbeat();
+          try
+          {
+            work(k);
+            state[k] = 'o';
+          }
+          catch (const ExceptionObject &)
+          {
+            state[k] = 'x';
+          }
+          catch (const std::exception &)
+          {
+            state[k] = 'x';
+          }
         }
-        catch (const ExceptionObject &)
-        {
-          state[k] = 'x';
-        }
-        catch (const std::exception &)
-        {
-          state[k] = 'x';
-        }
-      }
-    });
+      },
+      IdleSeconds());
     if (outcome.Completed)
     {
       break;
@@ -160,7 +174,7 @@ ReadFile(const std::string & path)
     ImageIOBase::Pointer io = ImageIOFactory::CreateImageIO(path.c_str(), ImageIOFactory::IOFileModeEnum::ReadMode);
     if (io.IsNotNull() && std::string(io->GetNameOfClass()) == "GDCMImageIO")
     {
-      const IsolatedOutcome trial = RunIsolated([&] { ReadFileHere(path); });
+      const IsolatedOutcome trial = RunIsolated([&] { ReadFileHere(path); }, 10.0 * IdleSeconds());
       if (!trial.Completed)
       {
         itkGenericExceptionMacro(<< path << ": a damaged DICOM file: GDCM cannot read it (its reader was "
@@ -618,7 +632,7 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     }
     if (!aborted.empty())
     {
-      log("dropped " + std::to_string(aborted.size()) + " damaged slice(s) that GDCM's reader aborts on (" +
+      log("dropped " + std::to_string(aborted.size()) + " damaged slice(s) that GDCM's reader aborts or hangs on (" +
           NameList(aborted) + ")");
     }
     slices.swap(kept);

@@ -14,12 +14,18 @@
 #include "itkMacro.h"
 #include "itkMultiThreaderBase.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <chrono>
+#include <cstdint>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <new>
 #include <string>
+#include <thread>
 
 #if defined(__unix__) || defined(__APPLE__)
 #  define LOC_HAVE_FORK 1
@@ -89,19 +95,59 @@ namespace {
 #  define LOC_NO_COVERAGE
 #endif
 
+/** The child's heartbeat counter (in shared memory), set in the child only. */
+std::atomic<std::uint64_t> * g_Heartbeat = nullptr;
+
 #ifdef LOC_HAVE_FORK
-/** Waits for the child; false (errno set) when it cannot be waited for. */
+/** Waits for the child; false (errno set) when it cannot be waited for.  With idleSeconds > 0 the child
+ * is killed (SIGKILL) when `beats` has not changed for that long; `killed` tells. */
 LOC_NO_COVERAGE bool
-WaitForChild(pid_t pid, int & status)
+WaitForChild(pid_t pid, int & status, const std::atomic<std::uint64_t> & beats, double idleSeconds, bool & killed)
 {
-  while (::waitpid(pid, &status, 0) < 0)
+  killed = false;
+  if (!(idleSeconds > 0.0))
   {
-    if (errno != EINTR)
+    while (::waitpid(pid, &status, 0) < 0)
+    {
+      if (errno != EINTR)
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+  using Clock = std::chrono::steady_clock;
+  std::uint64_t seen = beats.load();
+  auto          changed = Clock::now();
+  auto          pause = std::chrono::microseconds(200);
+  while (true)
+  {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid)
+    {
+      return true;
+    }
+    if (r < 0 && errno != EINTR)
     {
       return false;
     }
+    const std::uint64_t now = beats.load();
+    if (now != seen)
+    {
+      seen = now;
+      changed = Clock::now();
+    }
+    else if (std::chrono::duration<double>(Clock::now() - changed).count() > idleSeconds)
+    {
+      ::kill(pid, SIGKILL);
+      killed = true;
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR)
+      {}
+      return true;
+    }
+    std::this_thread::sleep_for(pause);
+    pause = std::min(pause * 2, std::chrono::microseconds(20000));
   }
-  return true;
 }
 #endif
 
@@ -129,8 +175,17 @@ RunHere(const std::function<void()> & job)
 }
 } // namespace
 
+void
+IsolatedHeartbeat()
+{
+  if (g_Heartbeat != nullptr)
+  {
+    g_Heartbeat->fetch_add(1);
+  }
+}
+
 IsolatedOutcome
-RunIsolated(const std::function<void()> & job)
+RunIsolated(const std::function<void()> & job, double idleSeconds)
 {
 #ifdef LOC_HAVE_FORK
   // The child's verdict: 1 done, 2 threw (with the message after it).
@@ -139,7 +194,10 @@ RunIsolated(const std::function<void()> & job)
     return RunHere(job);
   }
   SharedMemoryBlock verdict(512);
-  const pid_t       pid = ::fork();
+  SharedMemoryBlock heartbeat(sizeof(std::atomic<std::uint64_t>));
+  auto *            beats = new (heartbeat.Data()) std::atomic<std::uint64_t>(0);
+  static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "a heartbeat shared between processes");
+  const pid_t pid = ::fork();
   if (pid < 0)
   {
     return RunHere(job);
@@ -171,6 +229,7 @@ RunIsolated(const std::function<void()> & job)
         ::close(null);
       }
     }
+    g_Heartbeat = beats;
     auto *                v = static_cast<char *>(verdict.Data());
     const IsolatedOutcome here = RunHere(job);
     if (here.Failed)
@@ -184,15 +243,23 @@ RunIsolated(const std::function<void()> & job)
     }
     ::_exit(0);
   }
-  int status = 0;
-  if (!WaitForChild(pid, status))
+  int  status = 0;
+  bool killed = false;
+  if (!WaitForChild(pid, status, *beats, idleSeconds, killed))
   {
     IsolatedOutcome lost;
     lost.Message = std::string("the child process was lost: ") + std::strerror(errno);
     return lost;
   }
   IsolatedOutcome outcome;
-  const auto *    v = static_cast<const char *>(verdict.Data());
+  if (killed)
+  {
+    outcome.TimedOut = true;
+    outcome.Signal = SIGKILL;
+    outcome.Message = "stopped after " + std::to_string(static_cast<long>(idleSeconds)) + " s without progress";
+    return outcome;
+  }
+  const auto * v = static_cast<const char *>(verdict.Data());
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && (v[0] == 1 || v[0] == 2))
   {
     outcome.Completed = true;

@@ -414,6 +414,42 @@ TEST(IsolatedProcess, AnAbortEndsTheChildNotTheCaller)
   EXPECT_NE(left.Message.find("status 3"), std::string::npos) << left.Message;
 }
 
+TEST(IsolatedProcess, AChildWithoutProgressIsKilled)
+{
+  ASSERT_TRUE(IsolationAvailable());
+  // Stuck (a library looping on a file): killed after 0.3 s without a heartbeat.
+  const auto start = std::chrono::steady_clock::now();
+  auto       stuck = RunIsolated(
+    [] {
+      IsolatedHeartbeat();
+      while (true)
+      {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    },
+    0.3);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_FALSE(stuck.Completed);
+  EXPECT_TRUE(stuck.TimedOut);
+  EXPECT_EQ(stuck.Signal, SIGKILL);
+  EXPECT_NE(stuck.Message.find("without progress"), std::string::npos) << stuck.Message;
+  EXPECT_GE(waited, 0.3);
+  EXPECT_LT(waited, 30.0); // bounded (the exact time depends on the machine's load)
+
+  // Slow but alive: a heartbeat every 50 ms for 2.5 s is not stopped by an idle time of 1 s.
+  auto slow = RunIsolated(
+    [] {
+      for (int n = 0; n < 50; ++n)
+      {
+        IsolatedHeartbeat();
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    },
+    1.0);
+  EXPECT_TRUE(slow.Completed) << slow.Message;
+  EXPECT_FALSE(slow.TimedOut);
+}
+
 TEST(DicomIO, SliceThatGdcmAbortsOnIsDropped)
 {
   // Found by fuzzing: GDCM 3.0 asserts (aborts) on a file whose meta group names an unknown SOP class and
@@ -444,7 +480,7 @@ TEST(DicomIO, SliceThatGdcmAbortsOnIsDropped)
   options.Log = &log;
   CTImageType::Pointer volume;
   ASSERT_NO_THROW(volume = ReadCTVolume((dir / "series").string(), options)) << log.str();
-  EXPECT_NE(log.str().find("GDCM's reader aborts on (IM00004.dcm)"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("GDCM's reader aborts or hangs on (IM00004.dcm)"), std::string::npos) << log.str();
   EXPECT_EQ(volume->GetLargestPossibleRegion().GetSize(), image->GetLargestPossibleRegion().GetSize());
   // The other slices are the volume as written (HU are whole numbers, -500 everywhere).
   const float * v = volume->GetBufferPointer();

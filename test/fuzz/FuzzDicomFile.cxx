@@ -45,6 +45,9 @@ Folder()
     // One thread: the coverage of an input, and so the course of a run of a given seed, does not depend
     // on how the resampling filters' threads are scheduled.
     itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
+    // The reader's watchdog stops a child GDCM is stuck in after 3 s (60 s by default), within
+    // libFuzzer's 10 s per input: a file GDCM loops on is refused, as the reader does in use.
+    ::setenv("LOC_ISOLATION_IDLE_SECONDS", "3", 1);
     auto * name = new std::string(pattern);
     std::atexit(RemoveFolder);
     return name;
