@@ -38,11 +38,6 @@ namespace itk {
 namespace LinesOfCurvature {
 
 namespace {
-/** Runs `work(k)` for k = 0 .. n-1, in order, in child processes (RunIsolated): GDCM 3.0 as Debian builds it
- * asserts (aborts) on many kinds of damaged file, and a file it aborts on must cost the reader that file,
- * not the process.  Returns per item 'o' (done), 'x' (work threw: the item is refused) or 'c' (the child
- * died in it: GDCM aborted or faulted on it, or worked on it for IdleSeconds() without finishing).  After a
- * death the items left go to a new child. */
 /** A file GDCM works on for longer than this without finishing is taken as one it is stuck on
  * (LOC_ISOLATION_IDLE_SECONDS, default 60). */
 double
@@ -53,6 +48,11 @@ IdleSeconds()
   return seconds > 0.0 ? seconds : 60.0;
 }
 
+/** Runs `work(k)` for k = 0 .. n-1, in order, in child processes (RunIsolated): GDCM 3.0 as Debian builds it
+ * asserts (aborts) on many kinds of damaged file, and a file it aborts on must cost the reader that file,
+ * not the process.  Returns per item 'o' (done), 'x' (work threw: the item is refused) or 'c' (the child
+ * died in it: GDCM aborted or faulted on it, or worked on it for IdleSeconds() without finishing).  After a
+ * death the items left go to a new child. */
 std::vector<char>
 RunEachIsolated(std::size_t n, const std::function<void(std::size_t)> & work)
 {
