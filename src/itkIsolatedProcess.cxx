@@ -88,8 +88,8 @@ IsolationAvailable()
 
 namespace {
 #if defined(__clang__) && __clang_major__ >= 13
-// How often waitpid is interrupted (a fuzzer's timers) depends on time, not on the input: without coverage
-// instrumentation here, a fuzz run of a given seed takes the same course on every machine.
+// How often the wait loop turns (waitpid interrupted by a fuzzer's timers, the watchdog's polls) depends on
+// time, not on the input: it is kept out of the coverage a fuzzer steers by.
 #  define LOC_NO_COVERAGE __attribute__((no_sanitize("coverage")))
 #else
 #  define LOC_NO_COVERAGE

@@ -42,8 +42,8 @@ Folder()
     }
     // A fuzzed header may declare a huge image: the reader must refuse it by the budget, not allocate it.
     itk::LinesOfCurvature::SetMemoryBudget(256u << 20);
-    // One thread: the coverage of an input, and so the course of a run of a given seed, does not depend
-    // on how the resampling filters' threads are scheduled.
+    // One thread: the coverage of an input does not depend on how the resampling filters' threads are
+    // scheduled (runs of one seed still drift apart a little; see README, Fuzzing).
     itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
     // The reader's watchdog stops a child GDCM is stuck in after 3 s (60 s by default), within
     // libFuzzer's 10 s per input: a file GDCM loops on is refused, as the reader does in use.

@@ -122,7 +122,7 @@ main(int argc, char * argv[])
         v[n] = (n % 7 == 0) ? -1000.0f : static_cast<float>(n % 97) - 40.0f;
       }
       const std::string series = out + "/.series";
-      // Fixed UIDs and date: the seeds, and so a fuzz run of a given seed, are the same on every machine.
+      // Fixed UIDs and date: the seeds are the same bytes on every machine.
       DicomSeriesOptions options;
       options.StudyInstanceUID = "2.25.187391146525046721902817346551";
       options.SeriesInstanceUID = "2.25.187391146525046721902817346551.1";
