@@ -122,16 +122,18 @@ struct LinesOfCurvature_EXPORT CurvatureLineTracerParameters
  * the miss distance as the closure gap), or after MaximumStepsPerHalf steps.
  *
  * Seeding: the initial seeds (patch centre or given points) are projected onto the surface and taken
- * first.  A polyp's cap is nearly umbilic, so a line started there may stop after a few steps and leave
- * no usable seeds; therefore fallback candidates on rings of radius MaximumSpacing, 2 MaximumSpacing, ...
- * (up to the patch radius or 8 MaximumSpacing, about MaximumSpacing apart along each ring, in the tangent plane of the
- * projected initial seed) are kept aside and taken, in order, whenever the queue below runs empty.  At every point of a
- * traced line two candidate seeds are queued at +-d_s along T x g, with d_s = StepFormulas::SeedSpacing(k, eps1,
- * MaximumSpacing); when a candidate leaves the queue (first in, first out) it is projected and taken only if it lies in
- * the patch, is not degenerate, and is at least d_v = StepFormulas::ValidationDistance(k, eps1, MaximumSpacing) (k at
- * the seed; less SeparationTolerance) from every point of the family's streamlines.  The run ends when the queue and
- * the fallback candidates are exhausted, or after MaximumStreamlines streamlines. Distances are found through a uniform
- * grid of cell MaximumSpacing (or EvenSpacing).
+ * first; where the march along the gradient finds no surface within InitialSeedSearch (from inside a
+ * pedunculated polyp's head it follows the stalk into the wall) the nearest surface point in any direction
+ * is taken instead (IsoSurfaceEvaluator::NearestSurfacePoint).  A polyp's cap is nearly umbilic, so a line started
+ * there may stop after a few steps and leave no usable seeds; therefore fallback candidates on rings of radius
+ * MaximumSpacing, 2 MaximumSpacing, ... (up to the patch radius or 8 MaximumSpacing, about MaximumSpacing apart along
+ * each ring, in the tangent plane of the projected initial seed) are kept aside and taken, in order, whenever the queue
+ * below runs empty.  At every point of a traced line two candidate seeds are queued at +-d_s along T x g, with d_s =
+ * StepFormulas::SeedSpacing(k, eps1, MaximumSpacing); when a candidate leaves the queue (first in, first out) it is
+ * projected and taken only if it lies in the patch, is not degenerate, and is at least d_v =
+ * StepFormulas::ValidationDistance(k, eps1, MaximumSpacing) (k at the seed; less SeparationTolerance) from every point
+ * of the family's streamlines.  The run ends when the queue and the fallback candidates are exhausted, or after
+ * MaximumStreamlines streamlines. Distances are found through a uniform grid of cell MaximumSpacing (or EvenSpacing).
  *
  * Every loop is bounded: steps per half, streamlines per family, and the queue (at most two candidates
  * per traced point).  Thread-safe: one tracer may trace several families concurrently; each call is

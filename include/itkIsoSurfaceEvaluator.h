@@ -118,6 +118,17 @@ public:
   ProjectionResult
   Project(const PointType & point, double isoValue, double step, double maximumDistance) const;
 
+  /** The iso-surface point nearest to `point` within `maximumDistance` mm, found by marching in steps of
+   * `step` along 128 fixed directions (a Fibonacci lattice of the sphere, about 18 degrees apart) in
+   * lockstep; the first crossing met is refined as in Project().  Unlike Project() it does not follow the
+   * gradient, so it also finds the surface from a point where the gradient is zero or leads away from
+   * the nearest surface: the centre of a pedunculated polyp's head, where the gradient points down the
+   * stalk.  Costs up to 128 times a projection; bounded by MaximumProjectionSteps steps per direction.
+   * Status Outside when every direction leaves the grid first, Valid with Success false when nothing
+   * is found within the distance. */
+  ProjectionResult
+  NearestSurfacePoint(const PointType & point, double isoValue, double step, double maximumDistance) const;
+
 private:
   double
   RawInterpolated(const std::array<double, 3> & index) const;

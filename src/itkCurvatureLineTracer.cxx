@@ -386,7 +386,14 @@ public:
           continue;
         }
       }
-      const auto projected = m_Evaluator.Project(c.P, m_P.IsoValue, m_P.ProjectionStep, c.Search);
+      auto projected = m_Evaluator.Project(c.P, m_P.IsoValue, m_P.ProjectionStep, c.Search);
+      if (!projected.Success && c.Initial && !c.Fallback)
+      {
+        // The march along the gradient can miss the surface from an initial seed inside a protrusion (from
+        // the centre of a pedunculated polyp's head the gradient leads down the stalk into the wall): take
+        // the nearest surface point in any direction instead.
+        projected = m_Evaluator.NearestSurfacePoint(c.P, m_P.IsoValue, m_P.ProjectionStep, c.Search);
+      }
       if (!projected.Success)
       {
         ++summary.SeedsRejected;

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -238,6 +239,56 @@ IsoSurfaceEvaluator::Value(const PointType & point) const
   return channels[0];
 }
 
+namespace {
+/** The crossing of the iso-value on a ray bracketed by (t1, v1) and (t2, v2) (values less the iso-value,
+ * of opposite signs or v2 == 0): the paper's linear interpolation between the bracketing values (§4.2.2),
+ * refined by up to three steps of regula falsi (Illinois variant) inside the bracket. */
+template <typename TAlong, typename TValue>
+double
+RefineCrossingOnRay(const TAlong & along,
+                    const TValue & value,
+                    double         isoValue,
+                    double         t1,
+                    double         v1,
+                    double         t2,
+                    double         v2)
+{
+  double a = t1, fa = v1, b = t2, fb = v2;
+  double t = a + (fa / (fa - fb)) * (b - a);
+  int    side = 0;
+  for (int iteration = 0; iteration < 3 && fb != 0.0; ++iteration)
+  {
+    const double ft = value(along(t)) - isoValue;
+    if (ft == 0.0)
+    {
+      break;
+    }
+    if ((ft < 0.0) == (fa < 0.0))
+    {
+      a = t;
+      fa = ft;
+      if (side == -1)
+      {
+        fb *= 0.5;
+      }
+      side = -1;
+    }
+    else
+    {
+      b = t;
+      fb = ft;
+      if (side == 1)
+      {
+        fa *= 0.5;
+      }
+      side = 1;
+    }
+    t = a + (fa / (fa - fb)) * (b - a);
+  }
+  return t;
+}
+} // namespace
+
 ProjectionResult
 IsoSurfaceEvaluator::Project(const PointType & point, double isoValue, double step, double maximumDistance) const
 {
@@ -298,41 +349,8 @@ IsoSurfaceEvaluator::Project(const PointType & point, double isoValue, double st
     if (v2 == 0.0 || (v1 < 0.0) != (v2 < 0.0))
     {
       result.Steps = s;
-      // The paper's linear interpolation between the bracketing values ...
-      double a = t1, fa = v1, b = t2, fb = v2;
-      double t = a + (fa / (fa - fb)) * (b - a);
-      // ... refined by regula falsi (Illinois variant) inside the bracket.
-      int side = 0;
-      for (int iteration = 0; iteration < 3 && fb != 0.0; ++iteration)
-      {
-        const double ft = Value(along(t)) - isoValue;
-        if (ft == 0.0)
-        {
-          break;
-        }
-        if ((ft < 0.0) == (fa < 0.0))
-        {
-          a = t;
-          fa = ft;
-          if (side == -1)
-          {
-            fb *= 0.5;
-          }
-          side = -1;
-        }
-        else
-        {
-          b = t;
-          fb = ft;
-          if (side == 1)
-          {
-            fa *= 0.5;
-          }
-          side = 1;
-        }
-        t = a + (fa / (fa - fb)) * (b - a);
-      }
-      result.Point = along(t);
+      result.Point = along(RefineCrossingOnRay(
+        along, [this](const PointType & q) { return Value(q); }, isoValue, t1, v1, t2, v2));
       result.Success = true;
       return result;
     }
@@ -340,6 +358,100 @@ IsoSurfaceEvaluator::Project(const PointType & point, double isoValue, double st
     v1 = v2;
   }
   result.Steps = maximumSteps;
+  return result;
+}
+
+ProjectionResult
+IsoSurfaceEvaluator::NearestSurfacePoint(const PointType & point,
+                                         double            isoValue,
+                                         double            step,
+                                         double            maximumDistance) const
+{
+  ProjectionResult result;
+  result.Point = point;
+  if (!IsInside(point))
+  {
+    result.Status = GeometryStatus::Outside;
+    return result;
+  }
+  const double start = Value(point) - isoValue;
+  if (start == 0.0)
+  {
+    result.Success = true;
+    return result;
+  }
+  if (!(step > 0.0))
+  {
+    result.Status = GeometryStatus::Flat;
+    return result;
+  }
+  // Directions on a Fibonacci lattice of the unit sphere: deterministic and nearly uniform (about 18
+  // degrees apart).
+  constexpr unsigned int              NumberOfRays = 128;
+  std::array<PointType, NumberOfRays> directions;
+  const double                        golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  for (unsigned int r = 0; r < NumberOfRays; ++r)
+  {
+    const double z = 1.0 - (2.0 * r + 1.0) / NumberOfRays;
+    const double radius = std::sqrt(std::max(0.0, 1.0 - z * z));
+    directions[r] = { { radius * std::cos(golden * r), radius * std::sin(golden * r), z } };
+  }
+  const double       ratio = maximumDistance / step;
+  const unsigned int maximumSteps =
+    ratio > 0.0 ? static_cast<unsigned int>(std::ceil(std::min(ratio, static_cast<double>(MaximumProjectionSteps))))
+                : 0u;
+  std::array<double, NumberOfRays> previous;
+  std::array<bool, NumberOfRays>   alive;
+  previous.fill(start);
+  alive.fill(true);
+  bool anyAlive = true;
+  for (unsigned int s = 1; s <= maximumSteps && anyAlive; ++s)
+  {
+    anyAlive = false;
+    double    best = std::numeric_limits<double>::infinity();
+    PointType bestPoint = point;
+    for (unsigned int r = 0; r < NumberOfRays; ++r)
+    {
+      if (!alive[r])
+      {
+        continue;
+      }
+      const PointType & u = directions[r];
+      auto              along = [&](double t) {
+        return PointType{ { point[0] + t * u[0], point[1] + t * u[1], point[2] + t * u[2] } };
+      };
+      const double    t2 = s * step;
+      const PointType p2 = along(t2);
+      if (!IsInside(p2))
+      {
+        alive[r] = false;
+        continue;
+      }
+      anyAlive = true;
+      const double v2 = Value(p2) - isoValue;
+      const double v1 = previous[r];
+      if (v2 == 0.0 || (v1 < 0.0) != (v2 < 0.0))
+      {
+        const double t = RefineCrossingOnRay(
+          along, [this](const PointType & q) { return Value(q); }, isoValue, t2 - step, v1, t2, v2);
+        if (t < best)
+        {
+          best = t;
+          bestPoint = along(t);
+        }
+      }
+      previous[r] = v2;
+    }
+    if (best < std::numeric_limits<double>::infinity())
+    {
+      result.Point = bestPoint;
+      result.Steps = s;
+      result.Success = true;
+      return result;
+    }
+  }
+  result.Steps = maximumSteps;
+  result.Status = anyAlive ? GeometryStatus::Valid : GeometryStatus::Outside;
   return result;
 }
 

@@ -155,6 +155,31 @@ Ellipsoid(Point3 centre, double a, double b, double c)
   return s;
 }
 
+/** A pedunculated polyp on a flat wall: tissue where z <= 0, a spherical head of radius headRadius about
+ * (0, 0, headHeight) and a cylindrical stalk of radius stalkRadius on the z axis joining them.  The
+ * union's distance is exact outside the tissue, which is all the rendered edge needs; the truth is not
+ * known in closed form (DirectionsKnown false, curvatures 0). */
+inline Shape
+PedunculatedPolyp(double headRadius, double headHeight, double stalkRadius)
+{
+  Shape s;
+  s.Phi = [=](const Point3 & p) {
+    const double head = std::hypot(p[0], p[1], p[2] - headHeight) - headRadius;
+    // Capped cylinder from z = -1 to the head's centre.
+    const double halfLength = 0.5 * (headHeight + 1.0);
+    const double dr = std::hypot(p[0], p[1]) - stalkRadius;
+    const double dz = std::abs(p[2] - (0.5 * headHeight - 0.5)) - halfLength;
+    const double stalk = std::min(std::max(dr, dz), 0.0) + std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
+    return std::min(std::min(head, stalk), p[2]);
+  };
+  s.TruthAt = [](const Point3 &) {
+    Truth t;
+    t.DirectionsKnown = false;
+    return t;
+  };
+  return s;
+}
+
 /** Deterministic standard normal numbers (xorshift64* + Box-Muller), the same on every platform. */
 class NormalNoise
 {
@@ -262,6 +287,24 @@ Render(const Shape & shape,
   }
   return image;
 }
+
+/** The pedunculated polyp of PedunculatedPolyp(3, 9, 1.2) (head radius 3 mm, 9 mm above the wall, stalk
+ * radius 1.2 mm) in 48^3 voxels of 0.5 mm, tissue 0 HU and air -1000 HU with an erf edge of 0.5 mm: its
+ * -500 level set is the shape's boundary. */
+struct PedunculatedPolypScene
+{
+  static constexpr double Iso = -500.0;
+  Shape                   Polyp = PedunculatedPolyp(3.0, 9.0, 1.2);
+  ImageType::Pointer      Image;
+  PedunculatedPolypScene()
+  {
+    Grid g;
+    g.Size = { { 48, 48, 48 } };
+    g.Spacing = { { 0.5, 0.5, 0.5 } };
+    g.Origin = { { -11.75, -11.75, -6.0 } };
+    Image = Render(Polyp, g, 0.5, -1000.0, 0.0);
+  }
+};
 
 /** Angle in degrees between two line directions (sign ignored). */
 inline double

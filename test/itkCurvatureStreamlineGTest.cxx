@@ -482,6 +482,57 @@ TEST(CurvatureStreamlineSource, SessilePolypNeckHasClosedMaximumLine)
   EXPECT_TRUE(bestClosed || bestGap < 2.0);
 }
 
+// A candidate's centre can lie inside a pedunculated polyp's head, where the gradient leads down the
+// stalk: the first seed is then the nearest surface point, and the maximum-curvature family still holds
+// a closed line around the polyp's axis on its hyperbolic neck (the head's underside and the stalk).
+TEST(CurvatureLineTracer, SeedInsideAPedunculatedHeadFindsTheNeck)
+{
+  const PedunculatedPolypScene  scene;
+  const VolumeGeometry          geometry = MakeVolumeGeometry(scene.Image.GetPointer());
+  const GaussianDerivativeField field(scene.Image->GetBufferPointer(), geometry, 2.0);
+  const IsoSurfaceEvaluator     evaluator(field);
+  auto                          p = CurvatureLineTracerParameters::Defaults(geometry.VoxelDiagonal());
+  p.IsoValue = PedunculatedPolypScene::Iso;
+  const Point3 inside = { { 0.1, -0.05, 7.4 } }; // 1.6 mm below the head's centre, towards the stalk
+  p.PatchCenter = inside;
+  p.PatchRadius = 10.0;
+  p.InitialSeedSearch = 10.0;
+  ASSERT_FALSE(evaluator.Project(inside, p.IsoValue, p.ProjectionStep, p.InitialSeedSearch).Success)
+    << "the scene no longer shows the gradient march missing the head";
+  const CurvatureLineTracer tracer(evaluator, p);
+  const auto                result = tracer.TraceFamily(StreamlineFamily::Maximum, { inside });
+  ASSERT_FALSE(result.Streamlines.empty()) << result.Summary.EmptyReason;
+  const auto & seed = result.Streamlines.front().Seed;
+  EXPECT_LT(std::abs(scene.Polyp.Phi(seed)), 0.1);
+  EXPECT_LT(Distance(seed, inside), 2.0); // the head's underside, 1.6 mm off; not the wall 7.4 mm below
+  // Closed lines about the z axis on the neck: mostly hyperbolic, centred on the axis.
+  unsigned int neckLoops = 0;
+  for (const auto & line : result.Streamlines)
+  {
+    std::size_t hyperbolic = 0;
+    Point3      centroid = { { 0.0, 0.0, 0.0 } };
+    for (const auto & q : line.Points)
+    {
+      hyperbolic += q.K1 > 0.0 && q.K2 < 0.0 ? 1 : 0;
+      for (unsigned int a = 0; a < 3; ++a)
+      {
+        centroid[a] += q.Position[a] / line.Points.size();
+      }
+    }
+    if (line.Closed && 2 * hyperbolic >= line.Points.size() && std::hypot(centroid[0], centroid[1]) < 0.5 &&
+        centroid[2] > 0.5 && centroid[2] < 9.0)
+    {
+      ++neckLoops;
+      std::cout << "neck loop at z " << centroid[2] << " mm, " << line.Points.size() << " points, "
+                << 100.0 * hyperbolic / line.Points.size() << " % hyperbolic, gap " << line.ClosureGap << " mm"
+                << std::endl;
+    }
+  }
+  std::cout << result.Streamlines.size() << " maximum-curvature lines, " << neckLoops << " closed on the neck"
+            << std::endl;
+  EXPECT_GE(neckLoops, 1u);
+}
+
 // Given seeds and no patch: the lines run over the whole image; a cross-section circle through the seed.
 TEST(CurvatureStreamlineSource, SeedPointsWithoutPatch)
 {

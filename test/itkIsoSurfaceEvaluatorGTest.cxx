@@ -18,6 +18,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 using namespace itk::LinesOfCurvature;
 using namespace itk::LinesOfCurvatureTest;
@@ -152,4 +153,82 @@ TEST(IsoSurfaceEvaluator, OutsideAndFlat)
   const auto p = evaluator.Project({ { 3.5, 3.5, 3.5 } }, -650.0, 0.1, 3.0);
   EXPECT_FALSE(p.Success);
   EXPECT_EQ(p.Status, GeometryStatus::Flat);
+}
+
+namespace {
+/** The pedunculated polyp scene of the analytic volumes, with a brute-force distance to its boundary. */
+struct StalkScene
+{
+  PedunculatedPolypScene scene;
+  VolumeGeometry         geometry = MakeVolumeGeometry(scene.Image.GetPointer());
+  /** Distance from p to the boundary, searched along 4000 directions by marching the analytic distance
+   * in 0.005 mm steps (p inside the tissue). */
+  double
+  BruteForceDistance(const Point3 & p) const
+  {
+    double       best = std::numeric_limits<double>::infinity();
+    const double golden = itk::Math::pi * (3.0 - std::sqrt(5.0));
+    for (int r = 0; r < 4000; ++r)
+    {
+      const double z = 1.0 - (2.0 * r + 1.0) / 4000.0;
+      const double rho = std::sqrt(1.0 - z * z);
+      const Point3 u = { { rho * std::cos(golden * r), rho * std::sin(golden * r), z } };
+      for (double t = 0.0; t < std::min(best, 8.0); t += 0.005)
+      {
+        if (scene.Polyp.Phi({ { p[0] + t * u[0], p[1] + t * u[1], p[2] + t * u[2] } }) > 0.0)
+        {
+          best = t;
+          break;
+        }
+      }
+    }
+    return best;
+  }
+};
+} // namespace
+
+// From inside a pedunculated head, below its centre, the gradient march of Project() heads down the
+// stalk into the wall and finds no surface; NearestSurfacePoint() finds the nearest point of the head.
+TEST(IsoSurfaceEvaluator, NearestSurfacePointFromInsideAPedunculatedHead)
+{
+  const StalkScene              scene;
+  const GaussianDerivativeField field(scene.scene.Image->GetBufferPointer(), scene.geometry, 2.0);
+  const IsoSurfaceEvaluator     evaluator(field);
+  const double                  d = scene.geometry.VoxelDiagonal() / 20.0;
+  unsigned int                  projectionMisses = 0;
+  for (const double z : { 7.2, 7.6, 8.0, 8.4, 9.0, 9.6 })
+  {
+    const Point3 start = { { 0.1, -0.05, z } };
+    const auto   projected = evaluator.Project(start, PedunculatedPolypScene::Iso, d, 8.0);
+    projectionMisses += projected.Success ? 0 : 1;
+    const auto nearest = evaluator.NearestSurfacePoint(start, PedunculatedPolypScene::Iso, d, 8.0);
+    ASSERT_TRUE(nearest.Success) << "z " << z;
+    const double found =
+      std::hypot(nearest.Point[0] - start[0], nearest.Point[1] - start[1], nearest.Point[2] - start[2]);
+    const double truth = scene.BruteForceDistance(start);
+    std::cout << "start z " << z << ": gradient march " << (projected.Success ? "found the surface" : "missed")
+              << ", nearest surface point at " << found << " mm (true distance " << truth << " mm), |phi| "
+              << std::abs(scene.scene.Polyp.Phi(nearest.Point)) << " mm" << std::endl;
+    // Near the crease between head and stalk the interpolated surface of the 0.5 mm voxels sits up to
+    // 0.06 mm off the analytic one, and the rays are 18 degrees apart: 0.1 and 0.15 mm.
+    EXPECT_LT(std::abs(scene.scene.Polyp.Phi(nearest.Point)), 0.1);
+    EXPECT_NEAR(found, truth, 0.15);
+  }
+  EXPECT_GE(projectionMisses, 1u) << "the scene no longer shows the gradient march missing the head";
+}
+
+TEST(IsoSurfaceEvaluator, NearestSurfacePointWithoutSurface)
+{
+  VolumeGeometry geometry;
+  geometry.Size = { { 8, 8, 8 } };
+  std::vector<float>      voxels(512, 40.0f);
+  GaussianDerivativeField field(voxels.data(), geometry, 1.0);
+  IsoSurfaceEvaluator     evaluator(field);
+  const auto              inside = evaluator.NearestSurfacePoint({ { 3.5, 3.5, 3.5 } }, -650.0, 0.1, 2.0);
+  EXPECT_FALSE(inside.Success);
+  EXPECT_EQ(inside.Status, GeometryStatus::Valid); // nothing within 2 mm, still inside the grid
+  const auto everywhere = evaluator.NearestSurfacePoint({ { 3.5, 3.5, 3.5 } }, -650.0, 0.1, 50.0);
+  EXPECT_FALSE(everywhere.Success);
+  EXPECT_EQ(everywhere.Status, GeometryStatus::Outside);
+  EXPECT_EQ(evaluator.NearestSurfacePoint({ { -1.0, 0.0, 0.0 } }, -650.0, 0.1, 2.0).Status, GeometryStatus::Outside);
 }
