@@ -130,6 +130,10 @@ public:
   NearestSurfacePoint(const PointType & point, double isoValue, double step, double maximumDistance) const;
 
 private:
+  /** The start of Project() and NearestSurfacePoint(): false, with `result` final, when the point lies
+   * outside the grid (Outside) or exactly on the surface (Success); else `start` = value - isoValue. */
+  bool
+  BeginSearch(const PointType & point, double isoValue, ProjectionResult & result, double & start) const;
   double
   RawInterpolated(const std::array<double, 3> & index) const;
   void

@@ -289,23 +289,38 @@ RefineCrossingOnRay(const TAlong & along,
 }
 } // namespace
 
+bool
+IsoSurfaceEvaluator::BeginSearch(const PointType &  point,
+                                 double             isoValue,
+                                 ProjectionResult & result,
+                                 double &           start) const
+{
+  result.Point = point;
+  if (!IsInside(point))
+  {
+    result.Status = GeometryStatus::Outside;
+    return false;
+  }
+  start = Value(point) - isoValue;
+  if (start == 0.0)
+  {
+    result.Success = true;
+    return false;
+  }
+  return true;
+}
+
 ProjectionResult
 IsoSurfaceEvaluator::Project(const PointType & point, double isoValue, double step, double maximumDistance) const
 {
   ProjectionResult result;
-  result.Point = point;
+  double           start = 0.0;
+  if (!BeginSearch(point, isoValue, result, start))
+  {
+    return result;
+  }
   SurfaceDerivatives d;
-  if (!Derivatives(point, d))
-  {
-    result.Status = GeometryStatus::Outside;
-    return result;
-  }
-  const double start = Value(point) - isoValue;
-  if (start == 0.0)
-  {
-    result.Success = true;
-    return result;
-  }
+  Derivatives(point, d); // inside the grid: BeginSearch checked
   const double gradientMagnitude = d.Gradient.GetNorm();
   if (!(gradientMagnitude > m_Tolerances.MinimumGradientMagnitude) || !(step > 0.0))
   {
@@ -368,16 +383,9 @@ IsoSurfaceEvaluator::NearestSurfacePoint(const PointType & point,
                                          double            maximumDistance) const
 {
   ProjectionResult result;
-  result.Point = point;
-  if (!IsInside(point))
+  double           start = 0.0;
+  if (!BeginSearch(point, isoValue, result, start))
   {
-    result.Status = GeometryStatus::Outside;
-    return result;
-  }
-  const double start = Value(point) - isoValue;
-  if (start == 0.0)
-  {
-    result.Success = true;
     return result;
   }
   if (!(step > 0.0))

@@ -139,7 +139,7 @@ TEST(IsoSurfaceEvaluator, SmoothedSurfaceShrinksInsideConvexTube)
   EXPECT_GT(shift, -0.4);
 }
 
-TEST(IsoSurfaceEvaluator, OutsideAndFlat)
+TEST(IsoSurfaceEvaluator, OutsideFlatAndNoSurface)
 {
   VolumeGeometry geometry;
   geometry.Size = { { 8, 8, 8 } };
@@ -153,6 +153,15 @@ TEST(IsoSurfaceEvaluator, OutsideAndFlat)
   const auto p = evaluator.Project({ { 3.5, 3.5, 3.5 } }, -650.0, 0.1, 3.0);
   EXPECT_FALSE(p.Success);
   EXPECT_EQ(p.Status, GeometryStatus::Flat);
+  // No crossing anywhere: the search in every direction finds nothing within 2 mm, and leaves the grid
+  // in every direction when allowed 50 mm.
+  const auto inside = evaluator.NearestSurfacePoint({ { 3.5, 3.5, 3.5 } }, -650.0, 0.1, 2.0);
+  EXPECT_FALSE(inside.Success);
+  EXPECT_EQ(inside.Status, GeometryStatus::Valid); // nothing within 2 mm, still inside the grid
+  const auto everywhere = evaluator.NearestSurfacePoint({ { 3.5, 3.5, 3.5 } }, -650.0, 0.1, 50.0);
+  EXPECT_FALSE(everywhere.Success);
+  EXPECT_EQ(everywhere.Status, GeometryStatus::Outside);
+  EXPECT_EQ(evaluator.NearestSurfacePoint({ { -1.0, 0.0, 0.0 } }, -650.0, 0.1, 2.0).Status, GeometryStatus::Outside);
 }
 
 namespace {
@@ -215,20 +224,4 @@ TEST(IsoSurfaceEvaluator, NearestSurfacePointFromInsideAPedunculatedHead)
     EXPECT_NEAR(found, truth, 0.15);
   }
   EXPECT_GE(projectionMisses, 1u) << "the scene no longer shows the gradient march missing the head";
-}
-
-TEST(IsoSurfaceEvaluator, NearestSurfacePointWithoutSurface)
-{
-  VolumeGeometry geometry;
-  geometry.Size = { { 8, 8, 8 } };
-  std::vector<float>      voxels(512, 40.0f);
-  GaussianDerivativeField field(voxels.data(), geometry, 1.0);
-  IsoSurfaceEvaluator     evaluator(field);
-  const auto              inside = evaluator.NearestSurfacePoint({ { 3.5, 3.5, 3.5 } }, -650.0, 0.1, 2.0);
-  EXPECT_FALSE(inside.Success);
-  EXPECT_EQ(inside.Status, GeometryStatus::Valid); // nothing within 2 mm, still inside the grid
-  const auto everywhere = evaluator.NearestSurfacePoint({ { 3.5, 3.5, 3.5 } }, -650.0, 0.1, 50.0);
-  EXPECT_FALSE(everywhere.Success);
-  EXPECT_EQ(everywhere.Status, GeometryStatus::Outside);
-  EXPECT_EQ(evaluator.NearestSurfacePoint({ { -1.0, 0.0, 0.0 } }, -650.0, 0.1, 2.0).Status, GeometryStatus::Outside);
 }
