@@ -31,6 +31,10 @@ struct SceneBump
   double Angle{ 0.0 };    ///< around the tube axis, rad (0 = +x)
   double Z{ 0.0 };        ///< mm
   double Diameter{ 8.0 }; ///< mm; a sphere of this diameter centred on the wall: a hemispherical cap
+  /** > 0: a pedunculated polyp instead, its spherical head this far (mm) off the wall on a cylindrical
+   * stalk of StalkDiameter along the wall's normal. */
+  double Stalk{ 0.0 };
+  double StalkDiameter{ 3.0 }; ///< mm
 };
 
 struct SceneFold
@@ -59,11 +63,12 @@ struct TubeScene
   double                   EdgeWidth{ 0.8 };
   double                   Noise{ 20.0 };
 
-  /** Physical centre of a bump (on the undisturbed wall). */
+  /** Physical centre of a bump's sphere: on the undisturbed wall, or a pedunculated polyp's head centre. */
   Point3
   BumpCentre(const SceneBump & b) const
   {
-    return { { TubeAxis[0] + TubeRadius * std::cos(b.Angle), TubeAxis[1] + TubeRadius * std::sin(b.Angle), b.Z } };
+    const double r = b.Stalk > 0.0 ? TubeRadius - b.Stalk - 0.5 * b.Diameter : TubeRadius;
+    return { { TubeAxis[0] + r * std::cos(b.Angle), TubeAxis[1] + r * std::sin(b.Angle), b.Z } };
   }
 
   /** Signed distance to the tissue (negative inside tissue). */
@@ -76,6 +81,20 @@ struct TubeScene
     {
       const Point3 c = BumpCentre(b);
       phi = std::min(phi, std::hypot(p[0] - c[0], p[1] - c[1], p[2] - c[2]) - 0.5 * b.Diameter);
+      if (b.Stalk > 0.0)
+      {
+        // Capped cylinder along the inward normal u from 1 mm inside the wall to the head's centre.
+        const double u[2] = { -std::cos(b.Angle), -std::sin(b.Angle) };
+        const double w[3] = { p[0] - (TubeAxis[0] + (TubeRadius + 1.0) * std::cos(b.Angle)),
+                              p[1] - (TubeAxis[1] + (TubeRadius + 1.0) * std::sin(b.Angle)),
+                              p[2] - b.Z };
+        const double along = w[0] * u[0] + w[1] * u[1];
+        const double across = std::hypot(w[0] - along * u[0], w[1] - along * u[1], w[2]);
+        const double half = 0.5 * (1.0 + b.Stalk + 0.5 * b.Diameter);
+        const double dr = across - 0.5 * b.StalkDiameter;
+        const double dz = std::abs(along - half) - half;
+        phi = std::min(phi, std::min(std::max(dr, dz), 0.0) + std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)));
+      }
     }
     for (const auto & f : Folds)
     {

@@ -13,12 +13,45 @@
 #include "itkPolypCadFilter.h"
 #include "itkCommand.h"
 #include "itkColonTestScenes.h"
+#include "itkIsoSurfaceEvaluator.h"
+#include "itkVolumeGeometryFromImage.h"
 
 #include "gtest/gtest.h"
 
 #include <cmath>
+#include <iostream>
 
 using namespace itk::LinesOfCurvatureTest;
+
+namespace {
+/** A CAD filter on the image scored by the paper's two features (not yet updated). */
+itk::PolypCadFilter::Pointer
+FeatureScoredCad(const itk::Image<float, 3> * image, itk::LinesOfCurvature::PolypCadParameters & parameters)
+{
+  parameters.Scoring = itk::LinesOfCurvature::ScoringMode::Features;
+  auto cad = itk::PolypCadFilter::New();
+  cad->SetInput(image);
+  cad->SetParameters(parameters);
+  return cad;
+}
+
+/** The last candidate whose centre lies within `within` mm of `centre`, or null. */
+const itk::LinesOfCurvature::PolypCadCandidate *
+CandidateNear(const itk::LinesOfCurvature::PolypCadResult & result, const Point3 & centre, double within)
+{
+  const itk::LinesOfCurvature::PolypCadCandidate * found = nullptr;
+  for (const auto & c : result.Candidates)
+  {
+    if (std::hypot(c.Candidate.Center[0] - centre[0],
+                   c.Candidate.Center[1] - centre[1],
+                   c.Candidate.Center[2] - centre[2]) <= within)
+    {
+      found = &c;
+    }
+  }
+  return found;
+}
+} // namespace
 
 TEST(PolypCadFilter, FindsTheCapsWithClosedNeckLinesAndReportsProgress)
 {
@@ -27,12 +60,9 @@ TEST(PolypCadFilter, FindsTheCapsWithClosedNeckLinesAndReportsProgress)
   const auto image = scene.Render(CentredGrid(70.0, 80.0), 3);
 
   itk::LinesOfCurvature::PolypCadParameters parameters;
-  parameters.Scoring = itk::LinesOfCurvature::ScoringMode::Features;
-  auto cad = itk::PolypCadFilter::New();
-  cad->SetInput(image);
-  cad->SetParameters(parameters);
-  std::vector<float> progress;
-  auto               observer = itk::CStyleCommand::New();
+  auto                                      cad = FeatureScoredCad(image, parameters);
+  std::vector<float>                        progress;
+  auto                                      observer = itk::CStyleCommand::New();
   observer->SetCallback([](itk::Object * caller, const itk::EventObject &, void * data) {
     static_cast<std::vector<float> *>(data)->push_back(static_cast<itk::ProcessObject *>(caller)->GetProgress());
   });
@@ -49,17 +79,7 @@ TEST(PolypCadFilter, FindsTheCapsWithClosedNeckLinesAndReportsProgress)
   EXPECT_GT(result.Lumen.LumenVoxels, 0u);
   for (const auto & bump : scene.Bumps)
   {
-    const Point3                                     centre = scene.BumpCentre(bump);
-    const itk::LinesOfCurvature::PolypCadCandidate * found = nullptr;
-    for (const auto & c : result.Candidates)
-    {
-      if (std::hypot(c.Candidate.Center[0] - centre[0],
-                     c.Candidate.Center[1] - centre[1],
-                     c.Candidate.Center[2] - centre[2]) <= bump.Diameter)
-      {
-        found = &c;
-      }
-    }
+    const auto * found = CandidateNear(result, scene.BumpCentre(bump), bump.Diameter);
     ASSERT_NE(found, nullptr) << "no candidate on the cap at z = " << bump.Z;
     // The cap's neck (where the hemisphere meets the wall) is ringed by a closed line of maximum
     // curvature, most of whose points are hyperbolic: it winds once round the cap.
@@ -73,9 +93,7 @@ TEST(PolypCadFilter, FindsTheCapsWithClosedNeckLinesAndReportsProgress)
   }
   // A second run with two threads gives the same candidates and scores.
   parameters.Threads = 2;
-  auto again = itk::PolypCadFilter::New();
-  again->SetInput(image);
-  again->SetParameters(parameters);
+  auto again = FeatureScoredCad(image, parameters);
   again->Update();
   ASSERT_EQ(again->GetResult().Candidates.size(), result.Candidates.size());
   for (std::size_t i = 0; i < result.Candidates.size(); ++i)
@@ -83,6 +101,52 @@ TEST(PolypCadFilter, FindsTheCapsWithClosedNeckLinesAndReportsProgress)
     EXPECT_EQ(again->GetResult().Candidates[i].Candidate, result.Candidates[i].Candidate);
     EXPECT_EQ(again->GetResult().Candidates[i].Score, result.Candidates[i].Score);
   }
+}
+
+// A pedunculated polyp: the candidate's centre (the centroid of its wall voxels) lies inside the head,
+// from where the march along the gradient follows the stalk into the wall; the patch is still traced
+// (first seed: the nearest surface point) and a line of maximum curvature rings the neck.
+TEST(PolypCadFilter, PedunculatedPolypHasLinesAroundItsNeck)
+{
+  TubeScene scene;
+  SceneBump polyp;
+  polyp.Angle = 0.5;
+  polyp.Z = 0.0;
+  polyp.Diameter = 8.0;
+  polyp.Stalk = 5.0;
+  polyp.StalkDiameter = 3.0;
+  scene.Bumps = { polyp };
+  const auto image = scene.Render(CentredGrid(70.0, 50.0), 5);
+
+  itk::LinesOfCurvature::PolypCadParameters parameters;
+  auto                                      cad = FeatureScoredCad(image, parameters);
+  cad->Update();
+  const Point3 head = scene.BumpCentre(polyp);
+  const auto * found = CandidateNear(cad->GetResult(), head, polyp.Diameter);
+  ASSERT_NE(found, nullptr) << "no candidate on the pedunculated polyp";
+  const auto & f = found->Features;
+  std::cout << "pedunculated polyp: candidate "
+            << std::hypot(found->Candidate.Center[0] - head[0],
+                          found->Candidate.Center[1] - head[1],
+                          found->Candidate.Center[2] - head[2])
+            << " mm from the head's centre, " << f.NumberOfFamilyStreamlines << " max lines, winding "
+            << f.MaximumWindingAngle << " rad, mean radius " << f.MeanRadius << " mm, HP " << f.HyperbolicPercentage
+            << " %, closed " << f.Closed << std::endl;
+  // The scene shows what the test is about: from the candidate's centre the gradient march misses.
+  const auto geometry = itk::LinesOfCurvature::MakeVolumeGeometry(image.GetPointer());
+  const itk::LinesOfCurvature::GaussianDerivativeField field(image->GetBufferPointer(), geometry, parameters.Sigma);
+  const itk::LinesOfCurvature::IsoSurfaceEvaluator     evaluator(field);
+  const Point3 centre = { { found->Candidate.Center[0], found->Candidate.Center[1], found->Candidate.Center[2] } };
+  EXPECT_FALSE(evaluator.Project(centre, parameters.IsoValue, geometry.VoxelDiagonal() / 20.0, 16.0).Success);
+  // Lines, and a selected neck line (mostly hyperbolic) at least half way round the polyp, of a radius
+  // between the stalk's and the head's.
+  EXPECT_GT(f.NumberOfFamilyStreamlines, 0u);
+  ASSERT_GE(f.BestStreamline, 0);
+  EXPECT_GE(f.HyperbolicPercentage, 50.0);
+  EXPECT_GT(f.MaximumWindingAngle, 3.14159265358979323846);
+  EXPECT_LT(f.MaximumWindingAngle, 7.5);
+  EXPECT_GT(f.MeanRadius, 0.5 * polyp.StalkDiameter);
+  EXPECT_LT(f.MeanRadius, polyp.Diameter);
 }
 
 TEST(PolypCadFilter, NoColonIsAnError)
