@@ -287,6 +287,36 @@ RefineCrossingOnRay(const TAlong & along,
   }
   return t;
 }
+/** Marching steps of `step` to cover `maximumDistance`, at most MaximumProjectionSteps whatever the ratio (a
+ * tiny step must not turn into billions of steps, nor a huge or NaN ratio into an out-of-range conversion). */
+unsigned int
+MarchSteps(double maximumDistance, double step)
+{
+  const double ratio = maximumDistance / step;
+  const double bound = static_cast<double>(IsoSurfaceEvaluator::MaximumProjectionSteps);
+  return ratio > 0.0 ? static_cast<unsigned int>(std::ceil(std::min(ratio, bound))) : 0u;
+}
+
+constexpr unsigned int NumberOfRays = 128;
+
+/** The directions of NearestSurfacePoint: a Fibonacci lattice of the unit sphere, deterministic and nearly
+ * uniform (about 18 degrees apart); made once. */
+const std::array<IsoSurfaceEvaluator::PointType, NumberOfRays> &
+RayDirections()
+{
+  static const auto directions = [] {
+    std::array<IsoSurfaceEvaluator::PointType, NumberOfRays> d;
+    const double                                             golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+    for (unsigned int r = 0; r < NumberOfRays; ++r)
+    {
+      const double z = 1.0 - (2.0 * r + 1.0) / NumberOfRays;
+      const double radius = std::sqrt(std::max(0.0, 1.0 - z * z));
+      d[r] = { { radius * std::cos(golden * r), radius * std::sin(golden * r), z } };
+    }
+    return d;
+  }();
+  return directions;
+}
 } // namespace
 
 bool
@@ -343,14 +373,9 @@ IsoSurfaceEvaluator::Project(const PointType & point, double isoValue, double st
     return p;
   };
 
-  // At most MaximumProjectionSteps marching steps, whatever the ratio of distance to step (a tiny step must
-  // not turn into billions of steps, nor a huge or NaN ratio into an out-of-range conversion).
-  const double       ratio = maximumDistance / step;
-  const unsigned int maximumSteps =
-    ratio > 0.0 ? static_cast<unsigned int>(std::ceil(std::min(ratio, static_cast<double>(MaximumProjectionSteps))))
-                : 0u;
-  double t1 = 0.0;
-  double v1 = start;
+  const unsigned int maximumSteps = MarchSteps(maximumDistance, step);
+  double             t1 = 0.0;
+  double             v1 = start;
   for (unsigned int s = 1; s <= maximumSteps; ++s)
   {
     const double    t2 = s * step;
@@ -393,21 +418,8 @@ IsoSurfaceEvaluator::NearestSurfacePoint(const PointType & point,
     result.Status = GeometryStatus::Flat;
     return result;
   }
-  // Directions on a Fibonacci lattice of the unit sphere: deterministic and nearly uniform (about 18
-  // degrees apart).
-  constexpr unsigned int              NumberOfRays = 128;
-  std::array<PointType, NumberOfRays> directions;
-  const double                        golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
-  for (unsigned int r = 0; r < NumberOfRays; ++r)
-  {
-    const double z = 1.0 - (2.0 * r + 1.0) / NumberOfRays;
-    const double radius = std::sqrt(std::max(0.0, 1.0 - z * z));
-    directions[r] = { { radius * std::cos(golden * r), radius * std::sin(golden * r), z } };
-  }
-  const double       ratio = maximumDistance / step;
-  const unsigned int maximumSteps =
-    ratio > 0.0 ? static_cast<unsigned int>(std::ceil(std::min(ratio, static_cast<double>(MaximumProjectionSteps))))
-                : 0u;
+  const auto &                     directions = RayDirections();
+  const unsigned int               maximumSteps = MarchSteps(maximumDistance, step);
   std::array<double, NumberOfRays> previous;
   std::array<bool, NumberOfRays>   alive;
   previous.fill(start);
