@@ -155,6 +155,14 @@ Ellipsoid(Point3 centre, double a, double b, double c)
   return s;
 }
 
+/** Distance to a capped cylinder from the point's distance beyond its side (dr: distance from the axis
+ * less the radius) and beyond its ends (dz: distance from the middle along the axis less half the length). */
+inline double
+CappedCylinderDistance(double dr, double dz)
+{
+  return std::min(std::max(dr, dz), 0.0) + std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
+}
+
 /** A pedunculated polyp on a flat wall: tissue where z <= 0, a spherical head of radius headRadius about
  * (0, 0, headHeight) and a cylindrical stalk of radius stalkRadius on the z axis joining them.  The
  * union's distance is exact outside the tissue, which is all the rendered edge needs; the truth is not
@@ -169,8 +177,7 @@ PedunculatedPolyp(double headRadius, double headHeight, double stalkRadius)
     const double halfLength = 0.5 * (headHeight + 1.0);
     const double dr = std::hypot(p[0], p[1]) - stalkRadius;
     const double dz = std::abs(p[2] - (0.5 * headHeight - 0.5)) - halfLength;
-    const double stalk = std::min(std::max(dr, dz), 0.0) + std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
-    return std::min(std::min(head, stalk), p[2]);
+    return std::min(std::min(head, CappedCylinderDistance(dr, dz)), p[2]);
   };
   s.TruthAt = [](const Point3 &) {
     Truth t;

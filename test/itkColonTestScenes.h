@@ -93,7 +93,7 @@ struct TubeScene
         const double half = 0.5 * (1.0 + b.Stalk + 0.5 * b.Diameter);
         const double dr = across - 0.5 * b.StalkDiameter;
         const double dz = std::abs(along - half) - half;
-        phi = std::min(phi, std::min(std::max(dr, dz), 0.0) + std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)));
+        phi = std::min(phi, CappedCylinderDistance(dr, dz));
       }
     }
     for (const auto & f : Folds)
