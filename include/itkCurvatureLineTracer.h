@@ -44,8 +44,28 @@ enum class SeedingMode : std::uint8_t
   EvenlySpaced = 1
 };
 
+/** How a line of curvature treats its own earlier points (the one stopping rule §4.2.3 leaves open). */
+enum class TerminationRule : std::uint8_t
+{
+  /** The paper's stops (§4.2.3): a line ends near another line of its family (d_v), after
+   * MaximumStepsPerHalf steps, off the patch or the image, or at a flat or umbilic point.  Its own earlier
+   * points do not end it, so a line that spirals round a polyp neck goes on past one turn, unless it comes
+   * within RetraceDistance of one of them more than 3 d_v of arc behind (Retraced): an exactly closed orbit is
+   * traced once round, not forever.  Whether it is closed is judged afterwards by the rule of §5.2
+   * (ClosureDistance, ClosureArcLength).  See LineSelfApproach. */
+  Paper = 0,
+  /** A line ends the first time it returns within d_v of its own points more than 3 d_v of arc behind, and
+   * is recorded as closed with that distance as its gap (the forward half that comes back to its seed goes
+   * on to the point of closest approach).  Kept for comparison. */
+  Closure = 1
+};
+
+/** "paper" or "closure". */
+LinesOfCurvature_EXPORT const char *
+TerminationRuleName(TerminationRule rule);
+
 /** The tracing and seeding parameters.  Lengths in mm; `Defaults(D)` derives them from the voxel's
- * longest diagonal D as DESIGN.md fixes them. */
+ * longest diagonal D as the paper sets them (§4.2.2-4.2.3; see the README's table of defaults). */
 struct LinesOfCurvature_EXPORT CurvatureLineTracerParameters
 {
   /** Iso-value of the surface (intensity units, HU for CT).  Default -650. */
@@ -89,6 +109,16 @@ struct LinesOfCurvature_EXPORT CurvatureLineTracerParameters
    * at exactly d_v would reject seeds and end neighbouring lines at the first wobble of the numbers.
    * Default 0.1. */
   double SeparationTolerance{ 0.1 };
+  /** How a line treats its own earlier points.  Default Paper. */
+  TerminationRule Termination{ TerminationRule::Paper };
+  /** Paper rule: a line ends when it comes closer than this (mm, > 0, at most the grid cell MaximumSpacing or
+   * EvenSpacing) to its own points more than 3 d_v of arc behind, i.e. when it retraces a closed orbit.  Default
+   * eps1 = D / 10, the bound the seeding works to. */
+  double RetraceDistance{ 0.0 };
+  /** Paper rule, §5.2: a traced line is closed when two of its points lie closer than ClosureDistance (mm,
+   * > 0) with at least ClosureArcLength (mm, >= 0) of line between them.  Defaults 1 mm and 5 mm. */
+  double ClosureDistance{ 1.0 };
+  double ClosureArcLength{ 5.0 };
   /** Bound on integration steps of each half of a streamline (>= 1).  Default 2000. */
   unsigned int MaximumStepsPerHalf{ 2000 };
   /** Bound on streamlines per family (>= 1).  Default 1000. */
@@ -111,15 +141,20 @@ struct LinesOfCurvature_EXPORT CurvatureLineTracerParameters
  * direction (e1 for Maximum, e2 for Minimum, from IsoSurfaceEvaluator::Evaluate) and then backwards.
  * The directions are line fields, so each evaluated direction is flipped to agree with the previous
  * step's direction.  A step is Euler, midpoint (RK2) or classical RK4 of length
- * L = StepFormulas::StepLength(k, epsL, Lmax), where k is the controlling curvature (k2 when tracing
- * e1, k1 when tracing e2); L = Lmax wherever |k| -> 0.  Every new point is projected back onto the
+ * L = StepFormulas::StepLength(k, epsL, Lmax), where k is the normal curvature along the traced direction
+ * (k1 when tracing e1, k2 when tracing e2: a straight step of length L along a direction of normal curvature k
+ * ends epsL off the surface); L = Lmax wherever |k| -> 0.  Every new point is projected back onto the
  * iso-surface with IsoSurfaceEvaluator::Project (marching step d).
  *
  * A half ends (StreamlineStopReason) when the next point leaves the patch or the image, cannot be
  * projected, lies at a flat or umbilic point, would come closer than its d_v to another streamline of
- * the family (less SeparationTolerance), returns within d_v of the line's own earlier points after an arc of at least 3
- * d_v (closed; when the forward half comes back to its seed it continues to the point of closest approach and records
- * the miss distance as the closure gap), or after MaximumStepsPerHalf steps.
+ * the family (less SeparationTolerance), or after MaximumStepsPerHalf steps.  How it treats its own earlier
+ * points is the TerminationRule: under Paper (the default) it ends only when it retraces itself (Retraced:
+ * within RetraceDistance of its own points more than 3 d_v of arc behind) and Closed / ClosureGap are set
+ * afterwards by the §5.2 rule (two points closer than ClosureDistance with ClosureArcLength of line between
+ * them; the gap is the closest such approach); under Closure it ends the first time it returns within d_v of
+ * its own points after an arc of 3 d_v (Closed; when the forward half comes back to its seed it continues to
+ * the point of closest approach and records the miss distance as the closure gap).
  *
  * Seeding: the initial seeds (patch centre or given points) are projected onto the surface and taken
  * first; where the march along the gradient finds no surface within InitialSeedSearch (from inside a
@@ -162,13 +197,21 @@ public:
   FamilyResult
   TraceFamily(StreamlineFamily family, const std::vector<PointType> & initialSeeds) const;
 
-  /** The curvature that controls step and spacing of a family: k2 for Maximum, k1 for Minimum. */
+  /** The curvature that controls the spacing of a family's lines (§4.2.3: the curvature across the line): k2
+   * for Maximum, k1 for Minimum. */
   static double
   ControllingCurvature(StreamlineFamily family, const SurfaceGeometry & geometry)
   {
     return family == StreamlineFamily::Maximum ? geometry.K2 : geometry.K1;
   }
-  /** Step length L for a controlling curvature k. */
+  /** The curvature that bounds a step (Fig. 5: the normal curvature along the traced direction, which
+   * decides how far a straight step leaves the surface): k1 for Maximum, k2 for Minimum. */
+  static double
+  TracedCurvature(StreamlineFamily family, const SurfaceGeometry & geometry)
+  {
+    return family == StreamlineFamily::Maximum ? geometry.K1 : geometry.K2;
+  }
+  /** Step length L for the traced curvature k. */
   double
   StepLength(double k) const;
   /** Seed distance d_s for a controlling curvature k (EvenSpacing in the evenly spaced mode). */

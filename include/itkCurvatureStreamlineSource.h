@@ -57,6 +57,9 @@ enum class StreamlineFamilySelection : std::uint8_t
  * - Seeding: CurvatureControlled (default) or EvenlySpaced with EvenSpacing (default 2 mm).
  * - UmbilicTolerance (default 0.02), MaximumStepsPerHalf (default 2000), MaximumStreamlines per family
  *   (default 1000).
+ * - Termination: Paper (default: a line goes on past its own earlier points and ends where it retraces itself,
+ *   within RetraceDistance, default D/10 (0 selects it)) or Closure (a line ends where it first closes);
+ *   ClosureDistance (default 1 mm) and ClosureArcLength (default 5 mm) judge closure (§5.2).
  *
  * Bad parameters (radius <= 0, no centre and no seeds, a patch that does not meet the image) raise an
  * exception with a one-line message; a centre with no surface nearby, or a flat image, gives an empty
@@ -82,6 +85,7 @@ public:
   using InterpolationType = LinesOfCurvature::InterpolationMode;
   using SurfaceSourceType = LinesOfCurvature::SurfaceSource;
   using SeedingType = LinesOfCurvature::SeedingMode;
+  using TerminationType = LinesOfCurvature::TerminationRule;
 
   static_assert(InputImageType::ImageDimension == 3, "CurvatureStreamlineSource works on 3-D images");
 
@@ -168,6 +172,14 @@ public:
   itkGetConstMacro(MaximumStepsPerHalf, unsigned int);
   itkSetMacro(MaximumStreamlines, unsigned int);
   itkGetConstMacro(MaximumStreamlines, unsigned int);
+  itkSetEnumMacro(Termination, TerminationType);
+  itkGetEnumMacro(Termination, TerminationType);
+  itkSetMacro(RetraceDistance, double);
+  itkGetConstMacro(RetraceDistance, double);
+  itkSetMacro(ClosureDistance, double);
+  itkGetConstMacro(ClosureDistance, double);
+  itkSetMacro(ClosureArcLength, double);
+  itkGetConstMacro(ClosureArcLength, double);
 
   /** The tracer parameters the last Update used (after the defaults were derived from the voxel size). */
   const LinesOfCurvature::CurvatureLineTracerParameters &
@@ -226,6 +238,10 @@ private:
   double                 m_UmbilicTolerance{ 0.02 };
   unsigned int           m_MaximumStepsPerHalf{ 2000 };
   unsigned int           m_MaximumStreamlines{ 1000 };
+  TerminationType        m_Termination{ TerminationType::Paper };
+  double                 m_RetraceDistance{ 0.0 };
+  double                 m_ClosureDistance{ 1.0 };
+  double                 m_ClosureArcLength{ 5.0 };
 
   LinesOfCurvature::CurvatureLineTracerParameters m_TracerParameters;
 };

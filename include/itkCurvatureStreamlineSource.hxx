@@ -138,6 +138,10 @@ CurvatureStreamlineSource<TInputImage>::GenerateData()
   p.UmbilicTolerance = m_UmbilicTolerance;
   p.MaximumStepsPerHalf = m_MaximumStepsPerHalf;
   p.MaximumStreamlines = m_MaximumStreamlines;
+  p.Termination = m_Termination;
+  p.RetraceDistance = m_RetraceDistance > 0.0 ? m_RetraceDistance : p.RetraceDistance;
+  p.ClosureDistance = m_ClosureDistance;
+  p.ClosureArcLength = m_ClosureArcLength;
   m_TracerParameters = p;
 
   std::vector<CurvatureLineTracer::PointType> seeds;
@@ -215,6 +219,10 @@ CurvatureStreamlineSource<TInputImage>::PrintSelf(std::ostream & os, Indent inde
   os << indent << "UmbilicTolerance: " << m_UmbilicTolerance << std::endl;
   os << indent << "MaximumStepsPerHalf: " << m_MaximumStepsPerHalf << std::endl;
   os << indent << "MaximumStreamlines: " << m_MaximumStreamlines << std::endl;
+  os << indent << "Termination: " << LinesOfCurvature::TerminationRuleName(m_Termination) << std::endl;
+  os << indent << "RetraceDistance: " << m_RetraceDistance << std::endl;
+  os << indent << "ClosureDistance: " << m_ClosureDistance << std::endl;
+  os << indent << "ClosureArcLength: " << m_ClosureArcLength << std::endl;
   os << indent << "TracerParameters: d " << m_TracerParameters.ProjectionStep << ", epsL "
      << m_TracerParameters.EpsilonL << ", Lmax " << m_TracerParameters.MaximumStep << ", eps1 "
      << m_TracerParameters.Epsilon1 << ", max spacing " << m_TracerParameters.MaximumSpacing << std::endl;

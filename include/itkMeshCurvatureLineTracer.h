@@ -47,7 +47,8 @@ struct MeshLocation
  * Input: the mesh (normals into the air), a curvature estimate per vertex (e.g.
  * ComputeNormalVectorVotingCurvature), and CurvatureLineTracerParameters.  Used fields: EpsilonL,
  * MaximumStep, Epsilon1, MaximumSpacing, Seeding, EvenSpacing, UsePatch, PatchCenter, PatchRadius,
- * InitialSeedSearch, UmbilicTolerance, SeparationTolerance, MaximumStepsPerHalf, MaximumStreamlines.
+ * InitialSeedSearch, UmbilicTolerance, SeparationTolerance, Termination, RetraceDistance, ClosureDistance,
+ * ClosureArcLength, MaximumStepsPerHalf, MaximumStreamlines.
  * IsoValue, Integrator, ProjectionStep and ProjectionSearch have no meaning on a mesh (the surface is
  * explicit; the integration is first order, as in the paper's comparison §4.3) and are ignored.
  *
@@ -56,22 +57,22 @@ struct MeshLocation
  * blended with the barycentric weights and projected onto the triangle's plane.  k1 and k2 are blended the
  * same way; the normal of a point is the blended vertex normal.
  *
- * A step of length L = StepFormulas::StepLength(k, epsL, Lmax) (k the controlling curvature: k2 along e1,
- * k1 along e2) moves straight inside the current triangle.  The crossing with the triangle's edges is found
- * in the triangle's own 2-D frame (corner 0 at the origin, edge 0-1 along the x axis): the point's and the
- * direction's barycentric coordinates follow from the 2-D coordinates, and the first coordinate to reach
- * zero names the edge.  If the step ends before an edge it ends there; otherwise it ends at the crossing,
- * which becomes a streamline point, and the next step starts in the triangle on the other side of the edge
- * with a new direction (so every edge crossing adds a point, §4.1).  Points are kept as (triangle,
- * barycentric) and lie exactly on the mesh.
+ * A step of length L = StepFormulas::StepLength(k, epsL, Lmax) (k the normal curvature along the traced
+ * direction: k1 along e1, k2 along e2) moves straight inside the current triangle.  The crossing with the triangle's
+ * edges is found in the triangle's own 2-D frame (corner 0 at the origin, edge 0-1 along the x axis): the point's and
+ * the direction's barycentric coordinates follow from the 2-D coordinates, and the first coordinate to reach zero names
+ * the edge.  If the step ends before an edge it ends there; otherwise it ends at the crossing, which becomes a
+ * streamline point, and the next step starts in the triangle on the other side of the edge with a new direction (so
+ * every edge crossing adds a point, §4.1).  Points are kept as (triangle, barycentric) and lie exactly on the mesh.
  *
  * Stops (StreamlineStopReason): LeftPatch, TooClose (closer than (1 - SeparationTolerance) d_v to another
- * line of the family), Closed (back within d_v of the line's own points after an arc of 3 d_v; a forward
- * half that returns to its seed goes on to the closest approach and records the miss as ClosureGap),
- * MaximumSteps, Umbilic (blended |k1 - k2| <= UmbilicTolerance max|k|, or no usable corner direction), Flat
- * (a degenerate triangle, or a corner without an estimate), ProjectionFailed (a boundary or non-manifold
- * edge: the walk cannot continue on the surface; counted in MeshStopCounts too), Stalled (the new
- * direction turns back across the edge just crossed, or more than 16 zero-length crossings at a vertex).
+ * line of the family), the line's own earlier points as the TerminationRule says (LineSelfApproach, the same
+ * rule as on the iso-surface: Retraced under Paper, Closed under Closure), MaximumSteps, Umbilic (blended
+ * |k1 - k2| <= UmbilicTolerance max|k|, or no usable corner direction), Flat (a degenerate triangle, or a corner
+ * without an estimate), ProjectionFailed (a boundary or non-manifold edge: the walk cannot continue on the
+ * surface; counted in MeshStopCounts too), Stalled (the new direction turns back across the edge just crossed,
+ * or more than 16 zero-length crossings at a vertex).  Closed, ClosureGap, Loop and Length are set as on the
+ * iso-surface (LineSelfApproach::Finish).
  *
  * Seeding (§4.2.3 on the mesh): the initial seeds are moved to the closest point of the mesh (at most
  * InitialSeedSearch away).  At every line point two candidate seeds are placed at d_s on either side, by

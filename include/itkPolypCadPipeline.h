@@ -53,9 +53,12 @@ struct LinesOfCurvature_EXPORT PolypCadParameters
   bool                          TracerDefaults{ true };
   CurvatureLineTracerParameters Tracer;
   InterpolationMode             Interpolation{ InterpolationMode::Linear };
-  /** Feature selection (§5.1): N and the minimum HP. */
+  /** Feature selection (§5.1): N, the minimum HP, and the tolerance (1/mm) that both principal curvatures of a
+   * hyperbolic point must clear (PolypCandidateFeatureCalculator::SetHyperbolicTolerance).  Closure (§5.2) is judged
+   * with the tracer's ClosureDistance and ClosureArcLength. */
   unsigned int NumberOfSelected{ 3 };
   double       MinimumHyperbolicPercentage{ 50.0 };
+  double       HyperbolicTolerance{ 0.0 };
   /** Scoring. */
   ScoringMode   Scoring{ ScoringMode::Logistic };
   double        WindingThreshold{ 5.0 };   ///< rad, Features mode

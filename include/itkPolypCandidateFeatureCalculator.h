@@ -31,8 +31,12 @@ struct PolypCandidateFeatures
   double MeanRadius{ 0.0 };
   /** Its hyperbolic percentage HP (%). */
   double HyperbolicPercentage{ 0.0 };
-  /** Whether it is (almost) closed. */
+  /** Whether it is (almost) closed (§5.2). */
   bool Closed{ false };
+  /** How many of the selected streamlines were summed as loops (closed, ends within ClosureDistance), and the
+   * largest distance (mm) between the ends of one of them (0 when none): never more than ClosureDistance. */
+  unsigned int SelectedLoops{ 0 };
+  double       LargestLoopGap{ 0.0 };
   /** Its arc length (mm), and the distance (mm) of its centroid from the candidate centre. */
   double ArcLength{ 0.0 };
   double CentroidOffset{ 0.0 };
@@ -63,19 +67,22 @@ struct PolypCandidateFeatures
  *
  * Input: the StreamlineSet traced on the candidate's patch and the candidate's centre (mm, LPS).
  * - §5.1 selection: for every streamline of the examined family the number of hyperbolic points n_h
- *   (k1 k2 < 0) and HP = 100 n_h / N; the NumberOfSelected streamlines with the largest n_h whose HP is at
- *   least MinimumHyperbolicPercentage are selected (ties: the lower index first, so results do not depend
- *   on anything but the set's order).
- * - §5.2 features on each selected streamline: the winding angle (LinesOfCurvature::WindingAngle; a closed
- *   streamline is summed as a loop), closure (the tracer's own closed flag, or
- *   two points closer than ClosureDistance with at least ClosureArcLength of line between them), and the
- *   mean radius; the streamline with the largest winding angle gives the candidate's features.
+ *   (k1 > tau and k2 < -tau, tau = HyperbolicTolerance; k1 k2 < 0 when tau = 0) and HP = 100 n_h / N; the
+ * NumberOfSelected streamlines with the largest n_h whose HP is at least MinimumHyperbolicPercentage are selected
+ * (ties: the lower index first, so results do not depend on anything but the set's order).
+ * - §5.2 features on each selected streamline: closure (the tracer's own closed flag, or two points closer
+ *   than ClosureDistance with at least ClosureArcLength of line between them), the winding angle
+ *   (LinesOfCurvature::WindingAngle over the points as traced; the one closing segment from the last point to
+ *   the first is added only for a closed line whose ends lie closer than ClosureDistance, so nothing is summed
+ *   across a gap the line never crossed), and the mean radius; the streamline with the largest winding angle
+ *   gives the candidate's features.
  *
  * Parameters:
  * - Family: which lines to examine, default Maximum (the circular pattern around the polyp neck, §3).
  * - NumberOfSelected: N, default 3 (the paper uses 3 or 5), range >= 1.
  * - MinimumHyperbolicPercentage: default 50 (%), range 0..100.
  * - ClosureDistance: default 1.0 mm, > 0.  ClosureArcLength: default 5.0 mm, >= 0.
+ * - HyperbolicTolerance: tau, default 0 (1/mm, the paper's sign test), >= 0.
  *
  * Use: SetStreamlineSet, SetCandidateCenter, optionally SetPreDetection, then Compute() and GetFeatures().
  * \ingroup LinesOfCurvature
@@ -123,6 +130,8 @@ public:
   itkGetConstMacro(ClosureDistance, double);
   itkSetMacro(ClosureArcLength, double);
   itkGetConstMacro(ClosureArcLength, double);
+  itkSetMacro(HyperbolicTolerance, double);
+  itkGetConstMacro(HyperbolicTolerance, double);
 
   /** Computes the features; throws when no streamline set is given or a parameter is out of range. */
   void
@@ -147,6 +156,7 @@ private:
   double                      m_MinimumHyperbolicPercentage{ 50.0 };
   double                      m_ClosureDistance{ 1.0 };
   double                      m_ClosureArcLength{ 5.0 };
+  double                      m_HyperbolicTolerance{ 0.0 };
   double                      m_ShapeIndex{ 0.0 };
   double                      m_Curvedness{ 0.0 };
   double                      m_VolumeMM3{ 0.0 };

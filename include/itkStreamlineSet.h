@@ -54,7 +54,8 @@ enum class StreamlineStopReason : std::uint8_t
   Flat = 6,             ///< |grad f| vanished: no surface, no direction
   Umbilic = 7,          ///< k1 ~ k2: the principal directions are undefined
   ProjectionFailed = 8, ///< the next point could not be projected back onto the iso-surface
-  Stalled = 9           ///< the step made no progress along the line (direction reversed or vanished)
+  Stalled = 9,          ///< the step made no progress along the line (direction reversed or vanished)
+  Retraced = 10         ///< the line came back onto its own earlier points (a closed orbit traced once round)
 };
 
 inline const char *
@@ -82,11 +83,13 @@ StreamlineStopReasonName(StreamlineStopReason reason)
       return "projection-failed";
     case StreamlineStopReason::Stalled:
       return "stalled";
+    case StreamlineStopReason::Retraced:
+      return "retraced";
   }
   return "unknown";
 }
 
-constexpr unsigned int NumberOfStreamlineStopReasons = 10;
+constexpr unsigned int NumberOfStreamlineStopReasons = 11;
 
 /** One point of a streamline: on the iso-surface, in physical (LPS) mm. */
 struct StreamlinePoint
@@ -99,16 +102,21 @@ struct StreamlinePoint
 };
 
 /** One line of curvature.  Points are in tracing order along the line: the backward half reversed, the
- * seed, the forward half.  A closed streamline is a loop whose last point joins its first. */
+ * seed, the forward half.  A closed line comes back near itself (§5.2); it is a loop, whose last point joins its
+ * first, only when its ends lie within the closure distance. */
 struct Streamline
 {
   StreamlineFamily             Family{ StreamlineFamily::Maximum };
   std::array<double, 3>        Seed{ { 0.0, 0.0, 0.0 } }; ///< the seed, on the iso-surface (mm)
   std::size_t                  SeedIndex{ 0 };            ///< index of the seed in Points
   std::vector<StreamlinePoint> Points;
-  double                       Length{ 0.0 }; ///< arc length of the polyline (mm), closing segment included
+  double                       Length{ 0.0 }; ///< arc length of the polyline (mm), a loop's closing segment included
   bool                         Closed{ false };
-  /** For a closed streamline: the distance (mm) by which the loop misses its seed; -1 otherwise. */
+  /** Closed, and its ends lie within the closure distance: the segment from the last point to the first belongs
+   * to the line (drawn, and summed into its length and winding angle). */
+  bool Loop{ false };
+  /** For a closed streamline: how far apart (mm) the line comes where it closes (the miss distance at its seed,
+   * or the closest approach of two of its points with the closure arc length between them); -1 otherwise. */
   double ClosureGap{ -1.0 };
   /** Why the backward half (at Points.front()) and the forward half (at Points.back()) ended. */
   StreamlineStopReason BackwardStop{ StreamlineStopReason::None };
@@ -261,7 +269,7 @@ public:
       // ITK 5.2 has no poly-line cell: each streamline is a chain of line cells that share points.
       using LineType = LineCell<MeshType::CellType>;
       const auto count = static_cast<MeshType::PointIdentifier>(line.Points.size());
-      const auto segments = line.Closed && count > 2 ? count : count - 1;
+      const auto segments = line.Loop && count > 2 ? count : count - 1;
       for (MeshType::PointIdentifier i = 0; i < segments; ++i)
       {
         MeshType::CellAutoPointer cell;

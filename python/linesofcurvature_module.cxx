@@ -202,6 +202,13 @@ Interpolation(const std::string & value)
     value, "interpolation", { { "linear", InterpolationMode::Linear }, { "cubic", InterpolationMode::Cubic } });
 }
 
+TerminationRule
+Termination(const std::string & value)
+{
+  return Choice<TerminationRule>(
+    value, "termination", { { "paper", TerminationRule::Paper }, { "closure", TerminationRule::Closure } });
+}
+
 IntegratorType
 Integrator(const std::string & value)
 {
@@ -421,6 +428,7 @@ StreamlineToDict(const Streamline & s)
   out["k2"] = k2;
   out["family"] = StreamlineFamilyName(s.Family);
   out["closed"] = s.Closed;
+  out["loop"] = s.Loop;
   out["closure_gap"] = s.ClosureGap;
   out["length"] = s.Length;
   out["seed"] = std::vector<double>(s.Seed.begin(), s.Seed.end());
@@ -455,7 +463,11 @@ Streamlines(const FloatArray &          voxels,
             const std::string &         interpolation,
             const std::string &         seeding,
             double                      evenSpacing,
-            unsigned int                maximumStreamlines)
+            unsigned int                maximumStreamlines,
+            const std::string &         termination,
+            double                      closureDistance,
+            double                      closureArcLength,
+            unsigned int                maximumSteps)
 {
   using SourceType = itk::CurvatureStreamlineSource<ImageType>;
   const Triple c = ToTriple(center, "center");
@@ -467,12 +479,22 @@ Streamlines(const FloatArray &          voxels,
   {
     Bad("maximum_streamlines: expected at least 1");
   }
-  const auto families = Choice<StreamlineFamilySelection>(family,
+  if (maximumSteps < 1)
+  {
+    Bad("maximum_steps: expected at least 1");
+  }
+  RequirePositive(closureDistance, "closure_distance");
+  if (!(closureArcLength >= 0.0) || !std::isfinite(closureArcLength))
+  {
+    Bad("closure_arc_length: expected a finite number >= 0");
+  }
+  const TerminationRule terminationRule = Termination(termination);
+  const auto            families = Choice<StreamlineFamilySelection>(family,
                                                           "family",
                                                           { { "max", StreamlineFamilySelection::Maximum },
-                                                            { "min", StreamlineFamilySelection::Minimum },
-                                                            { "both", StreamlineFamilySelection::Both } });
-  const auto seedingMode = Choice<SeedingMode>(
+                                                                       { "min", StreamlineFamilySelection::Minimum },
+                                                                       { "both", StreamlineFamilySelection::Both } });
+  const auto            seedingMode = Choice<SeedingMode>(
     seeding, "seeding", { { "curvature", SeedingMode::CurvatureControlled }, { "even", SeedingMode::EvenlySpaced } });
   const IntegratorType    integratorType = Integrator(integrator);
   const InterpolationMode mode = Interpolation(interpolation);
@@ -488,6 +510,10 @@ Streamlines(const FloatArray &          voxels,
   source->SetSeeding(seedingMode);
   source->SetEvenSpacing(evenSpacing);
   source->SetMaximumStreamlines(maximumStreamlines);
+  source->SetMaximumStepsPerHalf(maximumSteps);
+  source->SetTermination(terminationRule);
+  source->SetClosureDistance(closureDistance);
+  source->SetClosureArcLength(closureArcLength);
   SourceType::PointType point;
   for (unsigned int a = 0; a < 3; ++a)
   {
@@ -577,6 +603,7 @@ StreamlineFromDict(const py::handle & item, std::size_t index)
     RequireFinite(s.Points[i].K2, "streamline k2");
   }
   s.Closed = line.contains("closed") && line["closed"].cast<bool>();
+  s.Loop = line.contains("loop") && line["loop"].cast<bool>();
   s.Length = line.contains("length") ? line["length"].cast<double>() : 0.0; // 0: the calculator measures it
   s.ClosureGap = line.contains("closure_gap") ? line["closure_gap"].cast<double>() : -1.0;
   s.SeedIndex = line.contains("seed_index") ? line["seed_index"].cast<std::size_t>() : 0;
@@ -609,7 +636,8 @@ CandidateFeatures(const py::list &            lines,
                   unsigned int                numberOfSelected,
                   double                      minimumHyperbolicPercentage,
                   double                      closureDistance,
-                  double                      closureArcLength)
+                  double                      closureArcLength,
+                  double                      hyperbolicTolerance)
 {
   const Triple c = ToTriple(center, "center");
   const auto   f = Choice<StreamlineFamily>(
@@ -627,6 +655,10 @@ CandidateFeatures(const py::list &            lines,
   {
     Bad("closure_arc_length: expected a finite number >= 0");
   }
+  if (!(hyperbolicTolerance >= 0.0) || !std::isfinite(hyperbolicTolerance))
+  {
+    Bad("hyperbolic_tolerance: expected a finite number >= 0");
+  }
   std::vector<Streamline> converted;
   for (std::size_t i = 0; i < lines.size(); ++i)
   {
@@ -642,6 +674,7 @@ CandidateFeatures(const py::list &            lines,
   calculator->SetMinimumHyperbolicPercentage(minimumHyperbolicPercentage);
   calculator->SetClosureDistance(closureDistance);
   calculator->SetClosureArcLength(closureArcLength);
+  calculator->SetHyperbolicTolerance(hyperbolicTolerance);
   {
     py::gil_scoped_release release;
     calculator->Compute();
@@ -754,6 +787,8 @@ Detect(const ImageType *   image,
        double              iso,
        const std::string & interpolation,
        const std::string & integrator,
+       const std::string & termination,
+       double              hyperbolicTolerance,
        unsigned int        threads,
        const std::string & modelJson,
        bool                withStreamlines)
@@ -781,6 +816,12 @@ Detect(const ImageType *   image,
   parameters.Tracer = CurvatureLineTracerParameters::Defaults(std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]));
   parameters.TracerDefaults = false;
   parameters.Tracer.Integrator = Integrator(integrator);
+  parameters.Tracer.Termination = Termination(termination);
+  if (!(hyperbolicTolerance >= 0.0) || !std::isfinite(hyperbolicTolerance))
+  {
+    Bad("hyperbolic_tolerance: expected a finite number >= 0");
+  }
+  parameters.HyperbolicTolerance = hyperbolicTolerance;
   if (parameters.Scoring == ScoringMode::Logistic)
   {
     parameters.Model =
@@ -930,7 +971,11 @@ PYBIND11_MODULE(_linesofcurvature, m)
         py::arg("interpolation"),
         py::arg("seeding"),
         py::arg("even_spacing"),
-        py::arg("maximum_streamlines"));
+        py::arg("maximum_streamlines"),
+        py::arg("termination"),
+        py::arg("closure_distance"),
+        py::arg("closure_arc_length"),
+        py::arg("maximum_steps"));
   m.def("candidate_features",
         &CandidateFeatures,
         py::arg("lines"),
@@ -939,7 +984,8 @@ PYBIND11_MODULE(_linesofcurvature, m)
         py::arg("number_selected"),
         py::arg("minimum_hyperbolic_percentage"),
         py::arg("closure_distance"),
-        py::arg("closure_arc_length"));
+        py::arg("closure_arc_length"),
+        py::arg("hyperbolic_tolerance"));
   m.def("read_volume", &ReadVolume, py::arg("path"), py::arg("series"));
   m.def("write_volume",
         &WriteVolume,
@@ -971,6 +1017,8 @@ PYBIND11_MODULE(_linesofcurvature, m)
        double              iso,
        const std::string & interpolation,
        const std::string & integrator,
+       const std::string & termination,
+       double              hyperbolicTolerance,
        unsigned int        threads,
        const std::string & model,
        bool                withStreamlines) {
@@ -981,8 +1029,18 @@ PYBIND11_MODULE(_linesofcurvature, m)
         options.SeriesUID = series;
         image = ReadCTVolume(path, options);
       }
-      py::dict out =
-        Detect(image, scoring, threshold, sigma, iso, interpolation, integrator, threads, model, withStreamlines);
+      py::dict out = Detect(image,
+                            scoring,
+                            threshold,
+                            sigma,
+                            iso,
+                            interpolation,
+                            integrator,
+                            termination,
+                            hyperbolicTolerance,
+                            threads,
+                            model,
+                            withStreamlines);
       out["source"] = path;
       return out;
     },
@@ -994,6 +1052,8 @@ PYBIND11_MODULE(_linesofcurvature, m)
     py::arg("iso"),
     py::arg("interpolation"),
     py::arg("integrator"),
+    py::arg("termination"),
+    py::arg("hyperbolic_tolerance"),
     py::arg("threads"),
     py::arg("model"),
     py::arg("streamlines"));
@@ -1009,12 +1069,24 @@ PYBIND11_MODULE(_linesofcurvature, m)
        double                      iso,
        const std::string &         interpolation,
        const std::string &         integrator,
+       const std::string &         termination,
+       double                      hyperbolicTolerance,
        unsigned int                threads,
        const std::string &         model,
        bool                        withStreamlines) {
       const auto image = MakeImage(voxels, spacing, origin, direction);
-      py::dict   out =
-        Detect(image, scoring, threshold, sigma, iso, interpolation, integrator, threads, model, withStreamlines);
+      py::dict   out = Detect(image,
+                            scoring,
+                            threshold,
+                            sigma,
+                            iso,
+                            interpolation,
+                            integrator,
+                            termination,
+                            hyperbolicTolerance,
+                            threads,
+                            model,
+                            withStreamlines);
       out["source"] = "array";
       return out;
     },
@@ -1028,6 +1100,8 @@ PYBIND11_MODULE(_linesofcurvature, m)
     py::arg("iso"),
     py::arg("interpolation"),
     py::arg("integrator"),
+    py::arg("termination"),
+    py::arg("hyperbolic_tolerance"),
     py::arg("threads"),
     py::arg("model"),
     py::arg("streamlines"));

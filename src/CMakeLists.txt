@@ -20,6 +20,7 @@ set(LinesOfCurvature_SRCS
   itkPolypCadPipeline.cxx
   itkPolypCadFilter.cxx
   itkPolypStudy.cxx
+  itkLineSelfApproach.cxx
   itkCurvatureLineTracer.cxx
   itkStreamlineWriters.cxx
   itkTriangleSurfaceMesh.cxx

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkCurvatureLineTracer.h"
+#include "itkLineSelfApproach.h"
 #include "itkMacro.h"
 
 #include <algorithm>
@@ -37,6 +38,12 @@ IntegratorTypeName(IntegratorType integrator)
   }
 }
 
+const char *
+TerminationRuleName(TerminationRule rule)
+{
+  return rule == TerminationRule::Closure ? "closure" : "paper";
+}
+
 CurvatureLineTracerParameters
 CurvatureLineTracerParameters::Defaults(double voxelDiagonal)
 {
@@ -47,6 +54,7 @@ CurvatureLineTracerParameters::Defaults(double voxelDiagonal)
   p.MaximumStep = 0.3;
   p.Epsilon1 = voxelDiagonal / 10.0;
   p.MaximumSpacing = StepFormulas::SeedSpacing(1.0 / 16.0, p.Epsilon1, std::numeric_limits<double>::max());
+  p.RetraceDistance = p.Epsilon1;
   return p;
 }
 
@@ -76,6 +84,8 @@ CurvatureLineTracerParameters::Validate() const
     { "MaximumSpacing", MaximumSpacing },
     { "EvenSpacing", EvenSpacing },
     { "InitialSeedSearch", InitialSeedSearch },
+    { "RetraceDistance", RetraceDistance },
+    { "ClosureDistance", ClosureDistance },
   };
   for (const auto & p : positive)
   {
@@ -114,6 +124,20 @@ CurvatureLineTracerParameters::Validate() const
   if (MaximumStepsPerHalf < 1 || MaximumStreamlines < 1)
   {
     Fail("MaximumStepsPerHalf and MaximumStreamlines must be >= 1");
+  }
+  if (!(std::isfinite(ClosureArcLength) && ClosureArcLength >= 0.0))
+  {
+    std::ostringstream m;
+    m << "streamline parameter ClosureArcLength must be a finite number >= 0 (got " << ClosureArcLength << ")";
+    Fail(m.str());
+  }
+  const double cell = Seeding == SeedingMode::EvenlySpaced ? EvenSpacing : MaximumSpacing;
+  if (RetraceDistance > cell)
+  {
+    std::ostringstream m;
+    m << "streamline parameter RetraceDistance (" << RetraceDistance << " mm) must not exceed the "
+      << (Seeding == SeedingMode::EvenlySpaced ? "EvenSpacing" : "MaximumSpacing") << " (" << cell << " mm)";
+    Fail(m.str());
   }
 }
 
@@ -195,17 +219,6 @@ ToPoint(const Vector<double, 3> & v)
 {
   return { { v[0], v[1], v[2] } };
 }
-/** Distance from q to the segment [a, b]. */
-double
-SegmentDistance(const Point & q, const Point & a, const Point & b)
-{
-  const Point  ab = Sub(b, a);
-  const double len2 = Dot(ab, ab);
-  double       t = len2 > 0.0 ? Dot(Sub(q, a), ab) / len2 : 0.0;
-  t = std::min(1.0, std::max(0.0, t));
-  return Norm(Sub(q, Add(a, ab, t)));
-}
-
 StreamlineStopReason
 ReasonFromStatus(GeometryStatus status)
 {
@@ -219,109 +232,6 @@ ReasonFromStatus(GeometryStatus status)
       return StreamlineStopReason::Umbilic;
   }
 }
-
-/** Uniform grid over the points of one family's streamlines. */
-class PointGrid
-{
-public:
-  struct Entry
-  {
-    Point        P;
-    unsigned int Line;
-    double       Arc; ///< signed arc length from the line's seed (forward > 0)
-  };
-  struct Answer
-  {
-    double OtherDistance{ std::numeric_limits<double>::infinity() }; ///< nearest point of another line
-    double SelfDistance{ std::numeric_limits<double>::infinity() };  ///< nearest far-arc point of this line
-  };
-
-  explicit PointGrid(double cell)
-      : m_Cell(cell)
-  {}
-
-  void
-  Insert(const Point & p, unsigned int line, double arc)
-  {
-    m_Entries.push_back({ p, line, arc });
-    m_Cells[Key(p)].push_back(static_cast<std::uint32_t>(m_Entries.size() - 1));
-  }
-  /** Removes the most recently inserted entry. */
-  void
-  RemoveLast()
-  {
-    auto & cell = m_Cells[Key(m_Entries.back().P)];
-    cell.pop_back();
-    m_Entries.pop_back();
-  }
-
-  /** Nearest points within `radius` (<= the cell size) of p: of other lines, and of line `line` whose
-   * arc differs from `arc` by at least `minimumArc`. */
-  Answer
-  Query(const Point & p, double radius, unsigned int line, double arc, double minimumArc) const
-  {
-    Answer             a;
-    const double       r2 = radius * radius;
-    const std::int64_t c[3] = { Coordinate(p[0]), Coordinate(p[1]), Coordinate(p[2]) };
-    for (std::int64_t dz = -1; dz <= 1; ++dz)
-    {
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-      {
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-        {
-          const auto it = m_Cells.find(Pack(c[0] + dx, c[1] + dy, c[2] + dz));
-          if (it == m_Cells.end())
-          {
-            continue;
-          }
-          for (const std::uint32_t index : it->second)
-          {
-            const Entry & e = m_Entries[index];
-            const Point   d = Sub(e.P, p);
-            const double  d2 = Dot(d, d);
-            if (d2 >= r2)
-            {
-              continue;
-            }
-            if (e.Line != line)
-            {
-              a.OtherDistance = std::min(a.OtherDistance, std::sqrt(d2));
-            }
-            else if (std::abs(e.Arc - arc) >= minimumArc)
-            {
-              a.SelfDistance = std::min(a.SelfDistance, std::sqrt(d2));
-            }
-          }
-        }
-      }
-    }
-    return a;
-  }
-
-private:
-  std::int64_t
-  Coordinate(double x) const
-  {
-    return static_cast<std::int64_t>(std::floor(x / m_Cell));
-  }
-  static std::uint64_t
-  Pack(std::int64_t i, std::int64_t j, std::int64_t k)
-  {
-    const std::int64_t bias = 1 << 20;
-    const std::int64_t mask = (1 << 21) - 1;
-    return (static_cast<std::uint64_t>((i + bias) & mask) << 42) |
-           (static_cast<std::uint64_t>((j + bias) & mask) << 21) | static_cast<std::uint64_t>((k + bias) & mask);
-  }
-  std::uint64_t
-  Key(const Point & p) const
-  {
-    return Pack(Coordinate(p[0]), Coordinate(p[1]), Coordinate(p[2]));
-  }
-
-  double                                                        m_Cell;
-  std::vector<Entry>                                            m_Entries;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> m_Cells;
-};
 
 /** A queued candidate seed: not yet projected. */
 struct Candidate
@@ -380,7 +290,7 @@ public:
         // Cheap pre-test before projecting: a candidate that lies within half its parent's spacing of
         // another streamline (it landed on a neighbouring line) cannot become valid.
         const double reach = 0.5 * (1.0 - m_P.SeparationTolerance) * c.ParentSpacing;
-        if (m_Grid.Query(c.P, reach, std::numeric_limits<unsigned int>::max(), 0.0, 0.0).OtherDistance < reach)
+        if (m_Grid.Query(c.P, reach, LinePointGrid::NoLine, 0.0, 0.0).Other < reach)
         {
           ++summary.SeedsRejected;
           continue;
@@ -419,8 +329,8 @@ public:
         continue;
       }
       const double dv = m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, g));
-      const auto   near = m_Grid.Query(seed, dv, std::numeric_limits<unsigned int>::max(), 0.0, 0.0);
-      if (near.OtherDistance < (1.0 - m_P.SeparationTolerance) * dv)
+      const auto   near = m_Grid.Query(seed, dv, LinePointGrid::NoLine, 0.0, 0.0);
+      if (near.Other < (1.0 - m_P.SeparationTolerance) * dv)
       {
         ++summary.SeedsRejected;
         continue;
@@ -618,22 +528,23 @@ private:
   {
     std::vector<StreamlinePoint> Points; // without the seed
     StreamlineStopReason         Stop{ StreamlineStopReason::None };
-    bool                         ClosedThroughSeed{ false };
-    double                       Gap{ -1.0 };
   };
 
-  /** Traces one half from the seed along t0 (sign +1 forward, -1 backward). */
+  /** Traces one half from the seed along t0 (sign +1 forward, -1 backward); `self` applies the termination rule
+   * to the line's own earlier points. */
   Half
-  TraceHalf(const Point & seed, const SurfaceGeometry & seedGeometry, const Point & t0, double sign, unsigned int line)
+  TraceHalf(const Point &           seed,
+            const SurfaceGeometry & seedGeometry,
+            const Point &           t0,
+            double                  sign,
+            unsigned int            line,
+            LineSelfApproach &      self)
   {
     Half            half;
     Point           p = seed;
     SurfaceGeometry g = seedGeometry;
     Point           t = t0;
     double          arc = 0.0;
-    bool            closing = false;
-    unsigned int    closingSteps = 0;
-    double          closingBest = std::numeric_limits<double>::infinity();
     for (unsigned int step = 0;; ++step)
     {
       if (step >= m_P.MaximumStepsPerHalf)
@@ -641,8 +552,7 @@ private:
         half.Stop = StreamlineStopReason::MaximumSteps;
         break;
       }
-      const double         kc = CurvatureLineTracer::ControllingCurvature(m_Family, g);
-      const double         L = m_Tracer.StepLength(kc);
+      const double         L = m_Tracer.StepLength(CurvatureLineTracer::TracedCurvature(m_Family, g));
       StreamlineStopReason reason = StreamlineStopReason::None;
       Point                q;
       if (!Integrate(p, t, L, q, reason))
@@ -690,39 +600,16 @@ private:
       }
       const double dv = m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, gq));
       const double arcQ = arc + sign * length;
-      const auto   near = m_Grid.Query(q, dv, line, arcQ, 3.0 * dv);
-      if (near.OtherDistance < (1.0 - m_P.SeparationTolerance) * dv)
+      const auto   near = m_Grid.Query(q, self.QueryRadius(dv), line, arcQ, LineSelfApproach::MinimumArc(dv));
+      if (near.Other < (1.0 - m_P.SeparationTolerance) * dv)
       {
         half.Stop = StreamlineStopReason::TooClose;
         break;
       }
-      if (closing)
+      half.Stop = self.Step(p, q, near, dv);
+      if (half.Stop != StreamlineStopReason::None)
       {
-        // Approaching the seed from behind: stop at the closest approach, where the line passes the
-        // seed's normal plane (or starts moving away from the seed).
-        const double gap = SegmentDistance(seed, p, q);
-        if (Dot(Sub(q, seed), t0) >= 0.0 || gap > closingBest || ++closingSteps > 64)
-        {
-          half.Stop = StreamlineStopReason::Closed;
-          half.ClosedThroughSeed = true;
-          half.Gap = std::min(gap, closingBest);
-          break;
-        }
-        closingBest = std::min(closingBest, Norm(Sub(q, seed)));
-      }
-      else if (near.SelfDistance < dv)
-      {
-        if (sign > 0.0 && Norm(Sub(q, seed)) < 1.5 * dv)
-        {
-          closing = true;
-          closingBest = Norm(Sub(q, seed));
-        }
-        else
-        {
-          half.Stop = StreamlineStopReason::Closed;
-          half.Gap = near.SelfDistance;
-          break;
-        }
+        break;
       }
       const Point tq = Direction(gq, { { chord[0] / length, chord[1] / length, chord[2] / length } });
       half.Points.push_back(MakePoint(q, gq));
@@ -743,14 +630,17 @@ private:
     s.Family = m_Family;
     s.Seed = seed;
     const Point e = ToPoint(m_Family == StreamlineFamily::Maximum ? g.E1 : g.E2);
+    const Point minusE = { { -e[0], -e[1], -e[2] } };
     m_Grid.Insert(seed, line, 0.0);
     const std::size_t queued = m_Queue.size();
     QueueSeeds(seed, e, g);
-    Half forward = TraceHalf(seed, g, e, 1.0, line);
-    Half backward;
-    if (!forward.ClosedThroughSeed)
+    LineSelfApproach forwardSelf(m_P, seed, e, true);
+    LineSelfApproach backwardSelf(m_P, seed, minusE, false);
+    Half             forward = TraceHalf(seed, g, e, 1.0, line, forwardSelf);
+    Half             backward;
+    if (!forwardSelf.ClosedThroughSeed())
     {
-      backward = TraceHalf(seed, g, { { -e[0], -e[1], -e[2] } }, -1.0, line);
+      backward = TraceHalf(seed, g, minusE, -1.0, line, backwardSelf);
     }
     s.ForwardStop = forward.Stop;
     s.BackwardStop = backward.Stop;
@@ -765,25 +655,7 @@ private:
     s.SeedIndex = s.Points.size();
     s.Points.push_back(MakePoint(seed, g));
     s.Points.insert(s.Points.end(), forward.Points.begin(), forward.Points.end());
-    s.Closed = forward.Stop == StreamlineStopReason::Closed || backward.Stop == StreamlineStopReason::Closed;
-    if (forward.ClosedThroughSeed)
-    {
-      s.ClosureGap = forward.Gap;
-    }
-    else if (s.Closed)
-    {
-      s.ClosureGap = forward.Stop == StreamlineStopReason::Closed ? forward.Gap : backward.Gap;
-    }
-    double length = 0.0;
-    for (std::size_t i = 1; i < s.Points.size(); ++i)
-    {
-      length += Norm(Sub(s.Points[i].Position, s.Points[i - 1].Position));
-    }
-    if (forward.ClosedThroughSeed)
-    {
-      length += Norm(Sub(s.Points.front().Position, s.Points.back().Position));
-    }
-    s.Length = length;
+    LineSelfApproach::Finish(m_P, forwardSelf, backwardSelf, s);
     return s;
   }
 
@@ -791,7 +663,7 @@ private:
   const IsoSurfaceEvaluator &           m_Evaluator;
   const CurvatureLineTracerParameters & m_P;
   StreamlineFamily                      m_Family;
-  PointGrid                             m_Grid;
+  LinePointGrid                         m_Grid;
   std::deque<Candidate>                 m_Queue;
   std::deque<Candidate>                 m_Fallback;
 };

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkMeshCurvatureLineTracer.h"
+#include "itkLineSelfApproach.h"
 #include "itkMacro.h"
 #include "itk_eigen.h"
 #include ITK_EIGEN(Dense)
@@ -244,98 +245,6 @@ ClosestBarycentric(const Vec3 & p, const Vec3 & a, const Vec3 & b, const Vec3 & 
   return { { 1.0 - v - w, v, w } };
 }
 
-/** Points of one family's lines in uniform cubic cells, for the d_v tests. */
-class LinePointIndex
-{
-public:
-  explicit LinePointIndex(double cell)
-      : m_Cell(cell)
-  {}
-
-  void
-  Add(const Vec3 & p, unsigned int line, double arc)
-  {
-    m_Points.push_back({ p, line, arc });
-    m_Buckets[Key(Cell(p))].push_back(m_Points.size() - 1);
-  }
-  void
-  RemoveLast()
-  {
-    m_Buckets[Key(Cell(m_Points.back().P))].pop_back();
-    m_Points.pop_back();
-  }
-
-  /** Distance (below radius, else infinity) to the nearest point of any other line, and to the nearest
-   * point of `line` whose arc differs from `arc` by at least minimumArc. */
-  std::pair<double, double>
-  Nearest(const Vec3 & p, double radius, unsigned int line, double arc, double minimumArc) const
-  {
-    double     other = Infinity, self = Infinity;
-    const auto c = Cell(p);
-    for (long dz = -1; dz <= 1; ++dz)
-    {
-      for (long dy = -1; dy <= 1; ++dy)
-      {
-        for (long dx = -1; dx <= 1; ++dx)
-        {
-          const auto found = m_Buckets.find(Key({ { c[0] + dx, c[1] + dy, c[2] + dz } }));
-          if (found == m_Buckets.end())
-          {
-            continue;
-          }
-          for (const std::size_t i : found->second)
-          {
-            const Entry & e = m_Points[i];
-            const double  d = (e.P - p).norm();
-            if (d >= radius)
-            {
-              continue;
-            }
-            if (e.Line != line)
-            {
-              other = std::min(other, d);
-            }
-            else if (std::abs(e.Arc - arc) >= minimumArc)
-            {
-              self = std::min(self, d);
-            }
-          }
-        }
-      }
-    }
-    return { other, self };
-  }
-
-private:
-  struct Entry
-  {
-    Vec3         P;
-    unsigned int Line;
-    double       Arc;
-  };
-  std::array<long, 3>
-  Cell(const Vec3 & p) const
-  {
-    return { { static_cast<long>(std::floor(p[0] / m_Cell)),
-               static_cast<long>(std::floor(p[1] / m_Cell)),
-               static_cast<long>(std::floor(p[2] / m_Cell)) } };
-  }
-  static std::uint64_t
-  Key(const std::array<long, 3> & c)
-  {
-    std::uint64_t h = 1469598103934665603ull;
-    for (const long x : c)
-    {
-      h = (h ^ static_cast<std::uint64_t>(x + (1L << 30))) * 1099511628211ull;
-    }
-    return h;
-  }
-
-  double                                                      m_Cell;
-  std::vector<Entry>                                          m_Points;
-  std::unordered_map<std::uint64_t, std::vector<std::size_t>> m_Buckets;
-};
-
 /** Blended geometry at a mesh point. */
 struct PointSample
 {
@@ -404,8 +313,7 @@ public:
         continue;
       }
       const double dv = Validation(Controlling(g));
-      if (m_Index.Nearest(seed, dv, std::numeric_limits<unsigned int>::max(), 0.0, 0.0).first <
-          (1.0 - m_P.SeparationTolerance) * dv)
+      if (m_Index.Query(A(seed), dv, LinePointGrid::NoLine, 0.0, 0.0).Other < (1.0 - m_P.SeparationTolerance) * dv)
       {
         ++summary.SeedsRejected;
         continue;
@@ -457,10 +365,16 @@ private:
     bool         Initial;
   };
 
+  /** The curvature across the line (spacing, §4.2.3) and along it (step length, Fig. 5). */
   double
   Controlling(const PointSample & g) const
   {
     return m_Family == StreamlineFamily::Maximum ? g.K2 : g.K1;
+  }
+  double
+  Traced(const PointSample & g) const
+  {
+    return m_Family == StreamlineFamily::Maximum ? g.K1 : g.K2;
   }
   double
   Validation(double k) const
@@ -602,8 +516,6 @@ private:
   {
     std::vector<StreamlinePoint> Points;
     StreamlineStopReason         Stop{ StreamlineStopReason::None };
-    bool                         ClosedThroughSeed{ false };
-    double                       Gap{ -1.0 };
   };
 
   Half
@@ -612,18 +524,15 @@ private:
             const Vec3 &         t0,
             double               sign,
             unsigned int         line,
+            LineSelfApproach &   self,
             MeshStopCounts &     meshStops)
   {
     Half         half;
     MeshLocation l = start;
-    const Vec3   seed = m_Walker.Position(start);
-    Vec3         p = seed;
+    Vec3         p = m_Walker.Position(start);
     Vec3         t = t0;
-    double       k = Controlling(startSample);
+    double       k = Traced(startSample);
     double       arc = 0.0;
-    bool         closing = false;
-    unsigned int closingSteps = 0;
-    double       closest = Infinity;
     for (unsigned int step = 0;; ++step)
     {
       if (step >= m_P.MaximumStepsPerHalf)
@@ -675,48 +584,24 @@ private:
       }
       const double dv = Validation(Controlling(g));
       const double arcQ = arc + sign * length;
-      const auto   near = m_Index.Nearest(q, dv, line, arcQ, 3.0 * dv);
-      if (near.first < (1.0 - m_P.SeparationTolerance) * dv)
+      const auto   near = m_Index.Query(A(q), self.QueryRadius(dv), line, arcQ, LineSelfApproach::MinimumArc(dv));
+      if (near.Other < (1.0 - m_P.SeparationTolerance) * dv)
       {
         half.Stop = StreamlineStopReason::TooClose;
         break;
       }
-      if (closing)
+      half.Stop = self.Step(A(p), A(q), near, dv);
+      if (half.Stop != StreamlineStopReason::None)
       {
-        // Coming back to the seed: stop where the line passes the seed's normal plane or starts to recede.
-        const Vec3   s = q - p;
-        const double u = std::clamp((seed - p).dot(s) / std::max(s.squaredNorm(), 1e-300), 0.0, 1.0);
-        const double gap = (p + u * s - seed).norm();
-        if ((q - seed).dot(t0) >= 0.0 || gap > closest || ++closingSteps > 64)
-        {
-          half.Stop = StreamlineStopReason::Closed;
-          half.ClosedThroughSeed = true;
-          half.Gap = std::min(gap, closest);
-          break;
-        }
-        closest = std::min(closest, (q - seed).norm());
-      }
-      else if (near.second < dv)
-      {
-        if (sign > 0.0 && (q - seed).norm() < 1.5 * dv)
-        {
-          closing = true;
-          closest = (q - seed).norm();
-        }
-        else
-        {
-          half.Stop = StreamlineStopReason::Closed;
-          half.Gap = near.second;
-          break;
-        }
+        break;
       }
       half.Points.push_back(MakePoint(q, g));
-      m_Index.Add(q, line, arcQ);
+      m_Index.Insert(A(q), line, arcQ);
       QueueSeeds(next, g.Direction, g);
       l = next;
       p = q;
       t = g.Direction;
-      k = Controlling(g);
+      k = Traced(g);
       arc = arcQ;
     }
     return half;
@@ -729,14 +614,16 @@ private:
     s.Family = m_Family;
     const Vec3 seed = m_Walker.Position(start);
     s.Seed = A(seed);
-    m_Index.Add(seed, line, 0.0);
+    m_Index.Insert(A(seed), line, 0.0);
     const std::size_t queued = m_Queue.size();
     QueueSeeds(start, g.Direction, g);
-    Half forward = TraceHalf(start, g, g.Direction, 1.0, line, meshStops);
-    Half backward;
-    if (!forward.ClosedThroughSeed)
+    LineSelfApproach forwardSelf(m_P, A(seed), A(g.Direction), true);
+    LineSelfApproach backwardSelf(m_P, A(seed), A(-g.Direction), false);
+    Half             forward = TraceHalf(start, g, g.Direction, 1.0, line, forwardSelf, meshStops);
+    Half             backward;
+    if (!forwardSelf.ClosedThroughSeed())
     {
-      backward = TraceHalf(start, g, -g.Direction, -1.0, line, meshStops);
+      backward = TraceHalf(start, g, -g.Direction, -1.0, line, backwardSelf, meshStops);
     }
     s.ForwardStop = forward.Stop;
     s.BackwardStop = backward.Stop;
@@ -750,19 +637,7 @@ private:
     s.SeedIndex = s.Points.size();
     s.Points.push_back(MakePoint(seed, g));
     s.Points.insert(s.Points.end(), forward.Points.begin(), forward.Points.end());
-    s.Closed = forward.Stop == StreamlineStopReason::Closed || backward.Stop == StreamlineStopReason::Closed;
-    s.ClosureGap = forward.ClosedThroughSeed                      ? forward.Gap
-                   : forward.Stop == StreamlineStopReason::Closed ? forward.Gap
-                   : s.Closed                                     ? backward.Gap
-                                                                  : -1.0;
-    for (std::size_t i = 1; i < s.Points.size(); ++i)
-    {
-      s.Length += (V(s.Points[i].Position) - V(s.Points[i - 1].Position)).norm();
-    }
-    if (forward.ClosedThroughSeed)
-    {
-      s.Length += (V(s.Points.front().Position) - V(s.Points.back().Position)).norm();
-    }
+    LineSelfApproach::Finish(m_P, forwardSelf, backwardSelf, s);
     return s;
   }
 
@@ -771,7 +646,7 @@ private:
   const CurvatureLineTracerParameters & m_P;
   StreamlineFamily                      m_Family;
   MeshWalker                            m_Walker;
-  LinePointIndex                        m_Index;
+  LinePointGrid                         m_Index;
   std::deque<Candidate>                 m_Queue;
   std::deque<Candidate>                 m_Fallback;
 };

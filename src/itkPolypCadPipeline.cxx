@@ -45,6 +45,8 @@ CandidateFeatureNames()
                                                   "mean_radius_mm",
                                                   "hyperbolic_percentage",
                                                   "closed",
+                                                  "selected_loops",
+                                                  "loop_gap_mm",
                                                   "selected_streamlines",
                                                   "streamlines",
                                                   "centroid_offset_mm",
@@ -66,6 +68,8 @@ CandidateFeatureValues(const PolypCandidateFeatures & f)
            { "mean_radius_mm", f.MeanRadius },
            { "hyperbolic_percentage", f.HyperbolicPercentage },
            { "closed", f.Closed ? 1.0 : 0.0 },
+           { "selected_loops", static_cast<double>(f.SelectedLoops) },
+           { "loop_gap_mm", f.LargestLoopGap },
            { "selected_streamlines", static_cast<double>(f.Selected.size()) },
            { "streamlines", static_cast<double>(f.NumberOfFamilyStreamlines) },
            { "centroid_offset_mm", f.CentroidOffset },
@@ -244,6 +248,9 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
         out.Candidate.MeanShapeIndex, out.Candidate.MeanCurvedness, out.Candidate.VolumeMM3, out.Candidate.ExtentMM);
       calculator->SetNumberOfSelected(parameters.NumberOfSelected);
       calculator->SetMinimumHyperbolicPercentage(parameters.MinimumHyperbolicPercentage);
+      calculator->SetHyperbolicTolerance(parameters.HyperbolicTolerance);
+      calculator->SetClosureDistance(local.ClosureDistance);
+      calculator->SetClosureArcLength(local.ClosureArcLength);
       calculator->Compute();
       out.Features = calculator->GetFeatures();
       InteriorIntensity(evaluator, out.Candidate.Center, out.Features);

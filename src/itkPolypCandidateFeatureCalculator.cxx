@@ -38,9 +38,15 @@ PolypCandidateFeatureCalculator::Compute()
   {
     itkExceptionMacro(<< "no streamline set: call SetStreamlineSet first");
   }
-  if (!(m_ClosureDistance > 0.0) || !(m_ClosureArcLength >= 0.0))
+  if (!(m_ClosureDistance > 0.0) || !(m_ClosureArcLength >= 0.0) || !std::isfinite(m_ClosureDistance) ||
+      !std::isfinite(m_ClosureArcLength))
   {
-    itkExceptionMacro(<< "ClosureDistance must be > 0 mm and ClosureArcLength >= 0 mm");
+    itkExceptionMacro(<< "ClosureDistance must be > 0 mm and ClosureArcLength >= 0 mm (got " << m_ClosureDistance
+                      << " and " << m_ClosureArcLength << ")");
+  }
+  if (!(m_HyperbolicTolerance >= 0.0) || !std::isfinite(m_HyperbolicTolerance))
+  {
+    itkExceptionMacro(<< "HyperbolicTolerance must be >= 0 1/mm (got " << m_HyperbolicTolerance << ")");
   }
   FeaturesType f;
   f.ShapeIndex = m_ShapeIndex;
@@ -69,7 +75,7 @@ PolypCandidateFeatureCalculator::Compute()
     std::size_t h = 0;
     for (const auto & p : s.Points)
     {
-      h += IsHyperbolic(p.K1, p.K2) ? 1 : 0;
+      h += IsHyperbolic(p.K1, p.K2, m_HyperbolicTolerance) ? 1 : 0;
     }
     const double hp = 100.0 * static_cast<double>(h) / static_cast<double>(s.Points.size());
     if (hp >= m_MinimumHyperbolicPercentage && h > 0)
@@ -98,7 +104,15 @@ PolypCandidateFeatureCalculator::Compute()
       normals.push_back(p.Normal);
     }
     f.Selected.push_back(r.Index);
-    const double winding = WindingAngle(points, normals, s.Closed);
+    const bool   closed = s.Closed || IsClosed(points, m_ClosureDistance, m_ClosureArcLength);
+    const double endGap = EndGap(points);
+    const bool   loop = closed && points.size() > 2 && endGap < m_ClosureDistance;
+    if (loop)
+    {
+      ++f.SelectedLoops;
+      f.LargestLoopGap = std::max(f.LargestLoopGap, endGap);
+    }
+    const double winding = WindingAngle(points, normals, loop);
     if (winding > best)
     {
       best = winding;
@@ -106,7 +120,7 @@ PolypCandidateFeatureCalculator::Compute()
       f.BestStreamline = static_cast<long>(r.Index);
       f.MeanRadius = MeanRadius(points);
       f.HyperbolicPercentage = r.Percentage;
-      f.ArcLength = s.Length > 0.0 ? s.Length : ArcLength(points);
+      f.ArcLength = ArcLength(points) + (loop ? endGap : 0.0);
       f.MeanK1 = 0.0;
       f.MeanK2 = 0.0;
       for (const auto & p : s.Points)
@@ -114,7 +128,7 @@ PolypCandidateFeatureCalculator::Compute()
         f.MeanK1 += p.K1 / static_cast<double>(s.Points.size());
         f.MeanK2 += p.K2 / static_cast<double>(s.Points.size());
       }
-      f.Closed = s.Closed || IsClosed(points, m_ClosureDistance, m_ClosureArcLength);
+      f.Closed = closed;
       Point3 c{ { 0.0, 0.0, 0.0 } };
       for (const auto & p : points)
       {
@@ -143,11 +157,13 @@ PolypCandidateFeatureCalculator::PrintSelf(std::ostream & os, Indent indent) con
   os << indent << "MinimumHyperbolicPercentage: " << m_MinimumHyperbolicPercentage << " %" << std::endl;
   os << indent << "ClosureDistance: " << m_ClosureDistance << " mm" << std::endl;
   os << indent << "ClosureArcLength: " << m_ClosureArcLength << " mm" << std::endl;
+  os << indent << "HyperbolicTolerance: " << m_HyperbolicTolerance << " 1/mm" << std::endl;
   os << indent << "PreDetection: SI " << m_ShapeIndex << ", CV " << m_Curvedness << " 1/mm, volume " << m_VolumeMM3
      << " mm^3, extent " << m_ExtentMM << " mm" << std::endl;
   os << indent << "Features: winding " << m_Features.MaximumWindingAngle << " rad, mean radius "
      << m_Features.MeanRadius << " mm, HP " << m_Features.HyperbolicPercentage << " %, closed "
-     << (m_Features.Closed ? "yes" : "no") << ", selected " << m_Features.Selected.size() << " of "
+     << (m_Features.Closed ? "yes" : "no") << ", loops " << m_Features.SelectedLoops << " (largest gap "
+     << m_Features.LargestLoopGap << " mm), selected " << m_Features.Selected.size() << " of "
      << m_Features.NumberOfFamilyStreamlines << std::endl;
 }
 

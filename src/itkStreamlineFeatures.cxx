@@ -12,7 +12,9 @@
 #include "itkStreamlineFeatures.h"
 #include "itkMacro.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdint>
 #include <unordered_map>
 
@@ -50,7 +52,7 @@ Tangential(const Point3 & a, const Point3 & n)
 } // namespace
 
 std::size_t
-CountHyperbolic(const std::vector<double> & k1, const std::vector<double> & k2)
+CountHyperbolic(const std::vector<double> & k1, const std::vector<double> & k2, double tolerance)
 {
   if (k1.size() != k2.size())
   {
@@ -59,29 +61,48 @@ CountHyperbolic(const std::vector<double> & k1, const std::vector<double> & k2)
   std::size_t n = 0;
   for (std::size_t i = 0; i < k1.size(); ++i)
   {
-    n += IsHyperbolic(k1[i], k2[i]) ? 1 : 0;
+    n += IsHyperbolic(k1[i], k2[i], tolerance) ? 1 : 0;
   }
   return n;
 }
 
 double
-HyperbolicPercentage(const std::vector<double> & k1, const std::vector<double> & k2)
+HyperbolicPercentage(const std::vector<double> & k1, const std::vector<double> & k2, double tolerance)
 {
-  return k1.empty() ? 0.0 : 100.0 * static_cast<double>(CountHyperbolic(k1, k2)) / static_cast<double>(k1.size());
+  return k1.empty() ? 0.0
+                    : 100.0 * static_cast<double>(CountHyperbolic(k1, k2, tolerance)) / static_cast<double>(k1.size());
 }
 
 double
-WindingAngle(const std::vector<Point3> & points, const std::vector<Point3> & normals, bool closed)
+TangentPlaneTurn(const Point3 & incoming, const Point3 & outgoing, const Point3 & normal)
+{
+  const Point3 a = Tangential(incoming, normal);
+  const Point3 b = Tangential(outgoing, normal);
+  if (!(Norm(a) > 1e-12 && Norm(b) > 1e-12))
+  {
+    return 0.0;
+  }
+  return std::atan2(Dot(Cross(a, b), normal), Dot(a, b));
+}
+
+double
+WindingAngle(const std::vector<Point3> & points, const std::vector<Point3> & normals, bool loop)
+{
+  return std::abs(SignedWindingAngle(points, normals, loop));
+}
+
+double
+SignedWindingAngle(const std::vector<Point3> & points, const std::vector<Point3> & normals, bool loop)
 {
   if (points.size() != normals.size())
   {
     itkGenericExceptionMacro(<< "WindingAngle: points and normals have different lengths");
   }
   const std::size_t n = points.size();
-  // The segments of non-zero length, each with the sample it starts at; a closed line has one more
-  // segment, from its last sample back to its first.
+  // The segments of non-zero length, each with the sample it starts at; a loop has one more segment, from
+  // its last sample back to its first.
   std::vector<std::pair<std::size_t, Point3>> segments;
-  const std::size_t                           count = closed ? n : (n > 0 ? n - 1 : 0);
+  const std::size_t                           count = loop ? n : (n > 0 ? n - 1 : 0);
   for (std::size_t i = 0; i < count && n >= 2; ++i)
   {
     const Point3 d = Sub(points[(i + 1) % n], points[i]);
@@ -90,23 +111,16 @@ WindingAngle(const std::vector<Point3> & points, const std::vector<Point3> & nor
       segments.emplace_back(i, d);
     }
   }
-  // Turn at the start of every segment but the first (and of the first too when closed), measured in the
+  // Turn at the start of every segment but the first (and of the first too for a loop), measured in the
   // tangent plane at that sample and signed about its normal.
   double            sum = 0.0;
-  const std::size_t first = closed ? 0 : 1;
+  const std::size_t first = loop ? 0 : 1;
   for (std::size_t s = first; s < segments.size(); ++s)
   {
-    const auto &   incoming = segments[(s + segments.size() - 1) % segments.size()].second;
-    const auto &   outgoing = segments[s].second;
-    const Point3 & nrm = normals[segments[s].first];
-    const Point3   a = Tangential(incoming, nrm);
-    const Point3   b = Tangential(outgoing, nrm);
-    if (Norm(a) > 1e-12 && Norm(b) > 1e-12)
-    {
-      sum += std::atan2(Dot(Cross(a, b), nrm), Dot(a, b));
-    }
+    sum += TangentPlaneTurn(
+      segments[(s + segments.size() - 1) % segments.size()].second, segments[s].second, normals[segments[s].first]);
   }
-  return std::abs(sum);
+  return sum;
 }
 
 double
@@ -147,23 +161,24 @@ ArcLength(const std::vector<Point3> & points)
   return length;
 }
 
-bool
-IsClosed(const std::vector<Point3> & points, double closeDistance, double minimumArcLength)
+double
+ClosestSelfApproach(const std::vector<Point3> & points, double minimumArcLength, double searchDistance)
 {
-  if (points.size() < 3 || !(closeDistance > 0.0))
+  double closest = std::numeric_limits<double>::infinity();
+  if (points.size() < 2 || !(searchDistance > 0.0))
   {
-    return false;
+    return closest;
   }
-  // Cumulative arc length, and a hash of the samples on a grid of cell size closeDistance.
+  // Cumulative arc length, and a hash of the samples on a grid of cell size searchDistance.
   std::vector<double> arc(points.size(), 0.0);
   for (std::size_t i = 1; i < points.size(); ++i)
   {
     arc[i] = arc[i - 1] + Norm(Sub(points[i], points[i - 1]));
   }
-  auto cell = [closeDistance](const Point3 & p) {
-    return std::array<std::int64_t, 3>{ { static_cast<std::int64_t>(std::floor(p[0] / closeDistance)),
-                                          static_cast<std::int64_t>(std::floor(p[1] / closeDistance)),
-                                          static_cast<std::int64_t>(std::floor(p[2] / closeDistance)) } };
+  auto cell = [searchDistance](const Point3 & p) {
+    return std::array<std::int64_t, 3>{ { static_cast<std::int64_t>(std::floor(p[0] / searchDistance)),
+                                          static_cast<std::int64_t>(std::floor(p[1] / searchDistance)),
+                                          static_cast<std::int64_t>(std::floor(p[2] / searchDistance)) } };
   };
   auto key = [](std::int64_t x, std::int64_t y, std::int64_t z) {
     return (static_cast<std::uint64_t>(x) * 73856093u) ^ (static_cast<std::uint64_t>(y) * 19349663u) ^
@@ -185,9 +200,10 @@ IsClosed(const std::vector<Point3> & points, double closeDistance, double minimu
           for (auto it = range.first; it != range.second; ++it)
           {
             const std::size_t j = it->second;
-            if (arc[i] - arc[j] >= minimumArcLength && Norm(Sub(points[i], points[j])) < closeDistance)
+            const double      d = Norm(Sub(points[i], points[j]));
+            if (arc[i] - arc[j] >= minimumArcLength && d < searchDistance)
             {
-              return true;
+              closest = std::min(closest, d);
             }
           }
         }
@@ -195,7 +211,20 @@ IsClosed(const std::vector<Point3> & points, double closeDistance, double minimu
     }
     grid.emplace(key(c[0], c[1], c[2]), i);
   }
-  return false;
+  return closest;
+}
+
+bool
+IsClosed(const std::vector<Point3> & points, double closeDistance, double minimumArcLength)
+{
+  return points.size() >= 3 && closeDistance > 0.0 &&
+         ClosestSelfApproach(points, minimumArcLength, closeDistance) < closeDistance;
+}
+
+double
+EndGap(const std::vector<Point3> & points)
+{
+  return points.size() < 2 ? 0.0 : Norm(Sub(points.back(), points.front()));
 }
 
 } // end namespace LinesOfCurvature

@@ -108,7 +108,7 @@ WriteStreamlinesVTP(std::ostream &                           out,
       points.push_back(&line.Points[i]);
       connectivity.push_back(first + i);
     }
-    if (line.Closed)
+    if (line.Loop)
     {
       connectivity.push_back(first);
     }
@@ -183,7 +183,7 @@ WriteStreamlinesVTK(std::ostream & out, const std::vector<Streamline> & streamli
     }
     lines.push_back(&line);
     nPoints += line.Points.size();
-    size += 1 + line.Points.size() + (line.Closed ? 1 : 0);
+    size += 1 + line.Points.size() + (line.Loop ? 1 : 0);
   }
   out << "# vtk DataFile Version 4.2\n"
       << "LinesOfCurvature streamlines (physical LPS mm)\n"
@@ -202,12 +202,12 @@ WriteStreamlinesVTK(std::ostream & out, const std::vector<Streamline> & streamli
   for (const auto * line : lines)
   {
     const std::size_t n = line->Points.size();
-    out << n + (line->Closed ? 1 : 0);
+    out << n + (line->Loop ? 1 : 0);
     for (std::size_t i = 0; i < n; ++i)
     {
       out << " " << first + i;
     }
-    if (line->Closed)
+    if (line->Loop)
     {
       out << " " << first;
     }

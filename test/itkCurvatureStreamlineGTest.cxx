@@ -16,6 +16,7 @@
 #include "itkCurvatureLineTracer.h"
 #include "itkCurvatureStreamlineSource.h"
 #include "itkSessilePolypPhantom.h"
+#include "itkStreamlineFeatures.h"
 #include "itkStreamlineWriters.h"
 #include "itkVolumeGeometryFromImage.h"
 
@@ -118,7 +119,9 @@ class TorusCircles : public ::testing::TestWithParam<Setting>
 {};
 
 // One family on the torus is the tube's cross-section circles (e1, k1 = 1/8), the other the circles
-// about the axis (e2).  A line traced from one seed must come back to it after one turn.
+// about the axis (e2).  A line traced from one seed must come back to it after one turn: under the closure rule
+// the miss distance at the seed measures the tracing's accuracy.  Under the paper's termination an exact orbit
+// (RK4 + cubic) retraces itself after one turn and ends there, not going round again.
 TEST_P(TorusCircles, CloseAfterOneTurnOnTheTrueSurface)
 {
   const TorusScene              scene;
@@ -130,9 +133,29 @@ TEST_P(TorusCircles, CloseAfterOneTurnOnTheTrueSurface)
   p.UsePatch = false;
   p.MaximumStreamlines = 1;
   p.InitialSeedSearch = 5.0;
+  p.Termination = TerminationRule::Closure;
   const CurvatureLineTracer tracer(evaluator, p);
   const bool                rk4Cubic =
     GetParam().Integrator == IntegratorType::RungeKutta4 && GetParam().Interpolation == InterpolationMode::Cubic;
+  if (rk4Cubic)
+  {
+    auto paper = p;
+    paper.Termination = TerminationRule::Paper;
+    const CurvatureLineTracer once(evaluator, paper);
+    for (const StreamlineFamily family : { StreamlineFamily::Maximum, StreamlineFamily::Minimum })
+    {
+      const auto result = once.TraceFamily(family, { TorusScene::Surface(0.3, 0.7) });
+      ASSERT_EQ(result.Streamlines.size(), 1u) << result.Summary.EmptyReason;
+      const auto & line = result.Streamlines.front();
+      const double circumference =
+        family == StreamlineFamily::Maximum ? 2 * Pi * 8.0 : 2 * Pi * (20.0 + 8.0 * std::cos(0.7));
+      EXPECT_TRUE(line.Closed);
+      EXPECT_TRUE(line.Loop);
+      EXPECT_TRUE(line.ForwardStop == StreamlineStopReason::Retraced ||
+                  line.BackwardStop == StreamlineStopReason::Retraced);
+      EXPECT_NEAR(line.Length, circumference, 0.01 * circumference);
+    }
+  }
 
   for (const StreamlineFamily family : { StreamlineFamily::Maximum, StreamlineFamily::Minimum })
   {
@@ -173,6 +196,56 @@ INSTANTIATE_TEST_SUITE_P(Settings,
                                            Setting{ IntegratorType::RungeKutta2, InterpolationMode::Cubic },
                                            Setting{ IntegratorType::RungeKutta4, InterpolationMode::Linear }),
                          [](const auto & info) { return SettingName(info.param); });
+
+// Fig. 5: a straight step of length L along a direction of normal curvature k leaves the surface by
+// epsL when L = sqrt(epsL (2/|k| + epsL)); so the step is bounded by the curvature along the traced direction.
+// On a solid cylinder of radius 6 mm the circles about its axis (e1, k1 = 1/6) take that step and the lines along
+// its axis (e2, k2 = 0) take Lmax; bounding the step by the other family's curvature would swap the two.
+TEST(CurvatureLineTracer, StepIsBoundedByTheCurvatureAlongTheLine)
+{
+  const double R = 6.0;
+  Grid         g;
+  g.Size = { { 40, 40, 40 } };
+  g.Origin = { { -19.5, -19.5, -19.5 } };
+  const auto                    image = Render(Cylinder({ { 0, 0, 0 } }, Vec(0, 0, 1), R), g, 1.0, -1000.0, 0.0);
+  const VolumeGeometry          geometry = MakeVolumeGeometry(image.GetPointer());
+  const GaussianDerivativeField field(image->GetBufferPointer(), geometry, 1.0);
+  const IsoSurfaceEvaluator     evaluator(field, InterpolationMode::Cubic);
+  auto                          p = CurvatureLineTracerParameters::Defaults(geometry.VoxelDiagonal());
+  p.IsoValue = -500.0;
+  p.Integrator = IntegratorType::Euler; // a straight step along the tangent, as in Fig. 5
+  p.EpsilonL = 0.1;
+  p.MaximumStep = 2.0;
+  p.UsePatch = false;
+  p.MaximumStreamlines = 1;
+  p.MaximumStepsPerHalf = 6;
+  const CurvatureLineTracer tracer(evaluator, p);
+  const double              circleStep = std::sqrt(p.EpsilonL * (2.0 * R + p.EpsilonL));
+  EXPECT_NEAR(tracer.StepLength(1.0 / R), circleStep, 1e-12);
+  const Point3 seed = { { R, 0.0, 0.0 } };
+  for (const StreamlineFamily family : { StreamlineFamily::Maximum, StreamlineFamily::Minimum })
+  {
+    const auto result = tracer.TraceFamily(family, { seed });
+    ASSERT_EQ(result.Streamlines.size(), 1u) << result.Summary.EmptyReason;
+    const auto & line = result.Streamlines.front();
+    ASSERT_EQ(line.Points.size(), 13u); // six steps each way from the seed
+    // A step of L along the circle's tangent, projected back onto the circle, is a chord of 2 R sin(atan(L/R)/2).
+    const double expected =
+      family == StreamlineFamily::Maximum ? 2.0 * R * std::sin(0.5 * std::atan(circleStep / R)) : p.MaximumStep;
+    for (std::size_t i = 1; i < line.Points.size(); ++i)
+    {
+      EXPECT_NEAR(Distance(line.Points[i].Position, line.Points[i - 1].Position), expected, 0.01 * expected)
+        << StreamlineFamilyName(family) << " segment " << i;
+    }
+  }
+  // The choice of curvature in one place.
+  SurfaceGeometry onCylinder;
+  onCylinder.K1 = 1.0 / R;
+  onCylinder.K2 = 0.0;
+  EXPECT_DOUBLE_EQ(CurvatureLineTracer::TracedCurvature(StreamlineFamily::Maximum, onCylinder), 1.0 / R);
+  EXPECT_DOUBLE_EQ(CurvatureLineTracer::ControllingCurvature(StreamlineFamily::Maximum, onCylinder), 0.0);
+  EXPECT_DOUBLE_EQ(CurvatureLineTracer::TracedCurvature(StreamlineFamily::Minimum, onCylinder), 0.0);
+}
 
 namespace {
 using SourceType = itk::CurvatureStreamlineSource<ImageType>;
@@ -484,53 +557,78 @@ TEST(CurvatureStreamlineSource, SessilePolypNeckHasClosedMaximumLine)
 
 // A candidate's centre can lie inside a pedunculated polyp's head, where the gradient leads down the
 // stalk: the first seed is then the nearest surface point, and the maximum-curvature family still holds
-// a closed line around the polyp's axis on its hyperbolic neck (the head's underside and the stalk).
+// a closed line around the polyp's axis on its hyperbolic neck (the head's underside and the stalk).  Under the
+// closure rule it is a loop on the neck; under the paper's termination the line goes on round the axis, past one
+// turn, and winds more than 2 pi.
 TEST(CurvatureLineTracer, SeedInsideAPedunculatedHeadFindsTheNeck)
 {
   const PedunculatedPolypScene  scene;
   const VolumeGeometry          geometry = MakeVolumeGeometry(scene.Image.GetPointer());
   const GaussianDerivativeField field(scene.Image->GetBufferPointer(), geometry, 2.0);
   const IsoSurfaceEvaluator     evaluator(field);
-  auto                          p = CurvatureLineTracerParameters::Defaults(geometry.VoxelDiagonal());
-  p.IsoValue = PedunculatedPolypScene::Iso;
-  const Point3 inside = { { 0.1, -0.05, 7.4 } }; // 1.6 mm below the head's centre, towards the stalk
-  p.PatchCenter = inside;
-  p.PatchRadius = 10.0;
-  p.InitialSeedSearch = 10.0;
-  ASSERT_FALSE(evaluator.Project(inside, p.IsoValue, p.ProjectionStep, p.InitialSeedSearch).Success)
-    << "the scene no longer shows the gradient march missing the head";
-  const CurvatureLineTracer tracer(evaluator, p);
-  const auto                result = tracer.TraceFamily(StreamlineFamily::Maximum, { inside });
-  ASSERT_FALSE(result.Streamlines.empty()) << result.Summary.EmptyReason;
-  const auto & seed = result.Streamlines.front().Seed;
-  EXPECT_LT(std::abs(scene.Polyp.Phi(seed)), 0.1);
-  EXPECT_LT(Distance(seed, inside), 2.0); // the head's underside, 1.6 mm off; not the wall 7.4 mm below
-  // Closed lines about the z axis on the neck: mostly hyperbolic, centred on the axis.
-  unsigned int neckLoops = 0;
-  for (const auto & line : result.Streamlines)
+  for (const TerminationRule rule : { TerminationRule::Closure, TerminationRule::Paper })
   {
-    std::size_t hyperbolic = 0;
-    Point3      centroid = { { 0.0, 0.0, 0.0 } };
-    for (const auto & q : line.Points)
+    auto p = CurvatureLineTracerParameters::Defaults(geometry.VoxelDiagonal());
+    p.IsoValue = PedunculatedPolypScene::Iso;
+    p.Termination = rule;
+    const Point3 inside = { { 0.1, -0.05, 7.4 } }; // 1.6 mm below the head's centre, towards the stalk
+    p.PatchCenter = inside;
+    p.PatchRadius = 10.0;
+    p.InitialSeedSearch = 10.0;
+    ASSERT_FALSE(evaluator.Project(inside, p.IsoValue, p.ProjectionStep, p.InitialSeedSearch).Success)
+      << "the scene no longer shows the gradient march missing the head";
+    const CurvatureLineTracer tracer(evaluator, p);
+    const auto                result = tracer.TraceFamily(StreamlineFamily::Maximum, { inside });
+    ASSERT_FALSE(result.Streamlines.empty()) << result.Summary.EmptyReason;
+    const auto & seed = result.Streamlines.front().Seed;
+    EXPECT_LT(std::abs(scene.Polyp.Phi(seed)), 0.1);
+    EXPECT_LT(Distance(seed, inside), 2.0); // the head's underside, 1.6 mm off; not the wall 7.4 mm below
+    // Closed lines about the z axis on the neck: mostly hyperbolic, centred on the axis.
+    unsigned int neckLines = 0;
+    double       mostWinding = 0.0;
+    for (const auto & line : result.Streamlines)
     {
-      hyperbolic += q.K1 > 0.0 && q.K2 < 0.0 ? 1 : 0;
-      for (unsigned int a = 0; a < 3; ++a)
+      std::size_t         hyperbolic = 0;
+      Point3              centroid = { { 0.0, 0.0, 0.0 } };
+      std::vector<Point3> points, normals;
+      for (const auto & q : line.Points)
       {
-        centroid[a] += q.Position[a] / line.Points.size();
+        hyperbolic += q.K1 > 0.0 && q.K2 < 0.0 ? 1 : 0;
+        for (unsigned int a = 0; a < 3; ++a)
+        {
+          centroid[a] += q.Position[a] / line.Points.size();
+        }
+        points.push_back(q.Position);
+        normals.push_back(q.Normal);
+      }
+      // Below the head's centre (z 9) and above the wall's fillet (z 0; a spiral that runs down the stalk onto
+      // the wall has its centroid there).
+      const bool onNeck = rule == TerminationRule::Closure ? centroid[2] > 0.5 && centroid[2] < 9.0
+                                                           : centroid[2] > -1.0 && centroid[2] < 9.0;
+      if (line.Closed && 2 * hyperbolic >= line.Points.size() && std::hypot(centroid[0], centroid[1]) < 0.5 && onNeck)
+      {
+        ++neckLines;
+        const double winding = WindingAngle(points, normals, line.Loop);
+        mostWinding = std::max(mostWinding, winding);
+        std::cout << TerminationRuleName(rule) << ": neck line at z " << centroid[2] << " mm, " << line.Points.size()
+                  << " points, " << 100.0 * hyperbolic / line.Points.size() << " % hyperbolic, gap " << line.ClosureGap
+                  << " mm, winding " << winding << " rad, stops " << StreamlineStopReasonName(line.BackwardStop) << "/"
+                  << StreamlineStopReasonName(line.ForwardStop) << std::endl;
       }
     }
-    if (line.Closed && 2 * hyperbolic >= line.Points.size() && std::hypot(centroid[0], centroid[1]) < 0.5 &&
-        centroid[2] > 0.5 && centroid[2] < 9.0)
+    std::cout << TerminationRuleName(rule) << ": " << result.Streamlines.size() << " maximum-curvature lines, "
+              << neckLines << " closed on the neck" << std::endl;
+    EXPECT_GE(neckLines, 1u);
+    if (rule == TerminationRule::Paper)
     {
-      ++neckLoops;
-      std::cout << "neck loop at z " << centroid[2] << " mm, " << line.Points.size() << " points, "
-                << 100.0 * hyperbolic / line.Points.size() << " % hyperbolic, gap " << line.ClosureGap << " mm"
-                << std::endl;
+      EXPECT_GT(mostWinding, 2 * Pi);
+    }
+    else
+    {
+      // One turn round the stalk-like neck: its geodesic turning stays below 2 pi.
+      EXPECT_LT(mostWinding, 2 * Pi);
     }
   }
-  std::cout << result.Streamlines.size() << " maximum-curvature lines, " << neckLoops << " closed on the neck"
-            << std::endl;
-  EXPECT_GE(neckLoops, 1u);
 }
 
 // Given seeds and no patch: the lines run over the whole image; a cross-section circle through the seed.

@@ -14,6 +14,8 @@
 #include "MeshBridge.h"
 #include "itkAnalyticVolumes.h"
 #include "itkMeshCurvatureLineTracer.h"
+#include "itkPolypCandidateFeatureCalculator.h"
+#include "itkSessilePolypPhantom.h"
 #include "itkNormalVectorVotingCurvature.h"
 #include "itkTriangleSurfaceMesh.h"
 
@@ -281,10 +283,15 @@ TEST(MeshCurvatureLineTracer, TorusCrossSectionsClose)
   const auto                    curvature = ComputeNormalVectorVotingCurvature(mesh, nvv);
   CurvatureLineTracerParameters p = TorusTracing();
   p.MaximumStreamlines = 1;
+  p.Termination = TerminationRule::Closure; // the miss distance at the seed measures the tracing's accuracy
   const MeshCurvatureLineTracer tracer(mesh, curvature, p);
+  CurvatureLineTracerParameters paper = p;
+  paper.Termination = TerminationRule::Paper;
+  const MeshCurvatureLineTracer paperTracer(mesh, curvature, paper);
   // One cross-section circle from each of eight seeds around the ring (outer equator, and 3 mm above it).
   std::size_t points = 0;
   double      worstGap = 0.0;
+  double      paperLengths = 0.0;
   for (unsigned int i = 0; i < 8; ++i)
   {
     const double phi = 0.25 * 3.14159265358979 * i + 0.1;
@@ -294,6 +301,20 @@ TEST(MeshCurvatureLineTracer, TorusCrossSectionsClose)
       tracer.TraceFamily(StreamlineFamily::Maximum, { { { rho * std::cos(phi), rho * std::sin(phi), z } } });
     ASSERT_EQ(result.Streamlines.size(), 1u);
     const auto & line = result.Streamlines[0];
+    // Under the paper's termination the same circle is traced round and ends where it meets itself again:
+    // closed (§5.2), not followed round a second time.
+    {
+      const auto again =
+        paperTracer.TraceFamily(StreamlineFamily::Maximum, { { { rho * std::cos(phi), rho * std::sin(phi), z } } });
+      ASSERT_EQ(again.Streamlines.size(), 1u);
+      const auto & once = again.Streamlines[0];
+      EXPECT_TRUE(once.Closed);
+      EXPECT_TRUE(once.ForwardStop == StreamlineStopReason::Retraced ||
+                  once.BackwardStop == StreamlineStopReason::Retraced);
+      EXPECT_GT(once.Length, 2.0 * 3.14159265358979 * 8.0 - 0.5);
+      EXPECT_LT(once.Length, 2.0 * 2.0 * 3.14159265358979 * 8.0);
+      paperLengths = std::max(paperLengths, once.Length);
+    }
     // A cross-section circle of the tube: closed through its seed within 0.1 mm, radius 8 mm.
     EXPECT_TRUE(line.Closed);
     EXPECT_GE(line.ClosureGap, 0.0);
@@ -322,7 +343,54 @@ TEST(MeshCurvatureLineTracer, TorusCrossSectionsClose)
               0u);
   }
   std::cout << "mesh lines on the torus: 8 cross-section circles, " << points << " points, worst closure gap "
-            << worstGap << " mm" << std::endl;
+            << worstGap << " mm; paper termination: longest line " << paperLengths << " mm" << std::endl;
+}
+
+// The mesh equivalent of the iso-surface tests on a polyp with a neck: on the marching-cubes mesh of a CT-like
+// sessile polyp (5 mm ball blended into a 25 mm tube wall, 0.77 x 0.77 x 1.6 mm voxels, 20 HU noise) the selected
+// line of maximum curvature rings the neck; under the paper's termination it goes on past one turn and winds more
+// than 2 pi, under the closure rule it winds about once; neither is summed across a gap it did not cross.
+TEST(MeshCurvatureLineTracer, SessilePolypNeckWindsPastOneTurnUnderThePaperRule)
+{
+  const T::SessilePolypPhantom phantom;
+  const auto                   image = phantom.Render();
+  const auto                   tip = phantom.PolypTip(0);
+  const std::array<double, 3>  centre = { { tip[0] + 1.0, tip[1], tip[2] } };
+  const double                 diagonal = std::sqrt(0.77 * 0.77 * 2 + 1.6 * 1.6);
+  for (const TerminationRule rule : { TerminationRule::Paper, TerminationRule::Closure })
+  {
+    auto tracing = CurvatureLineTracerParameters::Defaults(diagonal);
+    tracing.Termination = rule;
+    const auto patch = polypcad::TraceMeshPatch(image,
+                                                T::SessilePolypPhantom::IsoValue,
+                                                centre,
+                                                16.0,
+                                                NormalVectorVotingParameters{},
+                                                tracing,
+                                                { StreamlineFamily::Maximum });
+    auto       calculator = itk::PolypCandidateFeatureCalculator::New();
+    calculator->SetStreamlineSet(patch.Streamlines);
+    calculator->SetCandidateCenter(centre);
+    calculator->Compute();
+    const auto & f = calculator->GetFeatures();
+    std::cout << "mesh, " << TerminationRuleName(rule) << ": " << f.NumberOfFamilyStreamlines << " max lines, winding "
+              << f.MaximumWindingAngle << " rad, mean radius " << f.MeanRadius << " mm, HP " << f.HyperbolicPercentage
+              << " %, closed " << f.Closed << ", loops " << f.SelectedLoops << std::endl;
+    ASSERT_GE(f.BestStreamline, 0);
+    EXPECT_GE(f.HyperbolicPercentage, 50.0);
+    EXPECT_TRUE(f.Closed);
+    EXPECT_LT(f.LargestLoopGap, calculator->GetClosureDistance());
+    EXPECT_GT(f.MeanRadius, 0.8 * phantom.Polyps[0].Radius);
+    if (rule == TerminationRule::Paper)
+    {
+      EXPECT_GT(f.MaximumWindingAngle, 2 * 3.14159265358979);
+    }
+    else
+    {
+      EXPECT_GT(f.MaximumWindingAngle, 4.5);
+      EXPECT_LT(f.MaximumWindingAngle, 2 * 3.14159265358979 + 0.5);
+    }
+  }
 }
 
 TEST(MeshCurvatureLineTracer, FamiliesTracedConcurrentlyAreTheSame)

@@ -77,19 +77,48 @@ TEST(PolypCadFilter, FindsTheCapsWithClosedNeckLinesAndReportsProgress)
 
   const auto & result = cad->GetResult();
   EXPECT_GT(result.Lumen.LumenVoxels, 0u);
+  // The paper's termination (the default): the lines of maximum curvature round the cap's neck (where the
+  // hemisphere meets the wall, most of their points hyperbolic) go on past one turn, spiralling outwards as the
+  // first-order steps drift, so the selected line winds more than once round the cap.
   for (const auto & bump : scene.Bumps)
   {
     const auto * found = CandidateNear(result, scene.BumpCentre(bump), bump.Diameter);
     ASSERT_NE(found, nullptr) << "no candidate on the cap at z = " << bump.Z;
-    // The cap's neck (where the hemisphere meets the wall) is ringed by a closed line of maximum
-    // curvature, most of whose points are hyperbolic: it winds once round the cap.
+    std::cout << "cap of " << bump.Diameter << " mm, paper termination: winding " << found->Features.MaximumWindingAngle
+              << " rad, mean radius " << found->Features.MeanRadius << " mm, HP "
+              << found->Features.HyperbolicPercentage << " %" << std::endl;
     EXPECT_GE(found->Features.BestStreamline, 0);
-    EXPECT_GT(found->Features.MaximumWindingAngle, 5.0);
-    EXPECT_LT(found->Features.MaximumWindingAngle, 7.5);
+    EXPECT_GT(found->Features.MaximumWindingAngle, 2 * 3.14159265358979323846);
     EXPECT_GE(found->Features.HyperbolicPercentage, 50.0);
+    EXPECT_TRUE(found->Features.Closed);
+    EXPECT_LT(found->Features.LargestLoopGap, 1.0); // no line summed as a loop across a gap it did not cross
     EXPECT_GT(found->Features.MeanRadius, 0.25 * bump.Diameter);
-    EXPECT_LT(found->Features.MeanRadius, 1.0 * bump.Diameter);
     EXPECT_TRUE(found->Mark);
+  }
+  // Under the closure rule the same line ends where it first comes back near itself: it winds once round.
+  {
+    auto closure = parameters;
+    closure.TracerDefaults = false;
+    closure.Tracer = itk::LinesOfCurvature::CurvatureLineTracerParameters::Defaults(
+      itk::LinesOfCurvature::MakeVolumeGeometry(image.GetPointer()).VoxelDiagonal());
+    closure.Tracer.Termination = itk::LinesOfCurvature::TerminationRule::Closure;
+    auto once = FeatureScoredCad(image, closure);
+    once->Update();
+    for (const auto & bump : scene.Bumps)
+    {
+      const auto * found = CandidateNear(once->GetResult(), scene.BumpCentre(bump), bump.Diameter);
+      ASSERT_NE(found, nullptr) << "no candidate on the cap at z = " << bump.Z;
+      std::cout << "cap of " << bump.Diameter << " mm, closure termination: winding "
+                << found->Features.MaximumWindingAngle << " rad, mean radius " << found->Features.MeanRadius << " mm"
+                << std::endl;
+      EXPECT_GT(found->Features.MaximumWindingAngle, 5.0);
+      EXPECT_LT(found->Features.MaximumWindingAngle, 7.5);
+      EXPECT_GE(found->Features.HyperbolicPercentage, 50.0);
+      EXPECT_GT(found->Features.MeanRadius, 0.25 * bump.Diameter);
+      EXPECT_LT(found->Features.MeanRadius, 1.0 * bump.Diameter);
+      EXPECT_LT(found->Features.LargestLoopGap, 1.0);
+      EXPECT_TRUE(found->Mark);
+    }
   }
   // A second run with two threads gives the same candidates and scores.
   parameters.Threads = 2;

@@ -74,6 +74,69 @@ TEST(StreamlineFeatures, SpiralOfOneAndAHalfTurnsWindsThreePi)
   EXPECT_FALSE(IsClosed(p, 0.3, 5.0));
 }
 
+// A cylinder is developable: a curve drawn on it turns, in its tangent planes, exactly as the same curve drawn on
+// the unrolled plane.  An Archimedean spiral of 1.5 turns wrapped onto the side of a cylinder of radius 20 mm
+// therefore winds 3 pi plus the change of its angle to the radius, as in the plane.
+TEST(StreamlineFeatures, SpiralOfOneAndAHalfTurnsOnACylinderWindsThreePi)
+{
+  const double        R = 20.0;
+  std::vector<Point3> p, n;
+  for (std::size_t i = 0; i <= 1200; ++i)
+  {
+    const double t = 3 * Pi * static_cast<double>(i) / 1200.0;
+    const double r = 2.0 + 0.5 * t;
+    const double u = r * std::cos(t), v = r * std::sin(t); // the plane's coordinates: u around, v along the axis
+    const double phi = u / R;
+    p.push_back({ { R * std::cos(phi), R * std::sin(phi), v } });
+    n.push_back({ { std::cos(phi), std::sin(phi), 0.0 } }); // outward: the unrolled plane's +normal
+  }
+  const auto   angleToRadius = [](double t) { return std::atan((2.0 + 0.5 * t) / 0.5); };
+  const double expected = 3 * Pi + angleToRadius(3 * Pi) - angleToRadius(0.0);
+  EXPECT_NEAR(WindingAngle(p, n), expected, 0.01 * expected);
+  // Its sign follows the normal: seen from inside the cylinder it turns the other way.
+  std::vector<Point3> inward = n;
+  for (auto & q : inward)
+  {
+    q = { { -q[0], -q[1], -q[2] } };
+  }
+  EXPECT_GT(SignedWindingAngle(p, n), 0.0);
+  EXPECT_NEAR(SignedWindingAngle(p, inward), -SignedWindingAngle(p, n), 1e-9);
+  EXPECT_NEAR(WindingAngle(p, inward), WindingAngle(p, n), 1e-9);
+  // A helix about the cylinder's axis is a geodesic: it does not wind at all, however many turns it makes.
+  p.clear();
+  n.clear();
+  for (std::size_t i = 0; i <= 900; ++i)
+  {
+    const double phi = 3 * Pi * static_cast<double>(i) / 900.0;
+    p.push_back({ { R * std::cos(phi), R * std::sin(phi), 4.0 * phi } });
+    n.push_back({ { std::cos(phi), std::sin(phi), 0.0 } });
+  }
+  EXPECT_NEAR(WindingAngle(p, n), 0.0, 1e-6);
+}
+
+// A cone of half-angle b unrolls into a plane sector of angle 2 pi sin b, so a curve that goes 1.5 times round
+// its apex at a slowly growing distance winds 1.5 * 2 pi sin b (plus the change of its angle to the generator).
+TEST(StreamlineFeatures, SpiralOnAConeWindsByTheUnrolledAngle)
+{
+  const double        b = 35.0 * Pi / 180.0;
+  const double        turns = 1.5;
+  std::vector<Point3> p, n;
+  const std::size_t   count = 1500;
+  for (std::size_t i = 0; i <= count; ++i)
+  {
+    const double phi = 2 * Pi * turns * static_cast<double>(i) / static_cast<double>(count); // about the axis
+    const double s = 10.0 + 0.3 * phi; // distance from the apex along the surface
+    const double rho = s * std::sin(b), z = -s * std::cos(b);
+    p.push_back({ { rho * std::cos(phi), rho * std::sin(phi), z } });
+    n.push_back({ { std::cos(b) * std::cos(phi), std::cos(b) * std::sin(phi), std::sin(b) } });
+  }
+  // In the unrolled sector the curve is the spiral s(theta) with theta = phi sin b, ds/dtheta = 0.3 / sin b.
+  const auto   angleToGenerator = [&](double phi) { return std::atan((10.0 + 0.3 * phi) * std::sin(b) / 0.3); };
+  const double phiEnd = 2 * Pi * turns;
+  const double expected = phiEnd * std::sin(b) + angleToGenerator(phiEnd) - angleToGenerator(0.0);
+  EXPECT_NEAR(WindingAngle(p, n), expected, 0.01 * expected);
+}
+
 TEST(StreamlineFeatures, LatitudeCircleOnSphereWindsByItsGeodesicTurning)
 {
   // Polar angle a = 50 degrees on a sphere of radius 10: total geodesic turning 2 pi cos a.
@@ -139,6 +202,29 @@ TEST(StreamlineFeatures, HyperbolicPercentage)
   EXPECT_EQ(CountHyperbolic(k1, k2), 3u); // k1 k2 < 0; a parabolic point (k1 = 0) is not hyperbolic
   EXPECT_DOUBLE_EQ(HyperbolicPercentage(k1, k2), 60.0);
   EXPECT_DOUBLE_EQ(HyperbolicPercentage({}, {}), 0.0);
+  // With a tolerance both curvatures must clear it: (0.05, -0.01) is about parabolic and no longer counts.
+  EXPECT_EQ(CountHyperbolic(k1, k2, 0.02), 2u);
+  EXPECT_EQ(CountHyperbolic(k1, k2, 0.15), 1u); // only (0.3, -0.2)
+  EXPECT_TRUE(IsHyperbolic(0.03, -0.03, 0.02));
+  EXPECT_FALSE(IsHyperbolic(0.03, -0.01, 0.02));
+}
+
+TEST(StreamlineFeatures, ClosestSelfApproachAndEndGap)
+{
+  // A spiral of 1.5 turns in the plane whose radius grows by 0.6 mm a turn: its closest approach to itself with
+  // a whole turn of arc between is the pitch, 0.6 mm, and its ends lie half a turn apart.
+  std::vector<Point3> p;
+  for (std::size_t i = 0; i <= 3000; ++i)
+  {
+    const double t = 3 * Pi * static_cast<double>(i) / 3000.0;
+    const double r = 5.0 + 0.6 * t / (2 * Pi);
+    p.push_back({ { r * std::cos(t), r * std::sin(t), 0.0 } });
+  }
+  EXPECT_NEAR(ClosestSelfApproach(p, 2 * Pi * 4.0, 2.0), 0.6, 0.01);
+  EXPECT_TRUE(std::isinf(ClosestSelfApproach(p, 2 * Pi * 4.0, 0.5))); // nothing closer than 0.5 mm
+  EXPECT_TRUE(IsClosed(p, 1.0, 5.0));
+  EXPECT_FALSE(IsClosed(p, 0.5, 5.0));
+  EXPECT_NEAR(EndGap(p), 5.0 + 5.9, 1e-9); // from (5, 0, 0) to (-5.9, 0, 0)
 }
 
 TEST(CohortStatistics, QuantilesAndMedianIQR)
@@ -295,6 +381,71 @@ TEST(PolypCandidateFeatureCalculator, SelectsTheNeckLoopAndMeasuresIt)
   calculator->Compute();
   EXPECT_EQ(calculator->GetFeatures().BestStreamline, 3);
   EXPECT_NEAR(calculator->GetFeatures().MeanRadius, 3.0, 1e-3);
+}
+
+// A line flagged closed whose ends lie 5 mm apart is summed along its points only: nothing is added for the gap
+// it never crossed.  One whose ends lie within the closure distance is summed as a loop, and counted.
+TEST(PolypCandidateFeatureCalculator, ClosedLineWithFarEndsIsNotSummedAsALoop)
+{
+  const double r = 4.0;
+  const double gapAngle = 2.0 * std::asin(5.0 / (2.0 * r)); // the arc a 5 mm chord cuts off
+  const double sweep = 2 * Pi - gapAngle;
+  // 400 samples from angle 0 to `to` (MakeLine samples t = i / 400, i < 400).
+  auto arc = [&](double to) {
+    const double a = to * 400.0 / 399.0;
+    return MakeLine(
+      [&, a](double t) {
+        return Point3{ { r * std::cos(a * t), r * std::sin(a * t), 0 } };
+      },
+      [](double) { return true; },
+      400);
+  };
+  std::vector<Streamline> lines;
+  lines.push_back(arc(sweep));
+  lines.back().Closed = true; // as a tracer might flag it (it met itself elsewhere)
+  ASSERT_NEAR(EndGap([&] {
+                std::vector<Point3> q;
+                for (const auto & x : lines.back().Points)
+                  q.push_back(x.Position);
+                return q;
+              }()),
+              5.0,
+              0.01);
+  auto set = itk::StreamlineSet::New();
+  set->SetStreamlines(lines);
+  auto calculator = itk::PolypCandidateFeatureCalculator::New();
+  calculator->SetStreamlineSet(set);
+  calculator->Compute();
+  const auto & f = calculator->GetFeatures();
+  ASSERT_EQ(f.BestStreamline, 0);
+  // The turns at the 398 inner samples between the 399 segments: the swept angle less one segment's turn.
+  EXPECT_NEAR(f.MaximumWindingAngle, sweep * 398.0 / 399.0, 1e-6);
+  EXPECT_LT(f.MaximumWindingAngle, 2 * Pi - 1.0);
+  EXPECT_EQ(f.SelectedLoops, 0u);
+  EXPECT_DOUBLE_EQ(f.LargestLoopGap, 0.0);
+  EXPECT_TRUE(f.Closed);
+
+  // Ends 0.5 mm apart (below the 1 mm closure distance): a loop, the whole turn counted.
+  const double small = 2.0 * std::asin(0.5 / (2.0 * r));
+  lines[0] = arc(2 * Pi - small);
+  lines[0].Closed = false; // closed by the calculator's own rule (two points 0.5 mm apart, 24 mm of arc between)
+  set->SetStreamlines(lines);
+  calculator->Compute();
+  EXPECT_NEAR(calculator->GetFeatures().MaximumWindingAngle, 2 * Pi, 1e-6);
+  EXPECT_EQ(calculator->GetFeatures().SelectedLoops, 1u);
+  EXPECT_NEAR(calculator->GetFeatures().LargestLoopGap, 0.5, 0.01);
+  // With a closure distance below the gap it is neither closed nor a loop.
+  calculator->SetClosureDistance(0.4);
+  calculator->Compute();
+  EXPECT_FALSE(calculator->GetFeatures().Closed);
+  EXPECT_EQ(calculator->GetFeatures().SelectedLoops, 0u);
+  EXPECT_NEAR(calculator->GetFeatures().MaximumWindingAngle, (2 * Pi - small) * 398.0 / 399.0, 1e-6);
+  // Bad parameters are refused with a message.
+  calculator->SetClosureDistance(-1.0);
+  EXPECT_THROW(calculator->Compute(), itk::ExceptionObject);
+  calculator->SetClosureDistance(1.0);
+  calculator->SetHyperbolicTolerance(-0.1);
+  EXPECT_THROW(calculator->Compute(), itk::ExceptionObject);
 }
 
 TEST(PolypCandidateFeatureCalculator, EmptySetGivesZeroFeatures)

@@ -116,6 +116,17 @@ AddDetectOptions(CommandLine & cli)
   cli.AddOption("iso", "HU", "iso-value of the colon wall", "-650");
   cli.AddOption("interpolation", "linear|cubic", "interpolation while tracing", "linear");
   cli.AddOption("integrator", "euler|rk2|rk4", "streamline integrator", "euler");
+  cli.AddOption("termination",
+                "paper|closure",
+                "how a line meets itself: goes on until it retraces itself (paper) or ends where it first closes",
+                "paper");
+  cli.AddOption("closure-distance", "MM", "a line is closed when two of its points come this close (§5.2)", "1.0");
+  cli.AddOption("closure-arc", "MM", "... with at least this much line between them", "5.0");
+  cli.AddOption("max-steps", "N", "integration steps per half-line at most", "2000");
+  cli.AddOption("hyperbolic-tolerance",
+                "1/MM",
+                "both principal curvatures of a hyperbolic point must be at least this far from 0",
+                "0");
   cli.AddFlag("quiet", "no progress on standard error");
   AddRenderOption(cli);
 }
@@ -134,6 +145,16 @@ ReadDetectOptions(const CommandLine & cli)
   settings.Integrator = integrator == "rk4"   ? IntegratorType::RungeKutta4
                         : integrator == "rk2" ? IntegratorType::RungeKutta2
                                               : IntegratorType::Euler;
+  settings.Termination = cli.GetChoice("termination", { "paper", "closure" }) == "closure" ? TerminationRule::Closure
+                                                                                           : TerminationRule::Paper;
+  settings.ClosureDistance = cli.GetDouble("closure-distance", 0.0, 100.0);
+  if (!(settings.ClosureDistance > 0.0))
+  {
+    throw UsageError("--closure-distance must be > 0 mm");
+  }
+  settings.ClosureArcLength = cli.GetDouble("closure-arc", 0.0, 1000.0);
+  settings.MaximumStepsPerHalf = static_cast<unsigned int>(cli.GetInteger("max-steps", 1, 1000000));
+  parameters.HyperbolicTolerance = cli.GetDouble("hyperbolic-tolerance", 0.0, 10.0);
   parameters.Scoring =
     cli.GetChoice("scoring", { "logistic", "features" }) == "features" ? ScoringMode::Features : ScoringMode::Logistic;
   if (cli.Has("threshold"))
@@ -166,13 +187,18 @@ ReadDetectOptions(const CommandLine & cli)
 PolypCadResult
 RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::string & task)
 {
-  // The tracer's defaults follow the scan's voxel size; only the integrator is chosen on the command line.
+  // The tracer's defaults follow the scan's voxel size; the integrator and the termination are chosen on the
+  // command line.
   const double diagonal =
     std::sqrt(image->GetSpacing()[0] * image->GetSpacing()[0] + image->GetSpacing()[1] * image->GetSpacing()[1] +
               image->GetSpacing()[2] * image->GetSpacing()[2]);
   settings.Parameters.Tracer = CurvatureLineTracerParameters::Defaults(diagonal);
   settings.Parameters.TracerDefaults = false;
   settings.Parameters.Tracer.Integrator = settings.Integrator;
+  settings.Parameters.Tracer.Termination = settings.Termination;
+  settings.Parameters.Tracer.ClosureDistance = settings.ClosureDistance;
+  settings.Parameters.Tracer.ClosureArcLength = settings.ClosureArcLength;
+  settings.Parameters.Tracer.MaximumStepsPerHalf = settings.MaximumStepsPerHalf;
   // The library's process object; its ITK progress events drive the bar.
   ProgressBar bar(task, settings.Quiet);
   auto        cad = itk::PolypCadFilter::New();
@@ -258,6 +284,12 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   p.Set("iso_hu", Number(parameters.IsoValue));
   p.Set("patch_radius_mm", Number(parameters.Tracer.PatchRadius));
   p.Set("integrator", JsonValue::MakeString(IntegratorTypeName(parameters.Tracer.Integrator)));
+  p.Set("termination", JsonValue::MakeString(TerminationRuleName(parameters.Tracer.Termination)));
+  p.Set("retrace_distance_mm", Number(parameters.Tracer.RetraceDistance));
+  p.Set("closure_distance_mm", Number(parameters.Tracer.ClosureDistance));
+  p.Set("closure_arc_length_mm", Number(parameters.Tracer.ClosureArcLength));
+  p.Set("maximum_steps_per_half", Number(parameters.Tracer.MaximumStepsPerHalf));
+  p.Set("hyperbolic_tolerance_per_mm", Number(parameters.HyperbolicTolerance));
   p.Set("interpolation", JsonValue::MakeString(InterpolationModeName(parameters.Interpolation)));
   p.Set("selected_streamlines_n", Number(parameters.NumberOfSelected));
   p.Set("minimum_hyperbolic_percentage", Number(parameters.MinimumHyperbolicPercentage));

@@ -26,13 +26,19 @@ namespace polypcad {
 struct DetectSettings
 {
   itk::LinesOfCurvature::PolypCadParameters Parameters;
-  itk::LinesOfCurvature::IntegratorType     Integrator{ itk::LinesOfCurvature::IntegratorType::Euler };
-  std::string                               ModelSource;
-  bool                                      Quiet{ false };
-  std::string                               Render{ "marks" }; ///< --render: none, marks or all
+  /** Tracer settings applied over the defaults for the scan's voxel size. */
+  itk::LinesOfCurvature::IntegratorType  Integrator{ itk::LinesOfCurvature::IntegratorType::Euler };
+  itk::LinesOfCurvature::TerminationRule Termination{ itk::LinesOfCurvature::TerminationRule::Paper };
+  double                                 ClosureDistance{ 1.0 };
+  double                                 ClosureArcLength{ 5.0 };
+  unsigned int                           MaximumStepsPerHalf{ 2000 };
+  std::string                            ModelSource;
+  bool                                   Quiet{ false };
+  std::string                            Render{ "marks" }; ///< --render: none, marks or all
 };
 
-/** --threads, --scoring, --model, --threshold, --sigma, --iso, --interpolation, --integrator, --quiet. */
+/** --threads, --scoring, --model, --threshold, --sigma, --iso, --interpolation, --integrator, --termination,
+ * --closure-distance, --closure-arc, --max-steps, --hyperbolic-tolerance, --quiet. */
 void
 AddDetectOptions(CommandLine & cli);
 DetectSettings

@@ -181,7 +181,7 @@ Polylines(const PatchView & view, int family, bool selected)
     {
       add(p);
     }
-    if (line.Closed && !line.Points.empty())
+    if (line.Loop && !line.Points.empty())
     {
       add(line.Points.front());
     }

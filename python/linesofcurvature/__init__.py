@@ -210,6 +210,10 @@ def streamlines(
     seeding="curvature",
     even_spacing=2.0,
     maximum_streamlines=1000,
+    termination="paper",
+    closure_distance=1.0,
+    closure_arc_length=5.0,
+    maximum_steps=2000,
     **geometry
 ):
     """Lines of curvature on the iso-surface in a patch about ``center`` (paper 4.2.2-4.2.3), seeded and
@@ -224,18 +228,24 @@ def streamlines(
     family : ``"max"`` (along e1), ``"min"`` (along e2) or ``"both"``
     integrator : ``"euler"`` (the paper), ``"rk2"``, ``"rk4"``;  interpolation : ``"linear"`` or ``"cubic"``
     seeding : ``"curvature"`` (the paper's d_s / d_v) or ``"even"`` (``even_spacing`` mm apart)
-    maximum_streamlines : bound per family (default 1000)
+    maximum_streamlines : bound per family (default 1000);  maximum_steps : bound per half-line (default 2000)
+    termination : ``"paper"`` (a line goes on past its own earlier points and ends where it retraces itself)
+        or ``"closure"`` (a line ends where it first comes back near itself)
+    closure_distance, closure_arc_length : a line is closed when two of its points lie closer than
+        ``closure_distance`` mm with at least ``closure_arc_length`` mm of line between them (paper 5.2)
 
     Returns
     -------
     :class:`StreamlineList` of dicts, in the order the tracer made them: ``points`` (n, 3) mm,
     ``normals`` (n, 3), ``k1``, ``k2`` (n,) 1/mm, ``family`` (``"max"``/``"min"``), ``closed`` (bool),
-    ``closure_gap`` (mm, -1 when open), ``length`` (mm), ``seed`` and ``seed_index``, ``backward_stop`` and
+    ``loop`` (bool: closed with its ends within the closure distance), ``closure_gap`` (mm, -1 when open), ``length`` (mm), ``seed`` and ``seed_index``, ``backward_stop`` and
     ``forward_stop`` (why each end ended: ``"left-patch"``, ``"too-close"``, ``"closed"``, ...).  A centre
     far from any surface gives an empty list whose ``summaries`` say why.
     """
     if int(maximum_streamlines) < 1:
         raise ValueError("maximum_streamlines: expected at least 1, got %r" % (maximum_streamlines,))
+    if int(maximum_steps) < 1:
+        raise ValueError("maximum_steps: expected at least 1, got %r" % (maximum_steps,))
     v = as_volume(volume, **geometry)
     out = _core.streamlines(
         *v._core_args(),
@@ -249,6 +259,10 @@ def streamlines(
         seeding,
         float(even_spacing),
         int(maximum_streamlines),
+        termination,
+        float(closure_distance),
+        float(closure_arc_length),
+        int(maximum_steps),
     )
     lines = StreamlineList(out["lines"])
     lines.summaries = out["summaries"]
@@ -263,10 +277,14 @@ def candidate_features(
     minimum_hyperbolic_percentage=50.0,
     closure_distance=1.0,
     closure_arc_length=5.0,
+    hyperbolic_tolerance=0.0,
 ):
     """Features of the lines of curvature about one candidate (paper 5): selection of the
     ``number_selected`` lines of ``family`` with the most hyperbolic points (each with at least
-    ``minimum_hyperbolic_percentage`` %), their winding angle, closure and mean radius.
+    ``minimum_hyperbolic_percentage`` %; a point is hyperbolic when k1 > ``hyperbolic_tolerance`` and
+    k2 < -``hyperbolic_tolerance``, 1/mm), their winding angle, closure and mean radius.  The winding angle sums
+    the turns along the points as traced; a line's closing segment (last point to first) is added only when the
+    line is closed and its ends lie closer than ``closure_distance``.
 
     ``lines`` are streamline dicts (as :func:`streamlines` returns them; ``points``, ``k1``, ``k2`` and
     ``family`` are required).  Returns a dict: every name of :data:`FEATURE_NAMES` (``winding_angle`` in
@@ -283,6 +301,7 @@ def candidate_features(
         float(minimum_hyperbolic_percentage),
         float(closure_distance),
         float(closure_arc_length),
+        float(hyperbolic_tolerance),
     )
 
 
@@ -348,6 +367,8 @@ def detect(
     iso=-650.0,
     interpolation="linear",
     integrator="euler",
+    termination="paper",
+    hyperbolic_tolerance=0.0,
     threads=0,
     model=None,
     series="",
@@ -360,7 +381,9 @@ def detect(
     ``source`` is a DICOM folder or volume file (``str`` or path-like), or a volume (Volume, itk.Image,
     array with geometry).  ``scoring`` ``"logistic"`` (built-in model, or ``model``: a JSON file) or
     ``"features"`` (the paper's winding angle and mean radius); ``threshold`` the mark threshold
-    (probability, default 0.5, or winding angle in rad, default 5.0).  ``threads`` 0 uses all cores; the
+    (probability, default 0.5, or winding angle in rad, default 5.0).  ``termination`` ``"paper"`` or
+    ``"closure"`` as for :func:`streamlines`; ``hyperbolic_tolerance`` as for :func:`candidate_features`.
+    ``threads`` 0 uses all cores; the
     result does not depend on it.
 
     Returns a dict: ``marks`` (list of ``id``, ``position`` (x, y, z) mm, ``diameter_mm``, ``score``),
@@ -374,7 +397,19 @@ def detect(
             model_text = f.read()
     if threads is None or int(threads) < 0:
         raise ValueError("threads: expected 0 (all cores) or a positive number")
-    options = (scoring, t, float(sigma), float(iso), interpolation, integrator, int(threads), model_text, bool(streamlines))
+    options = (
+        scoring,
+        t,
+        float(sigma),
+        float(iso),
+        interpolation,
+        integrator,
+        termination,
+        float(hyperbolic_tolerance),
+        int(threads),
+        model_text,
+        bool(streamlines),
+    )
     if isinstance(source, (str, bytes)) or hasattr(source, "__fspath__"):
         return _core.detect_path(_os.fsdecode(source), str(series), *options)
     v = as_volume(source, **geometry)

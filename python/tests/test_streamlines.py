@@ -86,10 +86,13 @@ class SameAsCommandLine(unittest.TestCase):
             np.testing.assert_allclose(line["k1"], 1.0 / 8.0, rtol=0.02)
             np.testing.assert_array_equal(line["points"][line["seed_index"]], line["seed"])
             seg = np.linalg.norm(np.diff(line["points"], axis=0), axis=1).sum()
-            if line["closed"]:
+            if line["loop"]:  # a closed line whose ends lie within the closure distance
                 seg += np.linalg.norm(line["points"][-1] - line["points"][0])
+                self.assertTrue(line["closed"])
             self.assertAlmostEqual(line["length"], seg, places=6)
-            self.assertIn(line["forward_stop"], ("left-patch", "too-close", "closed", "none", "stalled", "umbilic"))
+            self.assertIn(
+                line["forward_stop"], ("left-patch", "too-close", "closed", "retraced", "none", "stalled", "umbilic")
+            )
 
     def test_empty_result_says_why(self):
         lines = loc.streamlines(T.render_torus(), (0, 0, 12), radius=2, sigma=1.0, iso=-500.0, origin=T.ORIGIN)
@@ -120,9 +123,11 @@ class Features(unittest.TestCase):
         self.assertAlmostEqual(f["mean_radius_mm"], 5.0, places=9)
         self.assertAlmostEqual(f["hyperbolic_percentage"], 100.0)
         self.assertTrue(f["closed"])
-        # without a "length" the line's length is measured along its points (199 chords; the tracer's own
-        # length of a closed line includes the closing one)
-        self.assertAlmostEqual(f["arc_length_mm"], 199 * 2 * 5.0 * math.sin(math.pi / 200), places=6)
+        # the line's length is measured along its points; its ends lie one chord apart (closer than the closure
+        # distance), so it is a loop and the closing chord counts too: 200 chords
+        self.assertAlmostEqual(f["arc_length_mm"], 200 * 2 * 5.0 * math.sin(math.pi / 200), places=6)
+        self.assertEqual(f["selected_loops"], 1)
+        self.assertAlmostEqual(f["loop_gap_mm"], 2 * 5.0 * math.sin(math.pi / 200), places=9)
         self.assertTrue(set(loc.FEATURE_NAMES) <= set(f))
 
     def test_selection(self):

@@ -10,13 +10,14 @@ count() { # family, field: a number from the JSON summary in out.json
 }
 
 "$make" torus torus.nrrd && "$make" flat flat.nrrd
-"$cad" streamlines --image torus.nrrd --center 28,0,0 --iso -500 --surface mesh --nvv-radius 5 --csv lines.csv \
+"$cad" streamlines --image torus.nrrd --center 28,0,0 --radius 18 --iso -500 --surface mesh --nvv-radius 5 --csv lines.csv \
   --out lines.vtp > out.json
 check "mesh runs" $?
 check "json names the surface" "$(grep -q '^{"family":"both","surface":"mesh".*"seconds":' out.json; echo $?)"
 maxLines=$(count max streamlines) minLines=$(count min streamlines)
 maxPoints=$(count max points) minPoints=$(count min points)
 check "both families traced" "$([ "${maxLines:-0}" -gt 3 ] && [ "${minLines:-0}" -gt 3 ]; echo $?)"
+# The patch (18 mm) holds a whole cross-section circle (16 mm across) through the centre.
 check "cross-section circles close" "$([ "$(count max closed)" -ge 1 ]; echo $?)"
 check "csv has every point" "$([ "$(($(wc -l < lines.csv) - 1))" -eq $((maxPoints + minPoints)) ]; echo $?)"
 # Mesh points lie on the marching-cubes surface: within 0.05 mm of the true torus; k1 = 1/8 within 0.015.
