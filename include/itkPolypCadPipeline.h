@@ -66,6 +66,10 @@ struct LinesOfCurvature_EXPORT PolypCadParameters
   double        MaximumMeanRadius{ 10.0 }; ///< mm, Features mode
   LogisticModel Model;                     ///< Logistic mode; DefaultPolypModel() unless replaced
   double        ProbabilityThreshold{ 0.5 };
+  /** Also measure each candidate's features with its lines of maximum curvature traced under the other
+   * termination rule (PolypCadCandidate::ComparisonFeatures), to compare the rules in a study; the score and mark
+   * come from the rule in Tracer.  Default off. */
+  bool CompareTerminations{ false };
   /** Work units for the candidates (0: ITK's default, all cores). Results do not depend on it. */
   unsigned int Threads{ 0 };
 };
@@ -90,6 +94,9 @@ struct PolypCadCandidate
   double                  Score{ 0.0 };
   bool                    Mark{ false };
   std::vector<Streamline> Streamlines; ///< both families of the candidate's patch
+  /** With PolypCadParameters::CompareTerminations: the features under the other termination rule. */
+  bool                    HasComparison{ false };
+  PolypCandidateFeatures  ComparisonFeatures;
   StreamlineFamilySummary MaximumSummary;
   StreamlineFamilySummary MinimumSummary;
 };

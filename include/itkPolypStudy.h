@@ -69,6 +69,22 @@ struct StudyCandidate
   std::map<std::string, double> Features;                    ///< as CandidateFeatureValues names them
   double                        Score{ 0.0 };
   long                          Polyp{ -1 }; ///< index into the scan's truth polyps, -1 when false positive
+  /** The same features measured with lines traced under the comparison termination rule (empty when not
+   * measured). */
+  std::map<std::string, double> ComparisonFeatures;
+};
+
+/** The winding-angle figures of paper §6.1 for the lines of one termination rule, and how many selected lines
+ * were summed as loops (closed, ends within the closure distance) with the largest gap between ends so summed. */
+struct TerminationWindingReport
+{
+  std::string   Rule;
+  MedianIQR     True;
+  MedianIQR     False;
+  RankSumResult Wilcoxon;
+  double        Auc{ 0.0 }; ///< ROC AUC of the winding angle, true against false candidates
+  double        SelectedLoops{ 0.0 };
+  double        LargestLoopGap{ 0.0 }; ///< mm
 };
 
 /** The cohort figures of paper §6.1 and of today's CAD evaluation. */
@@ -91,11 +107,18 @@ struct StudyReport
   FrocPoint                     At3PerScan10;
   /** Candidate-level pre-detection sensitivity: polyps >= 6 mm with at least one candidate. */
   double PreDetectionSensitivity6{ 0.0 };
+  /** The §6.1 figures per termination rule: the rule the lines were traced with, then the comparison rule when
+   * every candidate has ComparisonFeatures. */
+  std::vector<TerminationWindingReport> Terminations;
 };
 
-/** Computes the report; `truths[s]` is scan s's truth. */
+/** Computes the report; `truths[s]` is scan s's truth.  `rule` names the termination rule of the candidates'
+ * features, `comparisonRule` that of their ComparisonFeatures (empty: none). */
 LinesOfCurvature_EXPORT StudyReport
-ComputeStudy(const std::vector<StudyCandidate> & candidates, const std::vector<ScanTruth> & truths);
+ComputeStudy(const std::vector<StudyCandidate> & candidates,
+             const std::vector<ScanTruth> &      truths,
+             const std::string &                 rule = "paper",
+             const std::string &                 comparisonRule = "");
 
 /** The FROC of one size limit: candidates on smaller polyps are neither found nor false. */
 LinesOfCurvature_EXPORT std::vector<FrocPoint>

@@ -152,6 +152,29 @@ InteriorIntensity(const IsoSurfaceEvaluator &   evaluator,
   f.InteriorMeanHU = sum / values.size();
   f.InteriorStdHU = std::sqrt(std::max(0.0, sum2 / values.size() - f.InteriorMeanHU * f.InteriorMeanHU));
 }
+/** The §5 features of a candidate's lines (PolypCandidateFeatureCalculator with the run's selection parameters and
+ * the tracer's closure thresholds). */
+PolypCandidateFeatures
+CandidateFeatures(const PolypCandidate &                candidate,
+                  const std::vector<Streamline> &       lines,
+                  const PolypCadParameters &            parameters,
+                  const CurvatureLineTracerParameters & tracing)
+{
+  auto set = StreamlineSet::New();
+  set->SetStreamlines(lines);
+  auto calculator = PolypCandidateFeatureCalculator::New();
+  calculator->SetStreamlineSet(set);
+  calculator->SetCandidateCenter(candidate.Center);
+  calculator->SetPreDetection(
+    candidate.MeanShapeIndex, candidate.MeanCurvedness, candidate.VolumeMM3, candidate.ExtentMM);
+  calculator->SetNumberOfSelected(parameters.NumberOfSelected);
+  calculator->SetMinimumHyperbolicPercentage(parameters.MinimumHyperbolicPercentage);
+  calculator->SetHyperbolicTolerance(parameters.HyperbolicTolerance);
+  calculator->SetClosureDistance(tracing.ClosureDistance);
+  calculator->SetClosureArcLength(tracing.ClosureArcLength);
+  calculator->Compute();
+  return calculator->GetFeatures();
+}
 } // namespace
 
 PolypCadResult
@@ -239,21 +262,20 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
       out.Streamlines = std::move(maximum.Streamlines);
       out.Streamlines.insert(out.Streamlines.end(), minimum.Streamlines.begin(), minimum.Streamlines.end());
 
-      auto set = StreamlineSet::New();
-      set->SetStreamlines(out.Streamlines);
-      auto calculator = PolypCandidateFeatureCalculator::New();
-      calculator->SetStreamlineSet(set);
-      calculator->SetCandidateCenter(out.Candidate.Center);
-      calculator->SetPreDetection(
-        out.Candidate.MeanShapeIndex, out.Candidate.MeanCurvedness, out.Candidate.VolumeMM3, out.Candidate.ExtentMM);
-      calculator->SetNumberOfSelected(parameters.NumberOfSelected);
-      calculator->SetMinimumHyperbolicPercentage(parameters.MinimumHyperbolicPercentage);
-      calculator->SetHyperbolicTolerance(parameters.HyperbolicTolerance);
-      calculator->SetClosureDistance(local.ClosureDistance);
-      calculator->SetClosureArcLength(local.ClosureArcLength);
-      calculator->Compute();
-      out.Features = calculator->GetFeatures();
+      out.Features = CandidateFeatures(out.Candidate, out.Streamlines, parameters, local);
       InteriorIntensity(evaluator, out.Candidate.Center, out.Features);
+      if (parameters.CompareTerminations)
+      {
+        CurvatureLineTracerParameters other = local;
+        other.Termination =
+          local.Termination == TerminationRule::Paper ? TerminationRule::Closure : TerminationRule::Paper;
+        const CurvatureLineTracer otherTracer(evaluator, other);
+        const auto lines = otherTracer.TraceFamily(StreamlineFamily::Maximum, { out.Candidate.Center }).Streamlines;
+        out.ComparisonFeatures = CandidateFeatures(out.Candidate, lines, parameters, other);
+        out.ComparisonFeatures.InteriorMeanHU = out.Features.InteriorMeanHU;
+        out.ComparisonFeatures.InteriorStdHU = out.Features.InteriorStdHU;
+        out.HasComparison = true;
+      }
 
       if (parameters.Scoring == ScoringMode::Features)
       {

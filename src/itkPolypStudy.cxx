@@ -12,6 +12,7 @@
 #include "itkPolypStudy.h"
 #include "itkMacro.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -164,8 +165,50 @@ StudyFroc(const std::vector<StudyCandidate> & candidates, const std::vector<Scan
   return FrocCurve(scored, counted);
 }
 
+namespace {
+/** The winding-angle figures of one set of features (the candidates' own, or their comparison features). */
+TerminationWindingReport
+WindingFigures(const std::vector<StudyCandidate> & candidates, const std::string & rule, bool comparison)
+{
+  TerminationWindingReport t;
+  t.Rule = rule;
+  std::vector<double> yes, no;
+  for (const auto & c : candidates)
+  {
+    const auto & f = comparison ? c.ComparisonFeatures : c.Features;
+    const auto   w = f.find("winding_angle");
+    if (w == f.end())
+    {
+      continue;
+    }
+    (c.Polyp >= 0 ? yes : no).push_back(w->second);
+    const auto loops = f.find("selected_loops");
+    const auto gap = f.find("loop_gap_mm");
+    if (loops != f.end())
+    {
+      t.SelectedLoops += loops->second;
+    }
+    if (gap != f.end())
+    {
+      t.LargestLoopGap = std::max(t.LargestLoopGap, gap->second);
+    }
+  }
+  t.True = ComputeMedianIQR(yes);
+  t.False = ComputeMedianIQR(no);
+  if (!yes.empty() && !no.empty())
+  {
+    t.Wilcoxon = WilcoxonRankSum(yes, no);
+    t.Auc = RocAuc(yes, no);
+  }
+  return t;
+}
+} // namespace
+
 StudyReport
-ComputeStudy(const std::vector<StudyCandidate> & candidates, const std::vector<ScanTruth> & truths)
+ComputeStudy(const std::vector<StudyCandidate> & candidates,
+             const std::vector<ScanTruth> &      truths,
+             const std::string &                 rule,
+             const std::string &                 comparisonRule)
 {
   StudyReport r;
   r.Scans = truths.size();
@@ -225,6 +268,15 @@ ComputeStudy(const std::vector<StudyCandidate> & candidates, const std::vector<S
   r.Froc10 = StudyFroc(candidates, truths, 10.0);
   r.At3PerScan6 = SensitivityAt(r.Froc6, 3.0);
   r.At3PerScan10 = SensitivityAt(r.Froc10, 3.0);
+  r.Terminations.push_back(WindingFigures(candidates, rule, false));
+  const bool compared = !comparisonRule.empty() && !candidates.empty() &&
+                        std::all_of(candidates.begin(), candidates.end(), [](const StudyCandidate & c) {
+                          return !c.ComparisonFeatures.empty();
+                        });
+  if (compared)
+  {
+    r.Terminations.push_back(WindingFigures(candidates, comparisonRule, true));
+  }
   return r;
 }
 
@@ -298,6 +350,20 @@ StudyReportJson(const StudyReport & r)
   j.Set("at_3_false_positives_per_scan", at3);
   j.Set("froc_6mm", Curve(r.Froc6));
   j.Set("froc_10mm", Curve(r.Froc10));
+  JsonValue rules = JsonValue::MakeArray();
+  for (const auto & t : r.Terminations)
+  {
+    JsonValue q = JsonValue::MakeObject();
+    q.Set("termination", JsonValue::MakeString(t.Rule));
+    q.Set("winding_true", Stats(t.True));
+    q.Set("winding_false", Stats(t.False));
+    q.Set("wilcoxon_p", Num(t.Wilcoxon.PValue));
+    q.Set("winding_auc", Num(t.Auc));
+    q.Set("selected_lines_summed_as_loops", Num(t.SelectedLoops));
+    q.Set("largest_gap_summed_as_loop_mm", Num(t.LargestLoopGap));
+    rules.Append(q);
+  }
+  j.Set("termination_rules", rules);
   JsonValue paper = JsonValue::MakeObject();
   paper.Set("scans", Num(5));
   paper.Set("candidates", Num(331));
@@ -312,7 +378,7 @@ StudyReportJson(const StudyReport & r)
 std::string
 StudyReportTable(const StudyReport & r)
 {
-  char               line[256];
+  char               line[512];
   std::ostringstream out;
   out << "                                   this cohort                 paper (Zhao et al. 2006, 6.1)\n";
   std::snprintf(line,
@@ -361,6 +427,25 @@ StudyReportTable(const StudyReport & r)
                 r.Polyps10,
                 r.At3PerScan10.FalsePositivesPerScan);
   out << line;
+  for (const auto & t : r.Terminations)
+  {
+    std::snprintf(line,
+                  sizeof(line),
+                  "%-8s termination: winding TP %.3f (%.3f-%.3f), FP %.3f (%.3f-%.3f), p %.3g, AUC %.3f; "
+                  "%.0f selected lines summed as loops, largest gap %.3f mm\n",
+                  t.Rule.c_str(),
+                  t.True.Median,
+                  t.True.Q1,
+                  t.True.Q3,
+                  t.False.Median,
+                  t.False.Q1,
+                  t.False.Q3,
+                  t.Wilcoxon.PValue,
+                  t.Auc,
+                  t.SelectedLoops,
+                  t.LargestLoopGap);
+    out << line;
+  }
   std::snprintf(line, sizeof(line), "score ROC AUC (candidates)            %.3f\n", r.ScoreAuc);
   out << line;
   for (const auto & f : r.FeatureAuc)

@@ -83,6 +83,7 @@ RunCompare(const std::vector<std::string> & arguments)
   cli.AddOption("sigma", "MM", "implicit surface: Gaussian scale of the derivatives", "2.0");
   cli.AddOption("iso", "HU", "iso-value of the surface", "-650");
   cli.AddOption("nvv-radius", "MM", "mesh surface: geodesic radius of the NVV neighbourhoods", "4");
+  AddTerminationOption(cli);
   cli.AddOption("out",
                 "PATCHES.csv",
                 "per patch and surface: id,x,y,z,surface,streamlines,points,closed,seconds,"
@@ -121,6 +122,7 @@ RunCompare(const std::vector<std::string> & arguments)
   const auto & sp = image->GetSpacing();
   auto tracing = CurvatureLineTracerParameters::Defaults(std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]));
   tracing.IsoValue = iso;
+  tracing.Termination = ReadTerminationOption(cli);
   NormalVectorVotingParameters nvv;
   nvv.GeodesicRadius = nvvRadius;
 
@@ -140,6 +142,7 @@ RunCompare(const std::vector<std::string> & arguments)
       c[a] = centre[a];
     }
     source->SetCenter(c);
+    source->SetTermination(tracing.Termination);
     source->SetRadius(radius);
     const auto start = Clock::now();
     source->Update();

@@ -116,12 +116,9 @@ AddDetectOptions(CommandLine & cli)
   cli.AddOption("iso", "HU", "iso-value of the colon wall", "-650");
   cli.AddOption("interpolation", "linear|cubic", "interpolation while tracing", "linear");
   cli.AddOption("integrator", "euler|rk2|rk4", "streamline integrator", "euler");
-  cli.AddOption("termination",
-                "paper|closure",
-                "how a line meets itself: goes on until it retraces itself (paper) or ends where it first closes",
-                "paper");
+  AddTerminationOption(cli);
   cli.AddOption("closure-distance", "MM", "a line is closed when two of its points come this close (§5.2)", "1.0");
-  cli.AddOption("closure-arc", "MM", "... with at least this much line between them", "5.0");
+  cli.AddOption("closure-arc", "MM", "... while at least this much line lies between those two points", "5.0");
   cli.AddOption("max-steps", "N", "integration steps per half-line at most", "2000");
   cli.AddOption("hyperbolic-tolerance",
                 "1/MM",
@@ -145,8 +142,7 @@ ReadDetectOptions(const CommandLine & cli)
   settings.Integrator = integrator == "rk4"   ? IntegratorType::RungeKutta4
                         : integrator == "rk2" ? IntegratorType::RungeKutta2
                                               : IntegratorType::Euler;
-  settings.Termination = cli.GetChoice("termination", { "paper", "closure" }) == "closure" ? TerminationRule::Closure
-                                                                                           : TerminationRule::Paper;
+  settings.Termination = ReadTerminationOption(cli);
   settings.ClosureDistance = cli.GetDouble("closure-distance", 0.0, 100.0);
   if (!(settings.ClosureDistance > 0.0))
   {

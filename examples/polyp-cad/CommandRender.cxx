@@ -42,6 +42,7 @@ RunRender(const std::vector<std::string> & arguments)
   cli.AddOption("sigma", "MM", "Gaussian scale of the derivatives", "2.0");
   cli.AddOption("iso", "HU", "iso-value of the surface", "-650");
   cli.AddOption("integrator", "euler|rk2|rk4", "integration scheme", "euler");
+  AddTerminationOption(cli);
   cli.AddOption("interpolation", "linear|cubic", "interpolation between voxels", "linear");
   cli.AddOption("surface", "SURFACE.vtp", "also write the patch's iso-surface as VTK XML polydata");
   cli.AddOption("lines", "LINES.vtp", "also write the drawn streamlines as VTK XML polydata");
@@ -59,6 +60,7 @@ RunRender(const std::vector<std::string> & arguments)
   const double      sigma = cli.GetDouble("sigma", 1e-3, 100.0);
   const double      iso = cli.GetDouble("iso");
   const auto        integrator = cli.GetChoice("integrator", { "euler", "rk2", "rk4" });
+  const auto        termination = ReadTerminationOption(cli);
   const auto        interpolation = cli.GetChoice("interpolation", { "linear", "cubic" });
   const auto        endsWith = [](const std::string & name, const std::string & suffix) {
     return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -85,6 +87,7 @@ RunRender(const std::vector<std::string> & arguments)
   source->SetFamilies(family == "both" || selected ? StreamlineFamilySelection::Both
                       : family == "max"            ? StreamlineFamilySelection::Maximum
                                                    : StreamlineFamilySelection::Minimum);
+  source->SetTermination(termination);
   source->SetIntegrator(integrator == "rk4"   ? IntegratorType::RungeKutta4
                         : integrator == "rk2" ? IntegratorType::RungeKutta2
                                               : IntegratorType::Euler);

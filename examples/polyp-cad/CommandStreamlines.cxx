@@ -38,6 +38,7 @@ RunStreamlines(const std::vector<std::string> & arguments)
   cli.AddOption("iso", "HU", "iso-value of the surface", "-650");
   cli.AddOption("family", "max|min|both", "which lines: along e1 (max), e2 (min) or both", "both");
   cli.AddOption("integrator", "euler|rk2|rk4", "integration scheme", "euler");
+  AddTerminationOption(cli);
   cli.AddOption("interpolation", "linear|cubic", "interpolation between voxels", "linear");
   cli.AddOption("spacing",
                 "curvature|even[:MM]",
@@ -62,6 +63,7 @@ RunStreamlines(const std::vector<std::string> & arguments)
   const double iso = cli.GetDouble("iso");
   const auto   family = cli.GetChoice("family", { "max", "min", "both" });
   const auto   integrator = cli.GetChoice("integrator", { "euler", "rk2", "rk4" });
+  const auto   termination = ReadTerminationOption(cli);
   const auto   interpolation = cli.GetChoice("interpolation", { "linear", "cubic" });
   const auto   spacing = cli.Get("spacing");
   const auto   surface = cli.GetChoice("surface", { "implicit", "mesh" });
@@ -121,6 +123,7 @@ RunStreamlines(const std::vector<std::string> & arguments)
   source->SetInterpolation(interpolation == "cubic" ? InterpolationMode::Cubic : InterpolationMode::Linear);
   source->SetSeeding(even ? SeedingMode::EvenlySpaced : SeedingMode::CurvatureControlled);
   source->SetEvenSpacing(evenSpacing);
+  source->SetTermination(termination);
   SourceType::PointType c;
   for (unsigned int a = 0; a < 3; ++a)
   {
@@ -138,6 +141,7 @@ RunStreamlines(const std::vector<std::string> & arguments)
     tracing.IsoValue = iso;
     tracing.Seeding = even ? SeedingMode::EvenlySpaced : SeedingMode::CurvatureControlled;
     tracing.EvenSpacing = evenSpacing;
+    tracing.Termination = termination;
     NormalVectorVotingParameters nvv;
     nvv.GeodesicRadius = nvvRadius;
     std::vector<StreamlineFamily> families;

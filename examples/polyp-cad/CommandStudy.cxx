@@ -103,16 +103,34 @@ ReadDetectCandidates(const std::string & file, std::size_t scan, const ScanTruth
   return out;
 }
 
+/** The features compared across termination rules in the labelled CSV (prefixed with the comparison rule's name). */
+const std::vector<std::string> &
+ComparedFeatureNames()
+{
+  static const std::vector<std::string> names = { "winding_angle", "mean_radius_mm", "hyperbolic_percentage",
+                                                  "closed",        "selected_loops", "loop_gap_mm" };
+  return names;
+}
+
 std::string
 LabelledCsv(const std::vector<StudyCandidate> & candidates,
             const std::vector<CohortScan> &     scans,
-            const std::vector<ScanTruth> &      truths)
+            const std::vector<ScanTruth> &      truths,
+            const std::string &                 comparisonRule)
 {
+  const bool compared = !comparisonRule.empty() && !candidates.empty() &&
+                        std::all_of(candidates.begin(), candidates.end(), [](const StudyCandidate & c) {
+                          return !c.ComparisonFeatures.empty();
+                        });
   std::ostringstream out;
   out << "scan,x,y,z";
   for (const auto & name : CandidateFeatureNames())
   {
     out << "," << name;
+  }
+  for (const auto & name : compared ? ComparedFeatureNames() : std::vector<std::string>{})
+  {
+    out << "," << comparisonRule << "_" << name;
   }
   out << ",score,polyp,polyp_shape,polyp_diameter_mm,label\n";
   for (const auto & c : candidates)
@@ -122,6 +140,10 @@ LabelledCsv(const std::vector<StudyCandidate> & candidates,
     {
       const auto f = c.Features.find(name);
       out << "," << (f == c.Features.end() ? 0.0 : f->second);
+    }
+    for (const auto & name : compared ? ComparedFeatureNames() : std::vector<std::string>{})
+    {
+      out << "," << c.ComparisonFeatures.at(name);
     }
     // The matched polyp as truth.json names it (its id), or -1 for a false positive.
     out << "," << c.Score;
@@ -163,7 +185,9 @@ RunStudy(const std::vector<std::string> & arguments)
     "volume.nrrd) is one scan. Runs detect on each (or reads <scan>/detect/candidates.csv when present),\n"
     "labels candidates (centre within the polyp's diameter of its centre), and writes the winding-angle\n"
     "medians and IQR of true and false positives with the Wilcoxon rank-sum test (paper 6.1), ROC AUC per\n"
-    "feature and FROC curves for polyps >= 6 mm and >= 10 mm. With --cross-validate the logistic score is\n"
+    "feature and FROC curves for polyps >= 6 mm and >= 10 mm. Scans that detect runs on are measured under\n"
+    "both termination rules (--termination chooses the one that scores), and the winding figures of each are\n"
+    "reported. With --cross-validate the logistic score is\n"
     "replaced by out-of-fold predictions (folds by scan); --train-model writes a model fitted on all scans.");
   cli.AddOption("cohort", "DIR", "cohort folder");
   cli.AddOption("out", "OUTDIR", "output folder (appears whole when the study succeeds)");
@@ -182,6 +206,11 @@ RunStudy(const std::vector<std::string> & arguments)
   const std::string outDir = cli.Require("out");
   DetectSettings    settings = ReadDetectOptions(cli);
   ApplyMemoryOption(cli);
+  // Scans that detect runs on are measured under both termination rules (the §6.1 table of each).
+  settings.Parameters.CompareTerminations = true;
+  const std::string rule = TerminationRuleName(settings.Termination);
+  const std::string comparisonRule = TerminationRuleName(
+    settings.Termination == TerminationRule::Paper ? TerminationRule::Closure : TerminationRule::Paper);
   const auto scans = ListCohort(cohort);
   const long folds = cli.GetInteger("folds", 2, 100);
 
@@ -224,6 +253,10 @@ RunStudy(const std::vector<std::string> & arguments)
       StudyCandidate sc;
       sc.Scan = s;
       sc.Features = CandidateFeatureValues(c.Features);
+      if (c.HasComparison)
+      {
+        sc.ComparisonFeatures = CandidateFeatureValues(c.ComparisonFeatures);
+      }
       sc.Score = c.Score;
       sc.Centre = c.Candidate.Center;
       sc.Polyp = MatchPolyp(c.Candidate.Center, truths.back());
@@ -261,14 +294,14 @@ RunStudy(const std::vector<std::string> & arguments)
     WriteTextFileAtomically(cli.Get("train-model"), model.ToJson().Write());
   }
 
-  const StudyReport report = ComputeStudy(candidates, truths);
+  const StudyReport report = ComputeStudy(candidates, truths, rule, comparisonRule);
   JsonValue         json = StudyReportJson(report);
   json.Set("scoring",
            JsonValue::MakeString(cli.Has("cross-validate") ? "logistic, cross-validated by scan"
                                                            : ScoringModeName(settings.Parameters.Scoring)));
   WriteTextFileAtomically(folder.File("study.json"), json.Write());
   WriteTextFileAtomically(folder.File("table.txt"), StudyReportTable(report));
-  WriteTextFileAtomically(folder.File("candidates.csv"), LabelledCsv(candidates, scans, truths));
+  WriteTextFileAtomically(folder.File("candidates.csv"), LabelledCsv(candidates, scans, truths, comparisonRule));
   WriteTextFileAtomically(folder.File("froc_6mm.csv"), FrocCsv(report.Froc6));
   WriteTextFileAtomically(folder.File("froc_10mm.csv"), FrocCsv(report.Froc10));
   if (settings.Render != "none")

@@ -14,6 +14,7 @@
 
 #include "CommandLine.h"
 #include "itkCTVolumeReader.h"
+#include "itkCurvatureLineTracer.h"
 
 #include <string>
 #include <vector>
@@ -61,6 +62,12 @@ void
 AddMemoryOption(CommandLine & cli);
 void
 ApplyMemoryOption(const CommandLine & cli);
+/** Declares --termination paper|closure (how a line of curvature treats its own earlier points); the reader
+ * gives the choice. */
+void
+AddTerminationOption(CommandLine & cli);
+itk::LinesOfCurvature::TerminationRule
+ReadTerminationOption(const CommandLine & cli);
 /** Reads the volume named by --image or --dicom (exactly one of them); decisions go to stderr. */
 itk::LinesOfCurvature::CTImageType::Pointer
 ReadVolume(const CommandLine & cli);

@@ -52,6 +52,23 @@ ApplyMemoryOption(const CommandLine & cli)
   }
 }
 
+void
+AddTerminationOption(CommandLine & cli)
+{
+  cli.AddOption("termination",
+                "paper|closure",
+                "how a line meets itself: goes on until it retraces itself (paper) or ends where it first closes",
+                "paper");
+}
+
+itk::LinesOfCurvature::TerminationRule
+ReadTerminationOption(const CommandLine & cli)
+{
+  return cli.GetChoice("termination", { "paper", "closure" }) == "closure"
+           ? itk::LinesOfCurvature::TerminationRule::Closure
+           : itk::LinesOfCurvature::TerminationRule::Paper;
+}
+
 itk::LinesOfCurvature::CTImageType::Pointer
 ReadVolume(const CommandLine & cli)
 {

@@ -41,6 +41,15 @@ expect_error "missing parent folder" 1 "parent folder" "$cad" detect --image sca
 echo '{"type": "logistic", "features": ["nope"], "mean": [0], "scale": [1], "weights": [1], "bias": 0}' > model.json
 expect_error "model with an unknown feature" 1 "unknown feature" "$cad" detect --image scanB/volume.nrrd --out bad3 --model model.json --quiet
 expect_error "bad scoring" 2 "logistic|features" "$cad" detect --image scanB/volume.nrrd --out bad4 --scoring votes
+expect_error "bad termination" 2 "paper|closure" "$cad" detect --image scanB/volume.nrrd --out bad4 --termination never
+expect_error "negative closure distance" 2 "closure-distance" "$cad" detect --image scanB/volume.nrrd --out bad4 \
+  --closure-distance -1
+expect_error "zero closure distance" 2 "closure-distance must be > 0" "$cad" detect --image scanB/volume.nrrd \
+  --out bad4 --closure-distance 0
+expect_error "zero max steps" 2 "max-steps" "$cad" detect --image scanB/volume.nrrd --out bad4 --max-steps 0
+expect_error "negative hyperbolic tolerance" 2 "hyperbolic-tolerance" "$cad" detect --image scanB/volume.nrrd \
+  --out bad4 --hyperbolic-tolerance -0.01
+check "no folder after the usage errors" "$([ ! -e bad4 ]; echo $?)"
 
 # Study on a cohort of the two scans (A read from its detect folder, B run).
 mkdir -p cohort && mv scanA scanB cohort/ && cp -r detA1 cohort/scanA/detect
@@ -49,6 +58,17 @@ json study/study.json "d['scans'] == 2 and d['candidates'] > 0 and 'froc_6mm' in
 check "study.json" $?
 [ -s study/detect/scanB/marks.json ] && [ ! -e study/detect/scanA ]; check "detect run for B only" $?
 grep -q "winding angle, true positives" table.txt; check "table printed" $?
+json study/study.json "[t['termination'] for t in d['termination_rules']] == ['paper']"
+check "a cohort partly read from detect folders is reported under its own rule only" $?
+# Run on every scan, the study measures both termination rules; no selected line is summed as a loop across a gap
+# wider than the closure distance (1 mm).
+"$cad" study --cohort cohort --out study2 --rerun --quiet --render none > table2.txt; check "study --rerun runs" $?
+json study2/study.json "[t['termination'] for t in d['termination_rules']] == ['paper', 'closure'] and all(
+  t['largest_gap_summed_as_loop_mm'] < 1.0 and t['winding_true']['n'] + t['winding_false']['n'] == d['candidates']
+  for t in d['termination_rules'])"
+check "study.json: both termination rules, no loop summed across a gap" $?
+grep -q "^closure  termination: winding TP" table2.txt && head -1 study2/candidates.csv | grep -q ",closure_winding_angle,"
+check "table and labelled candidates carry the closure rule beside the paper's" $?
 # The labelled candidates: every scan's centres as its detect run wrote them (read or run), and the truth's
 # polyp ids, shapes and diameters on the true ones.
 python3 - << 'PY'
