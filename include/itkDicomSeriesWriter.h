@@ -49,9 +49,10 @@ struct DicomSeriesOptions
  * SpacingBetweenSlices, RescaleSlope / RescaleIntercept / RescaleType HU, InstanceNumber,
  * SliceLocation.  HU are rounded to integers and clamped to what 16 bits hold.
  *
- * The series is written into a temporary folder beside `folder` and renamed into place when complete;
- * an existing folder of that name is replaced.  Throws itk::ExceptionObject (one line) on failure, leaving
- * no partial folder behind.  Returns the series instance UID written. */
+ * The series is written into a temporary folder beside `folder` and renamed into place when complete
+ * (AtomicOutputFolder, without a manifest); an existing folder must be empty and is kept (the files move
+ * into it), one that holds anything is refused: nothing is ever replaced.  Throws itk::ExceptionObject
+ * (one line) on failure, leaving no partial folder behind.  Returns the series instance UID written. */
 LinesOfCurvature_EXPORT std::string
 WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const DicomSeriesOptions & options = {});
 

@@ -13,6 +13,7 @@
 #define itkLinesOfCurvatureIO_h
 
 #include "LinesOfCurvatureExport.h"
+#include "itkOutputFolderPolicy.h"
 
 #include <array>
 #include <string>
@@ -85,15 +86,20 @@ private:
 };
 
 /** \class AtomicOutputFolder
- * \brief An output folder that appears whole or not at all: files are written into a temporary folder
- * beside the target (".<name>.tmp.<pid>"), and Commit() moves it into place, replacing an existing target
- * only then.  The destructor removes an uncommitted temporary folder (an interrupted or failed run leaves
- * the old result, or nothing). */
+ * \brief An output folder that appears whole or not at all, and never costs a file the program did not
+ * write: files are written into a temporary folder beside the target (".<name>.tmp.<pid>"), and Commit()
+ * puts them in place.  An absent target is the temporary folder renamed; an existing one is kept and only
+ * the entries its manifest lists are replaced (CommitOutputFolder, itkOutputFolderPolicy.h).  The
+ * constructor applies the output-folder policy (CheckOutputFolder: a folder holding other files, or the
+ * result of another input, is refused unless options.Force) and removes the temporaries of `target` left
+ * by processes that are gone (noted on options.Log).  The destructor removes an uncommitted temporary
+ * folder (an interrupted or failed run leaves the old result, or nothing). */
 class LinesOfCurvature_EXPORT AtomicOutputFolder
 {
 public:
-  /** Creates the temporary folder; throws when the parent folder does not exist or is not writable. */
-  explicit AtomicOutputFolder(std::string target);
+  /** Throws itk::ExceptionObject (one line) when the policy refuses the target, the parent folder does
+   * not exist or the temporary folder cannot be made. */
+  explicit AtomicOutputFolder(std::string target, OutputFolderOptions options = {});
   ~AtomicOutputFolder();
   AtomicOutputFolder(const AtomicOutputFolder &) = delete;
   AtomicOutputFolder &
@@ -110,14 +116,17 @@ public:
   {
     return m_Temporary + "/" + name;
   }
-  /** Moves the folder into place (an existing target is replaced); throws when that fails. */
+  /** Puts the result in place (with its manifest unless options.WriteManifest is off); throws when the
+   * policy now refuses the target (it changed during the run) or a move fails, leaving it as it was. */
   void
   Commit();
 
 private:
-  std::string m_Target;
-  std::string m_Temporary;
-  bool        m_Committed{ false };
+  std::string         m_Name; ///< the target as given, for messages
+  std::string         m_Target;
+  std::string         m_Temporary;
+  OutputFolderOptions m_Options;
+  bool                m_Committed{ false };
 };
 
 /** \class OutputWriteScope
@@ -146,6 +155,12 @@ public:
  * were removed. */
 LinesOfCurvature_EXPORT std::size_t
                         RemoveUncommittedOutputs();
+
+/** Marks `fileName` as a file that must not exist when an AtomicFileWriter commits onto it: the commit then
+ * never replaces a file (it fails instead), so a file of that name made during the run (by another run, or
+ * a user) is kept.  For single-file outputs that CheckOutputFile found absent. */
+LinesOfCurvature_EXPORT void
+ExpectNewOutputFile(const std::string & fileName);
 
 /** Writes `contents` to `fileName` through an AtomicFileWriter. */
 LinesOfCurvature_EXPORT void

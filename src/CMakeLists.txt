@@ -4,6 +4,7 @@ set(LinesOfCurvature_SRCS
   itkIsoSurfaceEvaluator.cxx
   itkNarrowBandVoxels.cxx
   itkLinesOfCurvatureIO.cxx
+  itkOutputFolderPolicy.cxx
   itkMemoryBudget.cxx
   itkDicomFileCheck.cxx
   itkIsolatedProcess.cxx

@@ -125,13 +125,16 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
   DictionaryArray                 pointers;
   std::vector<std::string>        names;
   // The parent folders are made first; the series itself goes through an AtomicOutputFolder, so that an
-  // interrupt (polyp-cad's handler) or a failure removes the unfinished folder.
+  // interrupt (polyp-cad's handler) or a failure removes the unfinished folder.  A series folder carries no
+  // manifest (a reader would meet it as a file that is not DICOM): an existing folder must be empty.
   const std::string parent = itksys::SystemTools::GetParentDirectory(folder);
   if (!parent.empty() && !itksys::SystemTools::FileIsDirectory(parent) && !itksys::SystemTools::MakeDirectory(parent))
   {
     itkGenericExceptionMacro(<< folder << ": cannot create the parent folder " << parent);
   }
-  AtomicOutputFolder temporary(folder);
+  OutputFolderOptions seriesFolder;
+  seriesFolder.WriteManifest = false;
+  AtomicOutputFolder temporary(folder, seriesFolder);
   const std::string orientation = Format("%.6f\\%.6f\\%.6f", direction(0, 0), direction(1, 0), direction(2, 0)) + "\\" +
                                   Format("%.6f\\%.6f\\%.6f", direction(0, 1), direction(1, 1), direction(2, 1));
   for (unsigned int k = 0; k < size[2]; ++k)

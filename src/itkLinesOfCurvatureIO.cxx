@@ -25,6 +25,7 @@
 #include <set>
 #include <sstream>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace itk {
@@ -36,6 +37,7 @@ struct TemporaryRegistry
 {
   std::mutex            Mutex;
   std::set<std::string> Paths;
+  std::set<std::string> NewFiles; ///< ExpectNewOutputFile, as absolute lexically normal paths
   bool                  Closed{ false };
 };
 TemporaryRegistry &
@@ -50,6 +52,13 @@ WriteGate()
 {
   static auto * gate = new std::shared_mutex; // never destroyed: usable until _exit
   return *gate;
+}
+std::string
+AbsoluteName(const std::string & path)
+{
+  std::error_code error;
+  const auto      absolute = std::filesystem::absolute(path, error);
+  return (error ? std::filesystem::path(path) : absolute).lexically_normal().string();
 }
 void
 Register(const std::string & path)
@@ -271,44 +280,64 @@ AtomicFileWriter::Commit()
   {
     itkGenericExceptionMacro(<< m_Target << ": not written (the program is being stopped)");
   }
-  if (std::rename(m_Temporary.c_str(), m_Target.c_str()) != 0)
+  const bool mustBeNew = !registry.NewFiles.empty() && registry.NewFiles.count(AbsoluteName(m_Target));
+  int        failure = 0;
+  if (mustBeNew)
   {
-    const std::string reason = std::strerror(errno);
+    if (::renameat2(AT_FDCWD, m_Temporary.c_str(), AT_FDCWD, m_Target.c_str(), RENAME_NOREPLACE) != 0)
+    {
+      failure = errno;
+      if (failure == EINVAL || failure == ENOSYS) // a file system without it: check, then rename
+      {
+        std::error_code error;
+        failure = std::filesystem::exists(std::filesystem::symlink_status(m_Target, error)) ? EEXIST
+                  : std::rename(m_Temporary.c_str(), m_Target.c_str()) != 0                 ? errno
+                                                                                            : 0;
+      }
+    }
+  }
+  else if (std::rename(m_Temporary.c_str(), m_Target.c_str()) != 0)
+  {
+    failure = errno;
+  }
+  if (failure != 0)
+  {
     std::remove(m_Temporary.c_str());
     m_Committed = true;
     registry.Paths.erase(m_Temporary);
-    itkGenericExceptionMacro(<< m_Target << ": cannot write (" << reason << ")");
+    if (failure == EEXIST)
+    {
+      itkGenericExceptionMacro(<< m_Target << ": a file of that name appeared while the program ran; not replaced");
+    }
+    itkGenericExceptionMacro(<< m_Target << ": cannot write (" << std::strerror(failure) << ")");
   }
   m_Committed = true;
   registry.Paths.erase(m_Temporary);
 }
 
-AtomicOutputFolder::AtomicOutputFolder(std::string target)
-    : m_Target(std::move(target))
+AtomicOutputFolder::AtomicOutputFolder(std::string target, OutputFolderOptions options)
+    : m_Name(std::move(target))
+    , m_Options(std::move(options))
 {
   namespace fs = std::filesystem;
-  while (m_Target.size() > 1 && m_Target.back() == '/')
+  while (m_Name.size() > 1 && m_Name.back() == '/')
   {
-    m_Target.pop_back();
+    m_Name.pop_back();
   }
-  const fs::path  path(m_Target);
-  const fs::path  parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  CheckOutputFolder(m_Name, m_Options);
+  m_Target = CanonicalPath(m_Name);
+  const fs::path path(m_Target);
+  // Named as the user named the target where that names the same place (not through a final link).
+  RemoveStaleTemporaries(
+    fs::path(m_Name).filename() == path.filename() ? m_Name : m_Target, m_Options.Log, m_Options.LogPrefix);
   std::error_code error;
-  if (!fs::is_directory(parent, error))
-  {
-    itkGenericExceptionMacro(<< m_Target << ": the parent folder " << parent.string() << " does not exist");
-  }
-  if (fs::exists(path, error) && !fs::is_directory(path, error))
-  {
-    itkGenericExceptionMacro(<< m_Target << ": exists and is not a folder");
-  }
-  m_Temporary = (parent / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
+  m_Temporary = (path.parent_path() / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
   fs::remove_all(m_Temporary, error);
   Register(m_Temporary);
   if (!fs::create_directory(m_Temporary, error))
   {
     Unregister(m_Temporary);
-    itkGenericExceptionMacro(<< m_Target << ": cannot create a folder beside it (" << error.message() << ")");
+    itkGenericExceptionMacro(<< m_Name << ": cannot create a folder beside it (" << error.message() << ")");
   }
 }
 
@@ -325,41 +354,15 @@ AtomicOutputFolder::~AtomicOutputFolder()
 void
 AtomicOutputFolder::Commit()
 {
-  namespace fs = std::filesystem;
   auto &                      registry = Temporaries();
   std::lock_guard<std::mutex> lock(registry.Mutex);
   if (registry.Closed)
   {
-    itkGenericExceptionMacro(<< m_Target << ": not written (the program is being stopped)");
+    itkGenericExceptionMacro(<< m_Name << ": not written (the program is being stopped)");
   }
-  std::error_code error;
-  std::string     old;
-  if (fs::exists(m_Target, error))
-  {
-    old = m_Temporary + ".old";
-    fs::remove_all(old, error);
-    fs::rename(m_Target, old, error);
-    if (error)
-    {
-      itkGenericExceptionMacro(<< m_Target << ": cannot replace the existing folder (" << error.message() << ")");
-    }
-  }
-  fs::rename(m_Temporary, m_Target, error);
-  if (error)
-  {
-    if (!old.empty())
-    {
-      std::error_code restore;
-      fs::rename(old, m_Target, restore);
-    }
-    itkGenericExceptionMacro(<< m_Target << ": cannot move the result into place (" << error.message() << ")");
-  }
+  CommitOutputFolder(m_Temporary, m_Target, m_Name, m_Options);
   m_Committed = true;
   registry.Paths.erase(m_Temporary);
-  if (!old.empty())
-  {
-    fs::remove_all(old, error);
-  }
 }
 
 OutputWriteScope::OutputWriteScope()
@@ -402,6 +405,14 @@ RemoveUncommittedOutputs()
   }
   registry.Paths.clear();
   return removed;
+}
+
+void
+ExpectNewOutputFile(const std::string & fileName)
+{
+  auto &                      registry = Temporaries();
+  std::lock_guard<std::mutex> lock(registry.Mutex);
+  registry.NewFiles.insert(AbsoluteName(fileName));
 }
 
 void

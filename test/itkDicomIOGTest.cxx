@@ -284,12 +284,14 @@ TEST(DicomIO, RoundTripKeepsVoxelsSpacingOriginAndDirection)
   itk::ExposeMetaData<std::string>(io2->GetMetaDataDictionary(), "0008|0018", sop2);
   EXPECT_NE(sop2, tag("0008|0018"));
 
-  // Writing again replaces the folder and leaves no temporary behind.
-  WriteCTDicomSeries(image, folder);
-  EXPECT_EQ(Files(folder).size(), 12u);
+  // Writing again into the folder is refused (a series folder carries no manifest, so nothing in it is ever
+  // replaced): the series stays as it was, and no temporary is left behind.
+  const auto before = Files(folder);
+  EXPECT_THROW(WriteCTDicomSeries(image, folder), itk::ExceptionObject);
+  EXPECT_EQ(Files(folder), before);
   for (const auto & f : Files(itksys::SystemTools::GetFilenamePath(folder)))
   {
-    EXPECT_FALSE(Contains(f, ".tmp-")) << f;
+    EXPECT_FALSE(Contains(f, ".tmp.")) << f;
   }
 }
 

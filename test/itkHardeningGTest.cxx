@@ -10,8 +10,9 @@
  *
  *=========================================================================*/
 // Hardening (issue 9): the memory budget and its checks in the reader, the removal of unfinished outputs
-// on an interrupt, the bound on the projection march, the DICOM checks and the child process GDCM reads
-// in, and a truth.json defect found by fuzzing.
+// on an interrupt, the output policy (manifests, foreign files, stale temporaries), the bound on the
+// projection march, the DICOM checks and the child process GDCM reads in, and a truth.json defect found by
+// fuzzing.
 #include "itkCTVolumeReader.h"
 #include "itkDicomFileCheck.h"
 #include "itkDicomSeriesWriter.h"
@@ -21,6 +22,7 @@
 #include "itkIsolatedProcess.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkMemoryBudget.h"
+#include "itkOutputFolderPolicy.h"
 #include "itkPolypStudy.h"
 #include "itk_zlib.h"
 
@@ -41,6 +43,7 @@
 #include <thread>
 #include <vector>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 using namespace itk::LinesOfCurvature;
@@ -535,4 +538,288 @@ TEST(TruthJson, PolypIdMustBeAWholeNumberALongHolds)
   {
     EXPECT_THROW(truth(bad), itk::ExceptionObject) << bad;
   }
+}
+
+namespace {
+std::string
+Slurp(const fs::path & file)
+{
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+void
+Put(const fs::path & file, const std::string & text)
+{
+  fs::create_directories(file.parent_path());
+  std::ofstream(file, std::ios::binary) << text;
+}
+/** The id of a process that has just ended (reaped, so kill(pid, 0) fails with ESRCH). */
+long
+DeadProcessId()
+{
+  const pid_t child = ::fork();
+  if (child == 0)
+  {
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return static_cast<long>(child);
+}
+/** A result folder written through AtomicOutputFolder: `files` (name, text) under `options`. */
+void
+WriteResult(const fs::path &                                         folder,
+            const std::vector<std::pair<std::string, std::string>> & files,
+            const OutputFolderOptions &                              options)
+{
+  AtomicOutputFolder out(folder.string(), options);
+  for (const auto & [name, text] : files)
+  {
+    Put(out.File(name), text);
+  }
+  out.Commit();
+}
+OutputFolderOptions
+DetectOn(const std::string & series, bool force = false)
+{
+  OutputFolderOptions options;
+  options.Record.Command = "detect";
+  options.Record.SeriesInstanceUID = series;
+  options.Force = force;
+  return options;
+}
+} // namespace
+
+TEST(OutputPolicy, TemporaryNamesAreExactlyTheModulesOwn)
+{
+  long pid = 0;
+  for (const char * name : { ".out.tmp.123", ".out.tmp.123.4", ".out.tmp.123.old", ".out.tmp.123.removing" })
+  {
+    EXPECT_TRUE(ParseTemporaryName(name, "out", pid)) << name;
+    EXPECT_EQ(pid, 123) << name;
+  }
+  for (const char * name : { ".out.tmp.",
+                             ".out.tmp.0",
+                             ".out.tmp.012",
+                             ".out.tmp.12a",
+                             ".out.tmp.123.bak",
+                             ".out.tmp.123.",
+                             ".outx.tmp.123",
+                             "out.tmp.123",
+                             ".out.tmp.99999999999",
+                             ".x.tmp.5" })
+  {
+    EXPECT_FALSE(ParseTemporaryName(name, "out", pid)) << name;
+  }
+  EXPECT_TRUE(ProcessIsAlive(::getpid()));
+  EXPECT_FALSE(ProcessIsAlive(DeadProcessId()));
+  EXPECT_FALSE(ProcessIsAlive(0));
+}
+
+TEST(OutputPolicy, StaleTemporariesOfDeadProcessesGoOthersStay)
+{
+  const fs::path    dir = Scratch("stale");
+  const std::string dead = std::to_string(DeadProcessId());
+  const std::string alive = std::to_string(::getpid());
+  Put(dir / (".r.tmp." + dead) / "candidates.csv", "half");
+  Put(dir / (".r.tmp." + dead + ".7"), "half");
+  Put(dir / (".r.tmp." + alive) / "x", "mine");
+  Put(dir / (".r.tmp." + dead + ".bak"), "not ours");
+  Put(dir / (".other.tmp." + dead), "another target's");
+  std::ostringstream log;
+  const auto         removed = RemoveStaleTemporaries((dir / "r").string(), &log, "test: ");
+  EXPECT_EQ(removed.size(), 2u);
+  EXPECT_FALSE(fs::exists(dir / (".r.tmp." + dead)));
+  EXPECT_FALSE(fs::exists(dir / (".r.tmp." + dead + ".7")));
+  EXPECT_TRUE(fs::exists(dir / (".r.tmp." + alive) / "x"));
+  EXPECT_TRUE(fs::exists(dir / (".r.tmp." + dead + ".bak")));
+  EXPECT_TRUE(fs::exists(dir / (".other.tmp." + dead)));
+  const std::string notes = log.str();
+  EXPECT_EQ(std::count(notes.begin(), notes.end(), '\n'), 2) << notes;
+  EXPECT_NE(notes.find("test: removed "), std::string::npos) << notes;
+  fs::remove_all(dir);
+}
+
+TEST(OutputPolicy, PathsAreComparedByTheirRealNames)
+{
+  const fs::path dir = Scratch("paths");
+  fs::create_directories(dir / "in" / "series");
+  Put(dir / "in" / "series" / "IM00001.dcm", "x");
+  fs::create_directory_symlink(dir / "in", dir / "link");
+  const std::string in = (dir / "in").string();
+  EXPECT_EQ(ComparePaths(in, in + "/"), PathOverlap::Same);
+  EXPECT_EQ(ComparePaths((dir / "link").string(), in), PathOverlap::Same);
+  EXPECT_EQ(ComparePaths((dir / "in" / "." / "series" / "..").string(), in), PathOverlap::Same);
+  EXPECT_EQ(ComparePaths((dir / "in" / "series" / "new" / "out").string(), in), PathOverlap::Inside);
+  EXPECT_EQ(ComparePaths((dir / "link" / "out").string(), in), PathOverlap::Inside);
+  EXPECT_EQ(ComparePaths(dir.string(), (dir / "in" / "series" / "IM00001.dcm").string()), PathOverlap::Contains);
+  EXPECT_EQ(ComparePaths((dir / "in2").string(), in), PathOverlap::Apart);
+  EXPECT_EQ(ComparePaths((dir / "i").string(), in), PathOverlap::Apart);
+  EXPECT_EQ(CanonicalPath((dir / "link" / "series").string()), CanonicalPath(in + "/series"));
+  fs::remove_all(dir);
+}
+
+TEST(OutputPolicy, ManifestRoundTripAndEntriesOutsideTheFolderAreRefused)
+{
+  OutputManifest m;
+  m.Version = "0.1.0";
+  m.Command = "detect";
+  m.Arguments = { "detect", "--dicom", "d", "--out", "r" };
+  m.Input = "/data/d";
+  m.SeriesInstanceUID = "1.2.3";
+  m.StudyInstanceUID = "1.2";
+  m.Entries = { "a.csv", "images/", "images/a.png" };
+  const OutputManifest back = OutputManifest::FromJson(m.ToJson(), "m.json");
+  EXPECT_EQ(back.ToJson(), m.ToJson());
+  EXPECT_TRUE(back.SameInputAs(m));
+  OutputManifest other = m;
+  other.SeriesInstanceUID = "1.2.4";
+  EXPECT_FALSE(other.SameInputAs(m));
+  other = m;
+  other.Command = "study";
+  EXPECT_FALSE(other.SameInputAs(m));
+  for (const char * entry : { "../x", "/etc/passwd", "a//b", "a/./b", "a/../../b", "", "a//" })
+  {
+    const std::string text =
+      "{\"program\": \"polyp-cad\", \"command\": \"detect\", \"entries\": [\"" + std::string(entry) + "\"]}";
+    EXPECT_THROW(OutputManifest::FromJson(text, "m.json"), itk::ExceptionObject) << entry;
+  }
+}
+
+TEST(OutputPolicy, ForeignFilesAreNeverReplacedOrRemoved)
+{
+  const fs::path dir = Scratch("foreign");
+  const fs::path out = dir / "out";
+  // A first result: its manifest lists what was written.
+  WriteResult(out, { { "a.csv", "1" }, { "old.txt", "old" }, { "images/p.png", "png" } }, DetectOn("1.2.3"));
+  const auto first = InspectOutputFolder(out.string());
+  ASSERT_TRUE(first.HasManifest);
+  EXPECT_EQ(first.Manifest.Entries, (std::vector<std::string>{ "a.csv", "images/", "images/p.png", "old.txt" }));
+  EXPECT_TRUE(first.Foreign.empty());
+
+  // The user adds files, one inside the program's own folder.
+  Put(out / "notes.txt", "mine");
+  Put(out / "reports" / "report.pdf", "%PDF");
+  Put(out / "images" / "mine.png", "my png");
+  const auto mixed = InspectOutputFolder(out.string());
+  EXPECT_EQ(mixed.Foreign, (std::vector<std::string>{ "images/mine.png", "notes.txt", "reports/" }));
+  EXPECT_THROW(AtomicOutputFolder(out.string(), DetectOn("1.2.3")), itk::ExceptionObject);
+
+  // Forced: the program's files are replaced (old.txt, not written again, goes), the others stay as they were.
+  WriteResult(out, { { "a.csv", "2" }, { "images/q.png", "q" }, { "new.txt", "new" } }, DetectOn("1.2.3", true));
+  EXPECT_EQ(Slurp(out / "a.csv"), "2");
+  EXPECT_EQ(Slurp(out / "new.txt"), "new");
+  EXPECT_EQ(Slurp(out / "images" / "q.png"), "q");
+  EXPECT_FALSE(fs::exists(out / "old.txt"));
+  EXPECT_FALSE(fs::exists(out / "images" / "p.png"));
+  EXPECT_EQ(Slurp(out / "notes.txt"), "mine");
+  EXPECT_EQ(Slurp(out / "reports" / "report.pdf"), "%PDF");
+  EXPECT_EQ(Slurp(out / "images" / "mine.png"), "my png");
+  const auto second = InspectOutputFolder(out.string());
+  EXPECT_TRUE(second.Manifest.Complete);
+  EXPECT_EQ(second.Manifest.Entries, (std::vector<std::string>{ "a.csv", "images/", "images/q.png", "new.txt" }));
+
+  // A foreign file where the result writes one: nothing moves, even forced.
+  Put(out / "b.csv", "user's b");
+  EXPECT_THROW(WriteResult(out, { { "a.csv", "3" }, { "b.csv", "3" } }, DetectOn("1.2.3", true)), itk::ExceptionObject);
+  EXPECT_EQ(Slurp(out / "a.csv"), "2");
+  EXPECT_EQ(Slurp(out / "b.csv"), "user's b");
+  EXPECT_EQ(InspectOutputFolder(out.string()).Manifest.Entries, second.Manifest.Entries);
+  for (const auto & entry : fs::directory_iterator(dir))
+  {
+    EXPECT_EQ(entry.path().filename(), "out") << "left beside the folder: " << entry.path();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(OutputPolicy, AnotherSeriesResultIsReplacedOnlyWhenForced)
+{
+  const fs::path dir = Scratch("series");
+  const fs::path out = dir / "out";
+  WriteResult(out, { { "marks.json", "A" } }, DetectOn("1.2.3"));
+  EXPECT_NO_THROW(CheckOutputFolder(out.string(), DetectOn("1.2.3")));
+  try
+  {
+    CheckOutputFolder(out.string(), DetectOn("1.2.4"));
+    FAIL() << "another series' result accepted";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("series 1.2.3"), std::string::npos) << e.GetDescription();
+  }
+  // Checked again at the commit: a result of another series committed during the run is kept.
+  {
+    AtomicOutputFolder late((dir / "late").string(), DetectOn("1.2.4"));
+    Put(late.File("marks.json"), "B");
+    WriteResult(dir / "late", { { "marks.json", "A" } }, DetectOn("1.2.3"));
+    EXPECT_THROW(late.Commit(), itk::ExceptionObject);
+  }
+  EXPECT_EQ(Slurp(dir / "late" / "marks.json"), "A");
+  WriteResult(out, { { "marks.json", "B" } }, DetectOn("1.2.4", true));
+  EXPECT_EQ(Slurp(out / "marks.json"), "B");
+  EXPECT_EQ(InspectOutputFolder(out.string()).Manifest.SeriesInstanceUID, "1.2.4");
+
+  // Without a manifest (a DICOM series folder) an existing folder must be empty; forced, nothing is replaced.
+  OutputFolderOptions bare;
+  bare.WriteManifest = false;
+  fs::create_directories(dir / "empty");
+  WriteResult(dir / "empty", { { "IM00001.dcm", "slice" } }, bare);
+  EXPECT_FALSE(fs::exists(dir / "empty" / OutputManifestFileName));
+  EXPECT_THROW(AtomicOutputFolder((dir / "empty").string(), bare), itk::ExceptionObject);
+  bare.Force = true;
+  EXPECT_THROW(WriteResult(dir / "empty", { { "IM00001.dcm", "other" } }, bare), itk::ExceptionObject);
+  EXPECT_EQ(Slurp(dir / "empty" / "IM00001.dcm"), "slice");
+  fs::remove_all(dir);
+}
+
+TEST(OutputPolicy, SingleFileOutputs)
+{
+  const fs::path dir = Scratch("files");
+  const fs::path file = dir / "result.csv";
+  EXPECT_NO_THROW(CheckOutputFile(file.string(), false));
+  Put(file, "user's");
+  EXPECT_THROW(CheckOutputFile(file.string(), false), itk::ExceptionObject);
+  EXPECT_NO_THROW(CheckOutputFile(file.string(), true));
+  EXPECT_THROW(CheckOutputFile(dir.string(), true), itk::ExceptionObject);
+  EXPECT_THROW(CheckOutputFile((dir / "no" / "x.csv").string(), true), itk::ExceptionObject);
+  // A file expected to be new is not replaced when one appears during the run.
+  const fs::path late = dir / "late.csv";
+  ExpectNewOutputFile(late.string());
+  {
+    AtomicFileWriter writer(late.string());
+    Put(writer.GetTemporaryPath(), "result");
+    Put(late, "appeared");
+    EXPECT_THROW(writer.Commit(), itk::ExceptionObject);
+  }
+  EXPECT_EQ(Slurp(late), "appeared");
+  fs::remove(late);
+  WriteTextFileAtomically(late.string(), "result");
+  EXPECT_EQ(Slurp(late), "result");
+  fs::remove_all(dir);
+}
+
+TEST(OutputPolicy, AFolderLeftByAKilledCommitIsStillKnown)
+{
+  // A commit killed while moving files leaves a manifest that lists the old and the new files, "complete":
+  // false: every one of them is still the program's, and the next run replaces them.
+  const fs::path dir = Scratch("killed");
+  const fs::path out = dir / "out";
+  OutputManifest interim;
+  interim.Command = "detect";
+  interim.SeriesInstanceUID = "1.2.3";
+  interim.Entries = { "new.csv", "old.csv" };
+  interim.Complete = false;
+  Put(out / OutputManifestFileName, interim.ToJson());
+  Put(out / "old.csv", "old");
+  Put(out / "new.csv", "half of the new run");
+  Put(out / "mine.txt", "mine");
+  const auto contents = InspectOutputFolder(out.string());
+  EXPECT_FALSE(contents.Manifest.Complete);
+  EXPECT_EQ(contents.Foreign, std::vector<std::string>{ "mine.txt" });
+  WriteResult(out, { { "new.csv", "new" } }, DetectOn("1.2.3", true));
+  EXPECT_EQ(Slurp(out / "new.csv"), "new");
+  EXPECT_FALSE(fs::exists(out / "old.csv"));
+  EXPECT_EQ(Slurp(out / "mine.txt"), "mine");
+  EXPECT_TRUE(InspectOutputFolder(out.string()).Manifest.Complete);
+  fs::remove_all(dir);
 }
