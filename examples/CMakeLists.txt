@@ -6,9 +6,12 @@ add_library(PolypCadCli STATIC
   polyp-cad/VolumeOptions.cxx
   polyp-cad/Progress.cxx
   polyp-cad/Interrupt.cxx
+  polyp-cad/OutputOptions.cxx
   )
 target_include_directories(PolypCadCli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/polyp-cad)
 target_link_libraries(PolypCadCli PUBLIC LinesOfCurvature)
+# The version recorded in the manifest of every result folder.
+target_compile_definitions(PolypCadCli PRIVATE POLYP_CAD_VERSION="${LinesOfCurvature_VERSION}")
 
 # The VTK bridge of the mesh path (paper 4.1): flying edges on a patch -> the module's triangle mesh.
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore)

@@ -43,6 +43,7 @@ RunCandidates(const std::vector<std::string> & arguments)
                                       "id,x,y,z,voxels,volume_mm3,extent_mm,mean_si,mean_cv (centre in physical LPS mm).");
   AddVolumeOptions(cli);
   cli.AddOption("out", "CANDIDATES.csv", "output file (written to a temporary file, then renamed)");
+  AddForceOption(cli, "replace an existing --out file");
   cli.AddOption("sigma", "MM", "Gaussian scale of the curvature", "2.0");
   cli.AddOption("iso", "HU", "iso-value of the colon wall", "-650");
   cli.AddOption("air", "HU", "lumen: voxels below this are air", "-800");
@@ -97,6 +98,7 @@ RunCandidates(const std::vector<std::string> & arguments)
     throw UsageError("--air must lie below --iso (the lumen is the air inside the wall's iso-surface)");
   }
 
+  CheckOutputs(cli, { "out" });
   const auto start = std::chrono::steady_clock::now();
   const auto image = ReadVolume(cli);
   const auto read = std::chrono::steady_clock::now();

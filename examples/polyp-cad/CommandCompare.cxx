@@ -91,11 +91,13 @@ RunCompare(const std::vector<std::string> & arguments)
                 "TRUTH.json",
                 "ground truth (polyp-cad phantom): the CSV's polyp column names the polyp a centre detects (within\n"
                 "its diameter), -1 for a false candidate");
+  AddForceOption(cli, "replace an existing --out file");
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
     return 0;
   }
+  CheckOutputs(cli, { "out" });
   const auto   centres = ReadPointsCsv(cli.Require("centers"));
   const double radius = cli.GetDouble("radius", 1e-3, 1000.0);
   const double sigma = cli.GetDouble("sigma", 1e-3, 100.0);

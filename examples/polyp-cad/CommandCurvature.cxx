@@ -37,6 +37,7 @@ RunCurvature(const std::vector<std::string> & arguments)
   cli.AddFlag("project", "move each point onto the iso-surface first (paper 4.2.2) and report the projected point");
   cli.AddOption("search", "MM", "with --project: how far to search for the surface (default 3 voxel diagonals)");
   cli.AddOption("out", "OUT.csv", "output file (default: standard output)");
+  AddForceOption(cli, "replace an existing --out file");
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -51,6 +52,7 @@ RunCurvature(const std::vector<std::string> & arguments)
   {
     throw UsageError("missing required option --points");
   }
+  CheckOutputs(cli, { "out" });
   const auto points = ReadPointsCsv(cli.Get("points"));
   const auto image = ReadVolume(cli);
 

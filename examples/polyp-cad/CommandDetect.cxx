@@ -16,7 +16,6 @@
 #include "RenderReport.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkLinesOfCurvatureJson.h"
-#include "itkMetaDataObject.h"
 #include "itkCommand.h"
 #include "itkPolypCadFilter.h"
 #include "itkPolypCadPipeline.h"
@@ -31,15 +30,6 @@ namespace polypcad {
 
 namespace {
 using namespace itk::LinesOfCurvature;
-
-std::string
-DicomTag(const itk::MetaDataDictionary & dictionary, const char * tag)
-{
-  std::string value;
-  itk::ExposeMetaData<std::string>(dictionary, tag, value);
-  const auto last = value.find_last_not_of(" \0", std::string::npos, 2);
-  return last == std::string::npos ? std::string() : value.substr(0, last + 1);
-}
 
 JsonValue
 Number(double v)
@@ -314,22 +304,29 @@ RunDetect(const std::vector<std::string> & arguments)
                   "Computer-aided detection on one CT colonography scan: lumen, candidates (shape index and\n"
                   "curvedness), lines of curvature on each candidate's 16 mm patch, features (paper 5), score, marks.\n"
                   "Writes OUTDIR/candidates.csv, marks.json, streamlines.vtp and summary.json; the folder appears\n"
-                  "only when the run succeeds (an existing one is replaced then).  With --render marks (default) or\n"
-                  "all: candidate-<id>.png (the patch rendered) and candidate-<id>-surface.vtp per mark or candidate.");
+                  "only when the run succeeds.  With --render marks (default) or all: candidate-<id>.png (the patch\n"
+                  "rendered) and candidate-<id>-surface.vtp per mark or candidate.  OUTDIR gets a manifest\n"
+                  "(.polyp-cad-manifest.json); an existing OUTDIR is written only when it holds nothing but an\n"
+                  "earlier result on the same series, and only the files that result lists are replaced.");
   AddVolumeOptions(cli);
-  cli.AddOption("out", "OUTDIR", "output folder");
+  cli.AddOption("out", "OUTDIR", "output folder (not the input, nor a folder above or inside it)");
+  AddForceOption(cli,
+                 "write into an OUTDIR that holds other files (they are kept) or the result of another series "
+                 "(it is replaced)");
   AddDetectOptions(cli);
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
     return 0;
   }
-  const std::string  outDir = cli.Require("out");
+  const std::string outDir = cli.Require("out");
+  CheckOutputs(cli, {}, "out"); // fails early: before the model and the volume are read
   DetectSettings     settings = ReadDetectOptions(cli);
-  AtomicOutputFolder folder(outDir); // fails early when the parent is missing
+  const std::string  input = cli.Has("image") ? cli.Get("image") : cli.Get("dicom");
   const auto         image = ReadVolume(cli);
+  AtomicOutputFolder folder(outDir, ResultFolderOptions(cli, "detect", input, image));
   const auto         result = RunDetectOn(image, settings, "detect");
-  WriteDetectFolder(folder, result, image, settings, cli.Has("image") ? cli.Get("image") : cli.Get("dicom"));
+  WriteDetectFolder(folder, result, image, settings, input);
   folder.Commit();
   if (result.Candidates.empty())
   {

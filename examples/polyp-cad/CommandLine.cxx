@@ -45,6 +45,7 @@ CommandLine::AddFlag(const std::string & name, const std::string & help)
 bool
 CommandLine::Parse(const std::vector<std::string> & arguments)
 {
+  m_Arguments = arguments;
   for (std::size_t i = 0; i < arguments.size(); ++i)
   {
     std::string a = arguments[i];

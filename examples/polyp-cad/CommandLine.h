@@ -74,6 +74,12 @@ public:
   {
     return m_Command;
   }
+  /** The arguments Parse() was given (after the sub-command's name). */
+  const std::vector<std::string> &
+  GetArguments() const
+  {
+    return m_Arguments;
+  }
 
 private:
   struct Option
@@ -85,6 +91,7 @@ private:
   std::string                        m_Command;
   std::string                        m_Summary;
   std::vector<std::string>           m_Order;
+  std::vector<std::string>           m_Arguments;
   std::map<std::string, Option>      m_Options;
   std::map<std::string, std::string> m_Values;
 };

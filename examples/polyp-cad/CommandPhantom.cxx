@@ -29,8 +29,11 @@ RunPhantom(const std::vector<std::string> & arguments)
   CommandLine cli("phantom",
                   "A synthetic CT colonography scan: a colon segment with haustral folds, sessile, pedunculated and\n"
                   "flat polyps, stool balls (some tagged), wall bumps and a rectal tube, partial volume and noise.\n"
-                  "Writes DIR/dicom/ (one CT file per slice) or DIR/volume.nrrd, and DIR/truth.json.");
-  cli.AddOption("out", "DIR", "output folder (created if missing)");
+                  "Writes DIR/dicom/ (one CT file per slice) or DIR/volume.nrrd, and DIR/truth.json; the folder\n"
+                  "appears whole, with a manifest (.polyp-cad-manifest.json).  An existing DIR is written only when\n"
+                  "it holds nothing but an earlier phantom, and only the files that one lists are replaced.");
+  cli.AddOption("out", "DIR", "output folder (created if missing, with its parent folders)");
+  AddForceOption(cli, "write into a DIR that holds other files (they are kept) or another command's result");
   cli.AddOption("seed", "N", "random seed: the same seed gives the same scan", "1");
   cli.AddOption("polyps", "N", "number of polyps (0..100)", "8");
   cli.AddOption("spacing", "SX,SY,SZ", "voxel spacing in mm", "0.77,0.77,1.6");
@@ -80,22 +83,27 @@ RunPhantom(const std::vector<std::string> & arguments)
   source->SetNoiseSigma(noise);
   source->SetNoiseCorrelation(correlation);
   source->SetFluidDepth(fluid);
-  source->Update();
 
-  if (!itksys::SystemTools::FileIsDirectory(out) && !itksys::SystemTools::MakeDirectory(out))
+  // The folder's parents are made now; the folder itself appears whole at the end.
+  const std::string parent = itksys::SystemTools::GetParentDirectory(out);
+  if (!parent.empty() && !itksys::SystemTools::FileIsDirectory(parent) && !itksys::SystemTools::MakeDirectory(parent))
   {
     itkGenericExceptionMacro(<< out << ": cannot create the output folder");
   }
+  CheckOutputs(cli, {}, "out");
+  AtomicOutputFolder folder(out, ResultFolderOptions(cli, "phantom", ""));
+  source->Update();
+
   if (format == "dicom")
   {
     DicomSeriesOptions options;
     options.PatientID = "LOC-PHANTOM-" + std::to_string(seed);
     options.SeriesDescription = "colon phantom seed " + std::to_string(seed);
-    WriteCTDicomSeries(source->GetOutput(), out + "/dicom", options);
+    WriteCTDicomSeries(source->GetOutput(), folder.File("dicom"), options);
   }
   else
   {
-    AtomicFileWriter file(out + "/volume.nrrd");
+    AtomicFileWriter file(folder.File("volume.nrrd"));
     auto             writer = itk::ImageFileWriter<CTImageType>::New();
     writer->SetInput(source->GetOutput());
     writer->SetFileName(file.GetTemporaryPath());
@@ -104,7 +112,8 @@ RunPhantom(const std::vector<std::string> & arguments)
     writer->Update();
     file.Commit();
   }
-  source->WriteTruth(out + "/truth.json");
+  source->WriteTruth(folder.File("truth.json"));
+  folder.Commit();
   const auto & model = source->GetModel();
   std::cerr << "polyp-cad phantom: " << sz[0] << " x " << sz[1] << " x " << sz[2] << " voxels, "
             << model.GetPolyps().size() << " polyps, " << model.GetMimics().size() << " mimics -> " << out

@@ -45,6 +45,7 @@ RunRender(const std::vector<std::string> & arguments)
   cli.AddOption("interpolation", "linear|cubic", "interpolation between voxels", "linear");
   cli.AddOption("surface", "SURFACE.vtp", "also write the patch's iso-surface as VTK XML polydata");
   cli.AddOption("lines", "LINES.vtp", "also write the drawn streamlines as VTK XML polydata");
+  AddForceOption(cli, "replace existing --out, --surface and --lines files");
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -75,6 +76,7 @@ RunRender(const std::vector<std::string> & arguments)
                        "'");
     }
   }
+  CheckOutputs(cli, { "out", "surface", "lines" });
   const auto image = ReadVolume(cli);
 
   // The lines, traced exactly as `polyp-cad streamlines` traces them (the selection needs the e1 family).

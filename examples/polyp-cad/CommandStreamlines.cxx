@@ -45,6 +45,7 @@ RunStreamlines(const std::vector<std::string> & arguments)
                 "curvature");
   cli.AddOption("out", "LINES.vtp", "VTK polydata output for ParaView and 3D Slicer: XML (.vtp) or legacy (.vtk)");
   cli.AddOption("csv", "LINES.csv", "CSV output: line,family,closed,x,y,z,nx,ny,nz,k1,k2");
+  AddForceOption(cli, "replace existing --out and --csv files");
   cli.AddOption("surface",
                 "implicit|mesh",
                 "trace on the implicit iso-surface (4.2) or on a flying-edges mesh with NVV curvature (4.1; first\n"
@@ -106,6 +107,7 @@ RunStreamlines(const std::vector<std::string> & arguments)
   {
     throw UsageError("--out: expected a file name ending in .vtp or .vtk, got '" + out + "'");
   }
+  CheckOutputs(cli, { "out", "csv" });
   const auto image = ReadVolume(cli);
 
   auto source = SourceType::New();

@@ -166,7 +166,10 @@ RunStudy(const std::vector<std::string> & arguments)
     "feature and FROC curves for polyps >= 6 mm and >= 10 mm. With --cross-validate the logistic score is\n"
     "replaced by out-of-fold predictions (folds by scan); --train-model writes a model fitted on all scans.");
   cli.AddOption("cohort", "DIR", "cohort folder");
-  cli.AddOption("out", "OUTDIR", "output folder (appears whole when the study succeeds)");
+  cli.AddOption("out", "OUTDIR", "output folder (appears whole when the study succeeds; not inside the cohort)");
+  AddForceOption(cli,
+                 "write into an OUTDIR that holds other files (they are kept) or another study's result (it is "
+                 "replaced), and replace an existing --train-model file");
   cli.AddFlag("rerun", "run detect even where a scan has a detect/ folder");
   cli.AddFlag("cross-validate", "score candidates by cross-validated logistic regression over all features");
   cli.AddOption("folds", "K", "folds of the cross-validation (by scan)", "5");
@@ -180,12 +183,19 @@ RunStudy(const std::vector<std::string> & arguments)
   }
   const std::string cohort = cli.Require("cohort");
   const std::string outDir = cli.Require("out");
-  DetectSettings    settings = ReadDetectOptions(cli);
+  if (cli.Has("train-model") && !cli.Get("train-model").empty() &&
+      ComparePaths(cli.Get("train-model"), outDir) == PathOverlap::Inside)
+  {
+    throw UsageError("--train-model " + cli.Get("train-model") + " lies inside --out " + outDir +
+                     " (the study folder is written whole: write the model elsewhere)");
+  }
+  CheckOutputs(cli, { "train-model" }, "out");
+  DetectSettings settings = ReadDetectOptions(cli);
   ApplyMemoryOption(cli);
   const auto scans = ListCohort(cohort);
   const long folds = cli.GetInteger("folds", 2, 100);
 
-  AtomicOutputFolder          folder(outDir);
+  AtomicOutputFolder          folder(outDir, ResultFolderOptions(cli, "study", cohort));
   std::vector<ScanTruth>      truths;
   std::vector<StudyCandidate> candidates;
   std::vector<StudyImage>     images; // candidate renderings for index.html
@@ -212,7 +222,8 @@ RunStudy(const std::vector<std::string> & arguments)
       image, settings, "study " + std::to_string(s + 1) + "/" + std::to_string(scans.size()) + " " + scan.Name);
     {
       // Each scan's detect output inside the study folder (committed with it).
-      AtomicOutputFolder scanFolder(folder.File("detect/" + scan.Name));
+      AtomicOutputFolder scanFolder(folder.File("detect/" + scan.Name),
+                                    ResultFolderOptions(cli, "detect", scan.Volume, image));
       WriteDetectFolder(scanFolder, result, image, settings, scan.Volume);
       scanFolder.Commit();
       const auto shown =

@@ -14,6 +14,7 @@
 
 #include "CommandLine.h"
 #include "itkCTVolumeReader.h"
+#include "itkOutputFolderPolicy.h"
 
 #include <string>
 #include <vector>
@@ -64,6 +65,32 @@ ApplyMemoryOption(const CommandLine & cli);
 /** Reads the volume named by --image or --dicom (exactly one of them); decisions go to stderr. */
 itk::LinesOfCurvature::CTImageType::Pointer
 ReadVolume(const CommandLine & cli);
+
+/** Declares --force on a command that writes (the output policy, itkOutputFolderPolicy.h). */
+void
+AddForceOption(CommandLine & cli, const std::string & help);
+/** The checks on a run's outputs, made before it reads anything: the single files of `fileOptions` that are
+ * given and the result folder of `folderOption` (if any).  An output that is, contains or lies inside one
+ * of the run's inputs (--image, --dicom, --cohort, --points, --centers, --truth, --model), or overlaps
+ * another output, is a UsageError.  A file: CheckOutputFile (an existing one only with --force; without,
+ * its commit will not replace a file that appears meanwhile), and its stale temporaries removed with a
+ * note.  The folder: CheckOutputFolder with --force (the input's identity is compared once the input is
+ * read: ResultFolderOptions). */
+void
+CheckOutputs(const CommandLine &              cli,
+             const std::vector<std::string> & fileOptions,
+             const std::string &              folderOption = "");
+/** The AtomicOutputFolder options of a result folder: --force, notes on standard error, and the manifest
+ * record: program and version, `kind` (the result's command), the command line, the canonical `input`
+ * (empty: none) and, from `image`, the DICOM series and study instance UIDs (empty for other files). */
+itk::LinesOfCurvature::OutputFolderOptions
+ResultFolderOptions(const CommandLine &                        cli,
+                    const std::string &                        kind,
+                    const std::string &                        input,
+                    const itk::LinesOfCurvature::CTImageType * image = nullptr);
+/** A DICOM attribute of the volume's dictionary ("0020|000e"), without its padding; empty when absent. */
+std::string
+DicomTag(const itk::MetaDataDictionary & dictionary, const char * tag);
 
 } // namespace polypcad
 

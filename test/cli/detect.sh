@@ -35,7 +35,7 @@ check "no output folder after a failed read" "$([ ! -e bad1 ] && ! ls -a | grep 
 expect_error "no colon" 1 "no colon lumen" "$cad" detect --image flat.nrrd --out bad2 --quiet
 check "no output folder when no colon is found" "$([ ! -e bad2 ]; echo $?)"
 cp -r detA1 keep && echo marker > keep/marker
-expect_error "failed rerun keeps the old folder" 1 "no colon lumen" "$cad" detect --image flat.nrrd --out keep --quiet
+expect_error "failed rerun keeps the old folder" 1 "no colon lumen" "$cad" detect --image flat.nrrd --out keep --quiet --force
 check "old result intact" "$([ -f keep/marker ] && [ -f keep/marks.json ]; echo $?)"
 expect_error "missing parent folder" 1 "parent folder" "$cad" detect --image scanB/volume.nrrd --out no/such/dir --quiet
 echo '{"type": "logistic", "features": ["nope"], "mean": [0], "scale": [1], "weights": [1], "bias": 0}' > model.json

@@ -35,9 +35,12 @@ kill_when() {
   rc=$?
   msg=$(cat kill-err.txt)
 }
-# Starts detect into $1, kills it with signal $3 $2 seconds after its temporary folder appears.
+# Starts detect into $1, kills it with signal $3 $2 seconds after its temporary folder appears; further
+# arguments go to detect.
 interrupt() {
-  kill_when ".$1.tmp.%p" "$2" "$3" "$cad" detect --image scan/volume.nrrd --out "$1" --threads 2 --quiet
+  local out=$1 delay=$2 signal=$3
+  shift 3
+  kill_when ".$out.tmp.%p" "$delay" "$signal" "$cad" detect --image scan/volume.nrrd --out "$out" --threads 2 --quiet "$@"
 }
 no_temporaries() { ! ls -a | grep -q '\.tmp\.'; }
 # tally FOLDER WHAT WHOLE_COMMAND...: after a kill, FOLDER is either absent (and the run failed) or whole
@@ -76,9 +79,9 @@ interrupt new2 1 INT
 [ "$rc" -eq 130 ] && echo "$msg" | grep -q "interrupted (SIGINT)"; check "SIGINT mid-run: exit 130 (exit $rc)" $?
 [ ! -e new2 ] && no_temporaries; check "SIGINT mid-run: no output folder, no temporary" $?
 
-# An existing result survives an interrupted rerun unchanged.
+# An existing result survives an interrupted rerun unchanged (and the file beside it, kept by --force).
 cp -r ref2 keep && echo marker > keep/marker
-interrupt keep 1 TERM
+interrupt keep 1 TERM --force
 [ "$rc" -eq 143 ] && [ -f keep/marker ] && cmp -s keep/candidates.csv ref2/candidates.csv &&
   cmp -s keep/marks.json ref2/marks.json && no_temporaries
 check "interrupted rerun leaves the existing folder as it was (exit $rc)" $?
@@ -107,16 +110,17 @@ done
 echo "study kills: $absent x absent, $complete x whole"
 check "study killed mid-run: the folder is absent or whole" $bad
 
-# phantom writing a DICOM series: killed while the slices are written, no half series, no temporary.
+# phantom writing a DICOM series (into its folder's temporary): killed while the slices are written, no
+# half series, no temporary.
 mkdir -p dcm
-kill_when "dcm/.dicom.tmp.%p" 0 INT "$cad" phantom --out dcm --seed 3 --size "$size"
+kill_when ".dcm.tmp.%p/.dicom.tmp.%p" 0 INT "$cad" phantom --out dcm --seed 3 --size "$size"
 if [ -e dcm/dicom ]; then
   [ "$(ls dcm/dicom | wc -l)" -eq "${size##*,}" ]
 else
-  [ "$rc" -eq 130 ]
+  [ "$rc" -eq 130 ] && [ -z "$(ls -A dcm)" ]
 fi
 check "phantom DICOM series interrupted: absent or all ${size##*,} slices (exit $rc)" $?
-(cd dcm && no_temporaries); check "phantom DICOM series interrupted: no temporary folder" $?
+no_temporaries && (cd dcm && no_temporaries); check "phantom DICOM series interrupted: no temporary folder" $?
 
 # The memory budget.
 expect_error "--max-memory below the scan's need" 1 "memory budget" \
