@@ -112,11 +112,18 @@ CheckOutputs(const CommandLine & cli, const std::vector<std::string> & fileOptio
       continue;
     }
     CheckOutputFile(path, force);
-    if (!force)
+  }
+  // Every check passed: the files are written by this run.
+  for (const auto & [option, path] : outputs)
+  {
+    if (option != folderOption)
     {
-      ExpectNewOutputFile(path);
+      if (!force)
+      {
+        ExpectNewOutputFile(path);
+      }
+      RemoveStaleTemporaries(path, &std::cerr, Prefix(cli));
     }
-    RemoveStaleTemporaries(path, &std::cerr, Prefix(cli));
   }
 }
 
