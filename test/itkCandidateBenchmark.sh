@@ -14,7 +14,7 @@ fi
 echo "scan: 512 x 512 x 300 voxels, 0.77 x 0.77 x 1.6 mm, seed $seed, $(ls "scan-$seed/dicom" | wc -l) DICOM files;" \
   "machine: $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 for run in $(seq 1 "$runs"); do
-  /usr/bin/time -v "$cad" candidates --dicom "scan-$seed/dicom" --out candidates.csv 2> time.txt
+  /usr/bin/time -v "$cad" candidates --dicom "scan-$seed/dicom" --out candidates.csv --force 2> time.txt
   wall=$(grep 'Elapsed (wall clock)' time.txt | awk '{print $NF}')
   rss=$(grep 'Maximum resident set size' time.txt | awk '{print $NF}')
   cpu=$(grep 'Percent of CPU' time.txt | awk '{print $NF}')
