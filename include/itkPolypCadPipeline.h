@@ -54,11 +54,11 @@ struct LinesOfCurvature_EXPORT PolypCadParameters
   CurvatureLineTracerParameters Tracer;
   InterpolationMode             Interpolation{ InterpolationMode::Linear };
   /** Feature selection (§5.1): N, the minimum HP, and the tolerance (1/mm) that both principal curvatures of a
-   * hyperbolic point must clear (PolypCandidateFeatureCalculator::SetHyperbolicTolerance).  Closure (§5.2) is judged
+   * hyperbolic point must clear (PolypCandidateFeatureCalculator::SetHyperbolicTolerance, default 0.01).  Closure (§5.2) is judged
    * with the tracer's ClosureDistance and ClosureArcLength. */
   unsigned int NumberOfSelected{ 3 };
   double       MinimumHyperbolicPercentage{ 50.0 };
-  double       HyperbolicTolerance{ 0.0 };
+  double       HyperbolicTolerance{ 0.01 };
   /** Scoring. */
   ScoringMode   Scoring{ ScoringMode::Logistic };
   double        WindingThreshold{ 5.0 };   ///< rad, Features mode

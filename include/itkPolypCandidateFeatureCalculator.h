@@ -82,7 +82,10 @@ struct PolypCandidateFeatures
  * - NumberOfSelected: N, default 3 (the paper uses 3 or 5), range >= 1.
  * - MinimumHyperbolicPercentage: default 50 (%), range 0..100.
  * - ClosureDistance: default 1.0 mm, > 0.  ClosureArcLength: default 5.0 mm, >= 0.
- * - HyperbolicTolerance: tau, default 0 (1/mm, the paper's sign test), >= 0.
+ * - HyperbolicTolerance: tau (1/mm, >= 0), default 0.01: the curvature of a 100 mm radius, 2.5 times the
+ *   standard deviation of k on a colon wall at sigma 2 mm and 80 HU of noise (0.001 per 20 HU, measured), so that
+ *   a wall whose curvature along one direction is zero (a cylinder) is no longer hyperbolic by the sign of noise
+ *   (half of its points were); 0 gives the paper's sign test k1 k2 < 0.
  *
  * Use: SetStreamlineSet, SetCandidateCenter, optionally SetPreDetection, then Compute() and GetFeatures().
  * \ingroup LinesOfCurvature
@@ -156,7 +159,7 @@ private:
   double                      m_MinimumHyperbolicPercentage{ 50.0 };
   double                      m_ClosureDistance{ 1.0 };
   double                      m_ClosureArcLength{ 5.0 };
-  double                      m_HyperbolicTolerance{ 0.0 };
+  double                      m_HyperbolicTolerance{ 0.01 };
   double                      m_ShapeIndex{ 0.0 };
   double                      m_Curvedness{ 0.0 };
   double                      m_VolumeMM3{ 0.0 };

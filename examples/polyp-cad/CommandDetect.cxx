@@ -113,7 +113,7 @@ AddDetectOptions(CommandLine & cli)
   cli.AddOption("hyperbolic-tolerance",
                 "1/MM",
                 "both principal curvatures of a hyperbolic point must be at least this far from 0",
-                "0");
+                "0.01");
   cli.AddFlag("quiet", "no progress on standard error");
   AddRenderOption(cli);
 }

@@ -277,12 +277,12 @@ def candidate_features(
     minimum_hyperbolic_percentage=50.0,
     closure_distance=1.0,
     closure_arc_length=5.0,
-    hyperbolic_tolerance=0.0,
+    hyperbolic_tolerance=0.01,
 ):
     """Features of the lines of curvature about one candidate (paper 5): selection of the
     ``number_selected`` lines of ``family`` with the most hyperbolic points (each with at least
     ``minimum_hyperbolic_percentage`` %; a point is hyperbolic when k1 > ``hyperbolic_tolerance`` and
-    k2 < -``hyperbolic_tolerance``, 1/mm), their winding angle, closure and mean radius.  The winding angle sums
+    k2 < -``hyperbolic_tolerance``, 1/mm, default 0.01; 0 is the paper's sign test), their winding angle, closure and mean radius.  The winding angle sums
     the turns along the points as traced; a line's closing segment (last point to first) is added only when the
     line is closed and its ends lie closer than ``closure_distance``.
 
@@ -368,7 +368,7 @@ def detect(
     interpolation="linear",
     integrator="euler",
     termination="paper",
-    hyperbolic_tolerance=0.0,
+    hyperbolic_tolerance=0.01,
     threads=0,
     model=None,
     series="",
