@@ -27,7 +27,9 @@ namespace LinesOfCurvature {
  * Features are standardised (mean, standard deviation of the training set) and the weights found by
  * Newton's method (iteratively reweighted least squares, at most 50 iterations) on the penalised
  * log-likelihood with penalty lambda/2 |w|^2 (the bias is not penalised).  The model is a small JSON file:
- * {"type": "logistic", "features": [...], "mean": [...], "scale": [...], "weights": [...], "bias": b}. */
+ * {"type": "logistic", "features": [...], "mean": [...], "scale": [...], "weights": [...], "bias": b,
+ * "provenance": {...}}; the provenance (which scans trained it, with which settings, and how it was checked) is
+ * kept as it was written and is optional. */
 class LinesOfCurvature_EXPORT LogisticModel
 {
 public:
@@ -36,6 +38,8 @@ public:
   std::vector<double>      Scale;
   std::vector<double>      Weights;
   double                   Bias{ 0.0 };
+  /** Where the model comes from (an object; null when unknown): written and read back unchanged. */
+  JsonValue Provenance;
 
   /** Trains on rows of `x` (one per candidate, columns = `featureNames`) with labels 0 / 1. Throws when the
    * data are empty, ragged, or hold one class only. */

@@ -150,6 +150,10 @@ LogisticModel::ToJson() const
   j.Set("scale", numbers(Scale));
   j.Set("weights", numbers(Weights));
   j.Set("bias", JsonValue::MakeNumber(Bias));
+  if (!Provenance.IsNull())
+  {
+    j.Set("provenance", Provenance);
+  }
   return j;
 }
 
@@ -182,6 +186,14 @@ LogisticModel::FromJson(const JsonValue & json, const std::string & context)
   m.Scale = numbers("scale");
   m.Weights = numbers("weights");
   m.Bias = json.Get("bias", context).AsNumber(context + ": bias");
+  if (json.Has("provenance"))
+  {
+    m.Provenance = json.Get("provenance", context);
+    if (!m.Provenance.IsObject())
+    {
+      itkGenericExceptionMacro(<< context << ": provenance must be an object");
+    }
+  }
   for (double s : m.Scale)
   {
     if (!(s > 0.0) || !std::isfinite(s))

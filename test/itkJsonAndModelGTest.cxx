@@ -96,6 +96,17 @@ TEST(LogisticModel, RecoversGeneratingWeights)
   // Through JSON and back: the same predictions.
   const auto again = LogisticModel::FromJson(ParseJson(model.ToJson().Write(), "model.json"), "model.json");
   EXPECT_DOUBLE_EQ(again.Predict({ 0.3, 0.7 }), model.Predict({ 0.3, 0.7 }));
+  EXPECT_TRUE(again.Provenance.IsNull());
+  // A provenance is kept as written.
+  auto withProvenance = model;
+  withProvenance.Provenance = ParseJson(R"({"training_scans": [{"name": "scan101", "seed": 101}]})", "p");
+  const auto read = LogisticModel::FromJson(ParseJson(withProvenance.ToJson().Write(), "m"), "m");
+  EXPECT_EQ(read.Provenance.Write(false), withProvenance.Provenance.Write(false));
+  EXPECT_THROW(LogisticModel::FromJson(ParseJson(R"({"type": "logistic", "features": [], "mean": [], "scale": [],
+    "weights": [], "bias": 0, "provenance": 3})",
+                                                 "m"),
+                                       "m"),
+               itk::ExceptionObject);
   // Cross-validated predictions rank as well as the fitted ones.
   std::vector<std::size_t> groups(x.size());
   for (std::size_t i = 0; i < groups.size(); ++i)

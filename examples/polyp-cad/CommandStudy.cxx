@@ -160,6 +160,61 @@ LabelledCsv(const std::vector<StudyCandidate> & candidates,
   return out.str();
 }
 
+/** What a model trained by the study records of its training: the scans (with the generator, seed and stratum
+ * their truth.json names, when it does), the tracing and feature settings, and the cross-validated figures. */
+JsonValue
+TrainingProvenance(const std::vector<CohortScan> &     scans,
+                   const DetectSettings &              settings,
+                   bool                                crossValidated,
+                   const std::vector<StudyCandidate> & candidates,
+                   const std::vector<ScanTruth> &      truths)
+{
+  JsonValue p = JsonValue::MakeObject();
+  p.Set("trained_by", JsonValue::MakeString("polyp-cad study --train-model"));
+  p.Set("termination", JsonValue::MakeString(TerminationRuleName(settings.Termination)));
+  p.Set("hyperbolic_tolerance_per_mm", JsonValue::MakeNumber(settings.Parameters.HyperbolicTolerance));
+  p.Set("sigma_mm", JsonValue::MakeNumber(settings.Parameters.Sigma));
+  p.Set("iso_hu", JsonValue::MakeNumber(settings.Parameters.IsoValue));
+  JsonValue list = JsonValue::MakeArray();
+  for (const auto & scan : scans)
+  {
+    JsonValue entry = JsonValue::MakeObject();
+    entry.Set("name", JsonValue::MakeString(scan.Name));
+    const JsonValue truth = ReadJsonFile(scan.Folder + "/truth.json");
+    for (const char * key : { "generator", "seed" })
+    {
+      if (truth.Has(key))
+      {
+        entry.Set(key, truth.Get(key, scan.Folder));
+      }
+    }
+    if (truth.Has("conditions") && truth.Get("conditions", scan.Folder).IsObject() &&
+        truth.Get("conditions", scan.Folder).Has("stratum"))
+    {
+      entry.Set("stratum", truth.Get("conditions", scan.Folder).Get("stratum", scan.Folder));
+    }
+    list.Append(entry);
+  }
+  p.Set("training_scans", list);
+  std::size_t positives = 0;
+  for (const auto & c : candidates)
+  {
+    positives += c.Polyp >= 0 ? 1 : 0;
+  }
+  p.Set("training_candidates", JsonValue::MakeNumber(static_cast<double>(candidates.size())));
+  p.Set("training_true_candidates", JsonValue::MakeNumber(static_cast<double>(positives)));
+  if (crossValidated)
+  {
+    const StudyReport report = ComputeStudy(candidates, truths);
+    JsonValue         cv = JsonValue::MakeObject();
+    cv.Set("sensitivity_6mm_at_3_fp", JsonValue::MakeNumber(report.At3PerScan6.Sensitivity));
+    cv.Set("false_positives_per_scan", JsonValue::MakeNumber(report.At3PerScan6.FalsePositivesPerScan));
+    cv.Set("score_auc", JsonValue::MakeNumber(report.ScoreAuc));
+    p.Set("cross_validated_by_scan", cv);
+  }
+  return p;
+}
+
 std::string
 FrocCsv(const std::vector<FrocPoint> & curve)
 {
@@ -301,7 +356,8 @@ RunStudy(const std::vector<std::string> & arguments)
   }
   if (cli.Has("train-model"))
   {
-    const auto model = LogisticModel::Train(CandidateFeatureNames(), rows, labels);
+    auto model = LogisticModel::Train(CandidateFeatureNames(), rows, labels);
+    model.Provenance = TrainingProvenance(scans, settings, cli.Has("cross-validate"), candidates, truths);
     WriteTextFileAtomically(cli.Get("train-model"), model.ToJson().Write());
   }
 
