@@ -21,6 +21,16 @@
 namespace itk {
 namespace LinesOfCurvature {
 
+/** A calibrated operating point of a scoring model: on its training FROC (out-of-fold scores, polyps >= 6 mm),
+ * marking at scores >= Threshold gave FalsePositivesPerScan false marks per scan and found Sensitivity of the
+ * polyps. */
+struct ModelOperatingPoint
+{
+  double FalsePositivesPerScan{ 0.0 };
+  double Threshold{ 0.5 };
+  double Sensitivity{ 0.0 };
+};
+
 /** \class LogisticModel
  * \brief L2-regularised logistic regression over named candidate features, the CAD's second-stage score.
  *
@@ -28,8 +38,9 @@ namespace LinesOfCurvature {
  * Newton's method (iteratively reweighted least squares, at most 50 iterations) on the penalised
  * log-likelihood with penalty lambda/2 |w|^2 (the bias is not penalised).  The model is a small JSON file:
  * {"type": "logistic", "features": [...], "mean": [...], "scale": [...], "weights": [...], "bias": b,
- * "provenance": {...}}; the provenance (which scans trained it, with which settings, and how it was checked) is
- * kept as it was written and is optional. */
+ * "operating_points": [...], "default_false_positives_per_scan": f, "provenance": {...}}; the operating points
+ * (the threshold for a budget of false marks per scan, calibrated on training data) and the provenance (which scans
+ * trained it, with which settings, and how it was checked) are optional; the provenance is kept as written. */
 class LinesOfCurvature_EXPORT LogisticModel
 {
 public:
@@ -40,6 +51,18 @@ public:
   double                   Bias{ 0.0 };
   /** Where the model comes from (an object; null when unknown): written and read back unchanged. */
   JsonValue Provenance;
+  /** Calibrated operating points, false marks per scan ascending (empty: uncalibrated). */
+  std::vector<ModelOperatingPoint> OperatingPoints;
+  /** The operating point a mark uses unless told otherwise (false marks per scan; 0: threshold 0.5). */
+  double DefaultFalsePositivesPerScan{ 0.0 };
+
+  /** The threshold of the most sensitive calibrated point with at most `falsePositivesPerScan` false marks per
+   * scan; throws (one line) when the model is uncalibrated or no point is that strict. */
+  double
+  ThresholdForFalsePositives(double falsePositivesPerScan) const;
+  /** ThresholdForFalsePositives(DefaultFalsePositivesPerScan), or 0.5 for an uncalibrated model. */
+  double
+  DefaultThreshold() const;
 
   /** Trains on rows of `x` (one per candidate, columns = `featureNames`) with labels 0 / 1. Throws when the
    * data are empty, ragged, or hold one class only. */

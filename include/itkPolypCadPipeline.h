@@ -54,8 +54,8 @@ struct LinesOfCurvature_EXPORT PolypCadParameters
   CurvatureLineTracerParameters Tracer;
   InterpolationMode             Interpolation{ InterpolationMode::Linear };
   /** Feature selection (§5.1): N, the minimum HP, and the tolerance (1/mm) that both principal curvatures of a
-   * hyperbolic point must clear (PolypCandidateFeatureCalculator::SetHyperbolicTolerance, default 0.01).  Closure (§5.2) is judged
-   * with the tracer's ClosureDistance and ClosureArcLength. */
+   * hyperbolic point must clear (PolypCandidateFeatureCalculator::SetHyperbolicTolerance, default 0.01).  Closure
+   * (§5.2) is judged with the tracer's ClosureDistance and ClosureArcLength. */
   unsigned int NumberOfSelected{ 3 };
   double       MinimumHyperbolicPercentage{ 50.0 };
   double       HyperbolicTolerance{ 0.01 };
@@ -73,6 +73,31 @@ struct LinesOfCurvature_EXPORT PolypCadParameters
   /** Work units for the candidates (0: ITK's default, all cores). Results do not depend on it. */
   unsigned int Threads{ 0 };
 };
+
+/** Where candidates are marked: Default (the model's own calibrated operating point, or threshold 0.5 for an
+ * uncalibrated model; 5.0 rad for the paper's scoring), a budget of false marks per scan (the model's calibration:
+ * LogisticModel::ThresholdForFalsePositives), or a threshold on the score. */
+struct OperatingPoint
+{
+  enum class Kind
+  {
+    Default,
+    FalsePositives,
+    Threshold
+  };
+  Kind   Type{ Kind::Default };
+  double Value{ 0.0 };
+};
+
+/** "fp=N" (N > 0) or "threshold=T" (T >= 0); throws itk::ExceptionObject with a one-line message otherwise. */
+LinesOfCurvature_EXPORT OperatingPoint
+ParseOperatingPoint(const std::string & text);
+
+/** Sets the mark threshold of `parameters` (ProbabilityThreshold or WindingThreshold, by its scoring) from the
+ * operating point and returns it as applied ("fp=N" or "threshold=T").  Throws when a budget of false marks is asked
+ * of the paper's scoring, or of a model without calibration. */
+LinesOfCurvature_EXPORT std::string
+                        ApplyOperatingPoint(PolypCadParameters & parameters, const OperatingPoint & point);
 
 /** The model shipped with the module (trained on phantom cohorts, see README), as parsed JSON text. */
 LinesOfCurvature_EXPORT LogisticModel

@@ -783,6 +783,7 @@ py::dict
 Detect(const ImageType *   image,
        const std::string & scoring,
        double              threshold,
+       const std::string & operatingPoint,
        double              sigma,
        double              iso,
        const std::string & interpolation,
@@ -799,16 +800,30 @@ Detect(const ImageType *   image,
   parameters.Sigma = sigma;
   parameters.IsoValue = iso;
   parameters.Interpolation = Interpolation(interpolation);
-  parameters.Scoring = Choice<ScoringMode>(
-    scoring, "scoring", { { "logistic", ScoringMode::Logistic }, { "features", ScoringMode::Features } });
+  parameters.Scoring = Choice<ScoringMode>(scoring,
+                                           "scoring",
+                                           { { "logistic", ScoringMode::Logistic },
+                                             { "paper", ScoringMode::Features },
+                                             { "features", ScoringMode::Features } });
+  OperatingPoint point;
   if (std::isfinite(threshold))
   {
     if (threshold < 0.0)
     {
       Bad("threshold: expected a number >= 0");
     }
-    (parameters.Scoring == ScoringMode::Features ? parameters.WindingThreshold : parameters.ProbabilityThreshold) =
-      threshold;
+    point = { OperatingPoint::Kind::Threshold, threshold };
+  }
+  else if (!operatingPoint.empty())
+  {
+    try
+    {
+      point = ParseOperatingPoint(operatingPoint);
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      Bad(e.GetDescription());
+    }
   }
   parameters.Threads = threads;
   // As polyp-cad detect: the tracer's defaults follow the scan's voxel size, the integrator is chosen.
@@ -826,6 +841,15 @@ Detect(const ImageType *   image,
   {
     parameters.Model =
       modelJson.empty() ? DefaultPolypModel() : LogisticModel::FromJson(ParseJson(modelJson, "model"), "model");
+  }
+  std::string applied;
+  try
+  {
+    applied = ApplyOperatingPoint(parameters, point);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    Bad(e.GetDescription());
   }
   PolypCadResult result;
   {
@@ -866,6 +890,7 @@ Detect(const ImageType *   image,
   out["study_instance_uid"] = DicomTag(dictionary, "0020|000d");
   out["series_instance_uid"] = DicomTag(dictionary, "0020|000e");
   out["scoring"] = ScoringModeName(parameters.Scoring);
+  out["operating_point"] = applied;
   out["marks"] = marks;
   out["candidates"] = candidates;
   out["lumen_voxels"] = result.Lumen.LumenVoxels;
@@ -1013,6 +1038,7 @@ PYBIND11_MODULE(_linesofcurvature, m)
        const std::string & series,
        const std::string & scoring,
        double              threshold,
+       const std::string & operatingPoint,
        double              sigma,
        double              iso,
        const std::string & interpolation,
@@ -1032,6 +1058,7 @@ PYBIND11_MODULE(_linesofcurvature, m)
       py::dict out = Detect(image,
                             scoring,
                             threshold,
+                            operatingPoint,
                             sigma,
                             iso,
                             interpolation,
@@ -1048,6 +1075,7 @@ PYBIND11_MODULE(_linesofcurvature, m)
     py::arg("series"),
     py::arg("scoring"),
     py::arg("threshold"),
+    py::arg("operating_point"),
     py::arg("sigma"),
     py::arg("iso"),
     py::arg("interpolation"),
@@ -1065,6 +1093,7 @@ PYBIND11_MODULE(_linesofcurvature, m)
        const std::vector<double> & direction,
        const std::string &         scoring,
        double                      threshold,
+       const std::string &         operatingPoint,
        double                      sigma,
        double                      iso,
        const std::string &         interpolation,
@@ -1078,6 +1107,7 @@ PYBIND11_MODULE(_linesofcurvature, m)
       py::dict   out = Detect(image,
                             scoring,
                             threshold,
+                            operatingPoint,
                             sigma,
                             iso,
                             interpolation,
@@ -1096,6 +1126,7 @@ PYBIND11_MODULE(_linesofcurvature, m)
     py::arg("direction"),
     py::arg("scoring"),
     py::arg("threshold"),
+    py::arg("operating_point"),
     py::arg("sigma"),
     py::arg("iso"),
     py::arg("interpolation"),

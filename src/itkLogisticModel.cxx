@@ -150,6 +150,20 @@ LogisticModel::ToJson() const
   j.Set("scale", numbers(Scale));
   j.Set("weights", numbers(Weights));
   j.Set("bias", JsonValue::MakeNumber(Bias));
+  if (!OperatingPoints.empty())
+  {
+    JsonValue points = JsonValue::MakeArray();
+    for (const auto & o : OperatingPoints)
+    {
+      JsonValue q = JsonValue::MakeObject();
+      q.Set("false_positives_per_scan", JsonValue::MakeNumber(o.FalsePositivesPerScan));
+      q.Set("threshold", JsonValue::MakeNumber(o.Threshold));
+      q.Set("sensitivity_6mm", JsonValue::MakeNumber(o.Sensitivity));
+      points.Append(q);
+    }
+    j.Set("operating_points", points);
+    j.Set("default_false_positives_per_scan", JsonValue::MakeNumber(DefaultFalsePositivesPerScan));
+  }
   if (!Provenance.IsNull())
   {
     j.Set("provenance", Provenance);
@@ -186,6 +200,38 @@ LogisticModel::FromJson(const JsonValue & json, const std::string & context)
   m.Scale = numbers("scale");
   m.Weights = numbers("weights");
   m.Bias = json.Get("bias", context).AsNumber(context + ": bias");
+  if (json.Has("operating_points"))
+  {
+    for (const auto & q : json.Get("operating_points", context).AsArray(context + ": operating_points"))
+    {
+      const std::string   where = context + ": operating_points[]";
+      ModelOperatingPoint o;
+      o.FalsePositivesPerScan = q.Get("false_positives_per_scan", where).AsNumber(where + ".false_positives_per_scan");
+      o.Threshold = q.Get("threshold", where).AsNumber(where + ".threshold");
+      o.Sensitivity = q.Get("sensitivity_6mm", where).AsNumber(where + ".sensitivity_6mm");
+      if (!(o.FalsePositivesPerScan >= 0.0) || !std::isfinite(o.FalsePositivesPerScan) || !std::isfinite(o.Threshold) ||
+          !(o.Sensitivity >= 0.0 && o.Sensitivity <= 1.0))
+      {
+        itkGenericExceptionMacro(<< where
+                                 << ": false marks per scan >= 0, a finite threshold and a sensitivity in [0, 1]");
+      }
+      if (!m.OperatingPoints.empty() && o.FalsePositivesPerScan < m.OperatingPoints.back().FalsePositivesPerScan)
+      {
+        itkGenericExceptionMacro(<< context << ": operating_points must be in ascending false marks per scan");
+      }
+      m.OperatingPoints.push_back(o);
+    }
+    m.DefaultFalsePositivesPerScan =
+      json.Get("default_false_positives_per_scan", context).AsNumber(context + ": default_false_positives_per_scan");
+    if (!(m.DefaultFalsePositivesPerScan >= 0.0) || !std::isfinite(m.DefaultFalsePositivesPerScan))
+    {
+      itkGenericExceptionMacro(<< context << ": default_false_positives_per_scan must be a number >= 0");
+    }
+    if (m.DefaultFalsePositivesPerScan > 0.0)
+    {
+      m.ThresholdForFalsePositives(m.DefaultFalsePositivesPerScan); // throws when no point fits
+    }
+  }
   if (json.Has("provenance"))
   {
     m.Provenance = json.Get("provenance", context);
@@ -202,6 +248,39 @@ LogisticModel::FromJson(const JsonValue & json, const std::string & context)
     }
   }
   return m;
+}
+
+double
+LogisticModel::ThresholdForFalsePositives(double falsePositivesPerScan) const
+{
+  if (OperatingPoints.empty())
+  {
+    itkGenericExceptionMacro(<< "the scoring model has no calibrated operating points (train it with polyp-cad study "
+                                "--train-model, or give a threshold)");
+  }
+  const ModelOperatingPoint * best = nullptr;
+  for (const auto & o : OperatingPoints)
+  {
+    if (o.FalsePositivesPerScan <= falsePositivesPerScan + 1e-12)
+    {
+      best = &o; // ascending: the last that fits is the most sensitive
+    }
+  }
+  if (best == nullptr)
+  {
+    itkGenericExceptionMacro(<< "the scoring model's strictest calibrated operating point has "
+                             << OperatingPoints.front().FalsePositivesPerScan << " false marks per scan, more than "
+                             << falsePositivesPerScan);
+  }
+  return best->Threshold;
+}
+
+double
+LogisticModel::DefaultThreshold() const
+{
+  return OperatingPoints.empty() || !(DefaultFalsePositivesPerScan > 0.0)
+           ? 0.5
+           : ThresholdForFalsePositives(DefaultFalsePositivesPerScan);
 }
 
 std::vector<double>

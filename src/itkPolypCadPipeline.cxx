@@ -19,6 +19,9 @@
 #include "itkDefaultPolypModel.h"
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <mutex>
 
 namespace itk {
@@ -27,7 +30,54 @@ namespace LinesOfCurvature {
 const char *
 ScoringModeName(ScoringMode mode)
 {
-  return mode == ScoringMode::Features ? "features" : "logistic";
+  return mode == ScoringMode::Features ? "paper" : "logistic";
+}
+
+OperatingPoint
+ParseOperatingPoint(const std::string & text)
+{
+  const auto   equals = text.find('=');
+  const auto   key = text.substr(0, equals);
+  char *       end = nullptr;
+  const char * start = equals == std::string::npos ? text.c_str() + text.size() : text.c_str() + equals + 1;
+  const double value = std::strtod(start, &end);
+  const bool   number = end != start && *end == '\0' && std::isfinite(value);
+  if ((key != "fp" && key != "threshold") || !number || value < 0.0 || (key == "fp" && !(value > 0.0)))
+  {
+    itkGenericExceptionMacro(<< "operating point: expected fp=N (false marks per scan, N > 0) or threshold=T (T >= 0), "
+                                "got '"
+                             << text << "'");
+  }
+  return { key == "fp" ? OperatingPoint::Kind::FalsePositives : OperatingPoint::Kind::Threshold, value };
+}
+
+std::string
+ApplyOperatingPoint(PolypCadParameters & parameters, const OperatingPoint & point)
+{
+  auto format = [](const char * key, double v) {
+    char text[64];
+    std::snprintf(text, sizeof(text), "%s=%.6g", key, v);
+    return std::string(text);
+  };
+  const bool paper = parameters.Scoring == ScoringMode::Features;
+  if (point.Type == OperatingPoint::Kind::Threshold)
+  {
+    (paper ? parameters.WindingThreshold : parameters.ProbabilityThreshold) = point.Value;
+    return format("threshold", point.Value);
+  }
+  if (paper)
+  {
+    if (point.Type == OperatingPoint::Kind::FalsePositives)
+    {
+      itkGenericExceptionMacro(<< "operating point fp=N needs the logistic model's calibration; the paper's scoring "
+                                  "takes threshold=T (rad)");
+    }
+    return format("threshold", parameters.WindingThreshold);
+  }
+  const double fp =
+    point.Type == OperatingPoint::Kind::FalsePositives ? point.Value : parameters.Model.DefaultFalsePositivesPerScan;
+  parameters.ProbabilityThreshold = fp > 0.0 ? parameters.Model.ThresholdForFalsePositives(fp) : 0.5;
+  return fp > 0.0 ? format("fp", fp) : format("threshold", parameters.ProbabilityThreshold);
 }
 
 LogisticModel

@@ -95,13 +95,17 @@ void
 AddDetectOptions(CommandLine & cli)
 {
   cli.AddOption("threads", "N", "worker threads (results do not depend on it; default: all cores)");
-  cli.AddOption(
-    "scoring", "logistic|features", "logistic model over all features, or the paper's two features", "logistic");
+  cli.AddOption("scoring",
+                "logistic|paper",
+                "logistic model over all features, or the paper's two features (winding angle, mean radius; "
+                "'features' is the same)",
+                "logistic");
   cli.AddOption("model", "MODEL.json", "scoring model (default: the model built into the program)");
-  cli.AddOption("threshold",
-                "T",
-                "mark threshold: probability (logistic, default 0.5) or winding angle in rad "
-                "(features, default 5.0)");
+  cli.AddOption("operating-point",
+                "fp=N|threshold=T",
+                "where to mark: the model's calibrated threshold for N false marks per scan, or a threshold T "
+                "(default: the model's own operating point; paper scoring: threshold 5.0 rad)");
+  cli.AddOption("threshold", "T", "the same as --operating-point threshold=T");
   cli.AddOption("sigma", "MM", "Gaussian scale of all derivatives", "2.0");
   cli.AddOption("iso", "HU", "iso-value of the colon wall", "-650");
   cli.AddOption("interpolation", "linear|cubic", "interpolation while tracing", "linear");
@@ -141,12 +145,33 @@ ReadDetectOptions(const CommandLine & cli)
   settings.ClosureArcLength = cli.GetDouble("closure-arc", 0.0, 1000.0);
   settings.MaximumStepsPerHalf = static_cast<unsigned int>(cli.GetInteger("max-steps", 1, 1000000));
   parameters.HyperbolicTolerance = cli.GetDouble("hyperbolic-tolerance", 0.0, 10.0);
-  parameters.Scoring =
-    cli.GetChoice("scoring", { "logistic", "features" }) == "features" ? ScoringMode::Features : ScoringMode::Logistic;
+  parameters.Scoring = cli.GetChoice("scoring", { "logistic", "paper", "features" }) == "logistic"
+                         ? ScoringMode::Logistic
+                         : ScoringMode::Features;
+  if (cli.Has("threshold") && cli.Has("operating-point"))
+  {
+    throw UsageError("give --threshold or --operating-point, not both");
+  }
+  OperatingPoint point;
   if (cli.Has("threshold"))
   {
-    (parameters.Scoring == ScoringMode::Features ? parameters.WindingThreshold : parameters.ProbabilityThreshold) =
-      cli.GetDouble("threshold", 0.0, 1000.0);
+    point = { OperatingPoint::Kind::Threshold, cli.GetDouble("threshold", 0.0, 1000.0) };
+  }
+  else if (cli.Has("operating-point"))
+  {
+    try
+    {
+      point = ParseOperatingPoint(cli.Get("operating-point"));
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      throw UsageError("--" + std::string(e.GetDescription()));
+    }
+  }
+  if (point.Type == OperatingPoint::Kind::FalsePositives && parameters.Scoring != ScoringMode::Logistic)
+  {
+    throw UsageError("--operating-point fp=N needs the logistic model's calibration: the paper's scoring takes "
+                     "threshold=T (rad)");
   }
   if (cli.Has("threads"))
   {
@@ -165,6 +190,8 @@ ReadDetectOptions(const CommandLine & cli)
       parameters.Model = DefaultPolypModel();
     }
   }
+  // The operating point: a threshold given, the model's threshold for a budget of false marks, or the model's own.
+  settings.OperatingPoint = ApplyOperatingPoint(parameters, point);
   settings.Quiet = cli.Has("quiet");
   settings.Render = ReadRenderOption(cli);
   return settings;
@@ -220,14 +247,23 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   marks.Set("series_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000e")));
   marks.Set("source", JsonValue::MakeString(source));
   marks.Set("scoring", JsonValue::MakeString(ScoringModeName(parameters.Scoring)));
-  JsonValue list = JsonValue::MakeArray();
+  // Marks by score, highest first (ties: the lower candidate id first).
+  std::vector<const PolypCadCandidate *> marked;
   for (const auto & c : result.Candidates)
   {
-    if (!c.Mark)
+    if (c.Mark)
     {
-      continue;
+      marked.push_back(&c);
     }
-    JsonValue m = JsonValue::MakeObject();
+  }
+  std::stable_sort(marked.begin(), marked.end(), [](const PolypCadCandidate * a, const PolypCadCandidate * b) {
+    return a->Score > b->Score;
+  });
+  JsonValue list = JsonValue::MakeArray();
+  for (const PolypCadCandidate * mark : marked)
+  {
+    const PolypCadCandidate & c = *mark;
+    JsonValue                 m = JsonValue::MakeObject();
     m.Set("id", Number(c.Candidate.Id));
     JsonValue position = JsonValue::MakeArray();
     for (unsigned int a = 0; a < 3; ++a)
@@ -280,6 +316,7 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   p.Set("selected_streamlines_n", Number(parameters.NumberOfSelected));
   p.Set("minimum_hyperbolic_percentage", Number(parameters.MinimumHyperbolicPercentage));
   p.Set("scoring", JsonValue::MakeString(ScoringModeName(parameters.Scoring)));
+  p.Set("operating_point", JsonValue::MakeString(settings.OperatingPoint));
   if (parameters.Scoring == ScoringMode::Logistic)
   {
     p.Set("model", JsonValue::MakeString(settings.ModelSource));

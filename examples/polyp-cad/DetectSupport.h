@@ -33,6 +33,7 @@ struct DetectSettings
   double                                 ClosureArcLength{ 5.0 };
   unsigned int                           MaximumStepsPerHalf{ 2000 };
   std::string                            ModelSource;
+  std::string                            OperatingPoint; ///< as applied: "fp=N" or "threshold=T"
   bool                                   Quiet{ false };
   std::string                            Render{ "marks" }; ///< --render: none, marks or all
 };

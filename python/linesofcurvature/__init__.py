@@ -363,6 +363,7 @@ def detect(
     source,
     scoring="logistic",
     threshold=None,
+    operating_point=None,
     sigma=2.0,
     iso=-650.0,
     interpolation="linear",
@@ -380,8 +381,10 @@ def detect(
 
     ``source`` is a DICOM folder or volume file (``str`` or path-like), or a volume (Volume, itk.Image,
     array with geometry).  ``scoring`` ``"logistic"`` (built-in model, or ``model``: a JSON file) or
-    ``"features"`` (the paper's winding angle and mean radius); ``threshold`` the mark threshold
-    (probability, default 0.5, or winding angle in rad, default 5.0).  ``termination`` ``"paper"`` or
+    ``"paper"`` (the paper's winding angle and mean radius; ``"features"`` is the same); ``threshold`` the mark
+    threshold (probability, or winding angle in rad), or ``operating_point`` ``"fp=N"`` (the model's calibrated
+    threshold for N false marks per scan) or ``"threshold=T"``; by default the model's own operating point (the
+    paper's scoring: 5.0 rad).  ``termination`` ``"paper"`` or
     ``"closure"`` as for :func:`streamlines`; ``hyperbolic_tolerance`` as for :func:`candidate_features`.
     ``threads`` 0 uses all cores; the
     result does not depend on it.
@@ -400,6 +403,7 @@ def detect(
     options = (
         scoring,
         t,
+        "" if operating_point is None else str(operating_point),
         float(sigma),
         float(iso),
         interpolation,
