@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkColonPhantomModel.h"
+#include "itkColonPhantomGeometry.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkMacro.h"
 
@@ -22,104 +23,7 @@ namespace itk {
 namespace LinesOfCurvature {
 
 namespace {
-constexpr double Pi = 3.14159265358979323846;
-using P3 = std::array<double, 3>;
-
-inline std::uint64_t
-SplitMix(std::uint64_t z)
-{
-  z += 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-inline P3
-Add(const P3 & a, const P3 & b)
-{
-  return { a[0] + b[0], a[1] + b[1], a[2] + b[2] };
-}
-inline P3
-Sub(const P3 & a, const P3 & b)
-{
-  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
-}
-inline P3
-Scale(const P3 & a, double s)
-{
-  return { a[0] * s, a[1] * s, a[2] * s };
-}
-inline double
-Dot(const P3 & a, const P3 & b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-inline double
-Norm(const P3 & a)
-{
-  return std::sqrt(Dot(a, a));
-}
-inline P3
-Normalized(const P3 & a)
-{
-  const double n = Norm(a);
-  return n > 0 ? Scale(a, 1.0 / n) : P3{ 1, 0, 0 };
-}
-inline P3
-Cross(const P3 & a, const P3 & b)
-{
-  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-}
-inline P3
-Lerp(const P3 & a, const P3 & b, double u)
-{
-  return { a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]), a[2] + u * (b[2] - a[2]) };
-}
-/** Angle difference wrapped into (-pi, pi]. */
-inline double
-AngleDifference(double a, double b)
-{
-  double d = std::fmod(a - b, 2.0 * Pi);
-  if (d > Pi)
-  {
-    d -= 2.0 * Pi;
-  }
-  else if (d <= -Pi)
-  {
-    d += 2.0 * Pi;
-  }
-  return d;
-}
-/** Distance from p to the segment a-b minus r (a capsule). */
-inline double
-CapsuleDistance(const P3 & p, const P3 & a, const P3 & b, double r)
-{
-  const P3     ab = Sub(b, a);
-  const double l2 = Dot(ab, ab);
-  const double u = l2 > 0 ? std::min(1.0, std::max(0.0, Dot(Sub(p, a), ab) / l2)) : 0.0;
-  return Norm(Sub(p, Lerp(a, b, u))) - r;
-}
-/** Polynomial smooth minimum of two distances (blend width k mm). */
-inline double
-SmoothMin(double a, double b, double k)
-{
-  const double h = std::max(k - std::abs(a - b), 0.0) / k;
-  return std::min(a, b) - h * h * k * 0.25;
-}
-inline double
-Smoothstep(double t)
-{
-  t = std::min(1.0, std::max(0.0, t));
-  return t * t * (3.0 - 2.0 * t);
-}
-/** Approximate signed distance to an ellipse (semi-axes a, b) in the plane. */
-inline double
-EllipseDistance(double x, double y, double a, double b)
-{
-  const double k0 = std::sqrt((x / a) * (x / a) + (y / b) * (y / b));
-  const double k1 = std::sqrt((x / (a * a)) * (x / (a * a)) + (y / (b * b)) * (y / (b * b)));
-  return k1 > 0 ? k0 * (k0 - 1.0) / k1 : -std::min(a, b);
-}
+using namespace PhantomGeometry;
 
 constexpr double TableRange = 4.0; // the fraction table covers |d| <= 4 s
 constexpr int    TableSteps = 512; // entries per unit of d / s

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 #include <vector>
@@ -499,4 +500,38 @@ TEST(ColonPhantom, TaggedFluidFillsTheLumenBelowTheLevel)
   const std::string json = wet->GetModel().TruthJson();
   EXPECT_NE(json.find("\"fluid_level_y\": " + std::to_string(level).substr(0, 4)), std::string::npos);
   EXPECT_NE(dry->GetModel().TruthJson().find("\"fluid_level_y\": null"), std::string::npos);
+}
+
+namespace {
+/** FNV-1a over bytes: a checksum that fixes the default phantom's voxels and truth. */
+std::uint64_t
+Fnv1a(const void * data, std::size_t bytes, std::uint64_t hash = 0xcbf29ce484222325ULL)
+{
+  const auto * b = static_cast<const unsigned char *>(data);
+  for (std::size_t n = 0; n < bytes; ++n)
+  {
+    hash = (hash ^ b[n]) * 0x100000001b3ULL;
+  }
+  return hash;
+}
+} // namespace
+
+TEST(ColonPhantom, DefaultPhantomIsUnchanged)
+{
+  // The fixed phantom is the reference the detection figures were measured on: its voxels and its truth
+  // stay the same for a seed and options, whatever else the generator learns.
+  auto                 source = SourceType::New();
+  SourceType::SizeType size{ { 184, 184, 96 } };
+  source->SetSize(size);
+  source->SetSeed(11);
+  source->SetNumberOfPolyps(2);
+  source->SetNoiseCorrelation(0.8);
+  source->Update();
+  const auto        n = source->GetOutput()->GetBufferedRegion().GetNumberOfPixels();
+  const std::string truth = source->GetModel().TruthJson();
+  std::printf("default phantom checksums: voxels %016llx truth %016llx\n",
+              static_cast<unsigned long long>(Fnv1a(source->GetOutput()->GetBufferPointer(), n * sizeof(float))),
+              static_cast<unsigned long long>(Fnv1a(truth.data(), truth.size())));
+  EXPECT_EQ(Fnv1a(source->GetOutput()->GetBufferPointer(), n * sizeof(float)), 0xc2f9dffe9731ccadULL);
+  EXPECT_EQ(Fnv1a(truth.data(), truth.size()), 0x7d852ef0d888c342ULL);
 }
