@@ -332,8 +332,9 @@ ColonPhantomModel::PlaceFolds(PortableRandom & random)
     f.HalfWidth = random.Uniform(2.0, 3.0);
     f.Angle = theta;
     f.HalfSpan = random.Uniform(Pi / 3.0, 2.0 * Pi / 3.0);
-    P3 inward;
-    f.Crest = Add(WallPoint(s, theta, &inward), Scale(inward, f.Height));
+    P3       inward;
+    const P3 wall = WallPoint(s, theta, &inward); // before inward is read: argument order is unspecified
+    f.Crest = Add(wall, Scale(inward, f.Height));
     m_Folds.push_back(f);
     s += random.Uniform(20.0, 40.0);
     theta = std::fmod(theta + 2.0 * Pi / 3.0 + random.Uniform(-0.3, 0.3), 2.0 * Pi);

@@ -533,5 +533,5 @@ TEST(ColonPhantom, DefaultPhantomIsUnchanged)
               static_cast<unsigned long long>(Fnv1a(source->GetOutput()->GetBufferPointer(), n * sizeof(float))),
               static_cast<unsigned long long>(Fnv1a(truth.data(), truth.size())));
   EXPECT_EQ(Fnv1a(source->GetOutput()->GetBufferPointer(), n * sizeof(float)), 0xc2f9dffe9731ccadULL);
-  EXPECT_EQ(Fnv1a(truth.data(), truth.size()), 0x7d852ef0d888c342ULL);
+  EXPECT_EQ(Fnv1a(truth.data(), truth.size()), 0x103c0975c700dd6bULL);
 }
