@@ -40,13 +40,18 @@ struct DicomSeriesOptions
   std::string SeriesDateTime;
   /** Stored value = round(HU) - RescaleIntercept as signed 16 bit, RescaleSlope 1. */
   int RescaleIntercept{ -1024 };
+  /** SliceThickness (mm, the width of the slice sensitivity profile); 0: the slice spacing. */
+  double SliceThickness{ 0.0 };
+  /** PatientPosition (HFS, HFP, FFS, FFP, ...); empty: not written. */
+  std::string PatientPosition;
 };
 
 /** Writes a CT volume (HU) as a DICOM series, one CT Image Storage file per slice (IM00001.dcm, ...)
  * through ITK's GDCMImageIO and ImageSeriesWriter, with the tags a viewer and a PACS need: patient,
  * study, series, frame-of-reference and SOP instance UIDs, SOP class, Modality, ImagePositionPatient,
- * ImageOrientationPatient (from the direction cosines), PixelSpacing, SliceThickness and
- * SpacingBetweenSlices, RescaleSlope / RescaleIntercept / RescaleType HU, InstanceNumber,
+ * ImageOrientationPatient (from the direction cosines, any orthonormal ones: axial, coronal, sagittal or
+ * oblique; ImageType says AXIAL only for an axial grid), PixelSpacing, SliceThickness and SpacingBetweenSlices,
+ * PatientPosition when given, RescaleSlope / RescaleIntercept / RescaleType HU, InstanceNumber,
  * SliceLocation.  HU are rounded to integers and clamped to what 16 bits hold.
  *
  * The series is written into a temporary folder beside `folder` and renamed into place when complete;

@@ -134,6 +134,7 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
   AtomicOutputFolder temporary(folder);
   const std::string orientation = Format("%.6f\\%.6f\\%.6f", direction(0, 0), direction(1, 0), direction(2, 0)) + "\\" +
                                   Format("%.6f\\%.6f\\%.6f", direction(0, 1), direction(1, 1), direction(2, 1));
+  const bool axial = std::abs(std::abs(direction(2, 2)) - 1.0) < 1e-6;
   for (unsigned int k = 0; k < size[2]; ++k)
   {
     MetaDataDictionary & d = dictionaries[k];
@@ -146,7 +147,7 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
     {
       location += position[r] * direction(r, 2);
     }
-    set("0008|0008", "ORIGINAL\\PRIMARY\\AXIAL");
+    set("0008|0008", axial ? "ORIGINAL\\PRIMARY\\AXIAL" : "DERIVED\\SECONDARY\\REFORMATTED");
     set("0008|0016", "1.2.840.10008.5.1.4.1.1.2"); // CT Image Storage
     set("0008|0018",
         options.SOPInstanceUIDRoot.empty() ? NewUID() : options.SOPInstanceUIDRoot + "." + std::to_string(k + 1));
@@ -161,7 +162,11 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
     set("0010|0010", options.PatientName);
     set("0010|0020", options.PatientID);
     set("0018|0015", "COLON");
-    set("0018|0050", Format("%.4f", spacing[2], 0, 0));
+    set("0018|0050", Format("%.4f", options.SliceThickness > 0.0 ? options.SliceThickness : spacing[2], 0, 0));
+    if (!options.PatientPosition.empty())
+    {
+      set("0018|5100", options.PatientPosition);
+    }
     set("0018|0060", "120");
     set("0018|0088", Format("%.4f", spacing[2], 0, 0));
     set("0020|000d", study);
