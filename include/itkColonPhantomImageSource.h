@@ -52,6 +52,14 @@ namespace itk {
  * - FluidDepth: tagged fluid pooled on the dependent (posterior) wall, 0..40 mm, default 0 (none);
  *   FluidHU default 450.
  *
+ * The randomized family (Randomize on): every condition of the scan is drawn from the Seed within the ranges of
+ * the Stratum (a name of LinesOfCurvature::PhantomStrata(), default "standard"; "any" draws the stratum too)
+ * by LinesOfCurvature::DrawPhantomConditions, and the parameters above are not used: the grid (size, spacing,
+ * direction cosines of an axial, coronal or sagittal acquisition of a supine or prone, head- or feet-first
+ * patient), the blur, the noise and the scene all come from the conditions, which the truth lists.  The
+ * voxels are whole HU (rounded) for every pixel type.  The same seed and stratum give the same volume
+ * whatever the number of threads.
+ *
  * \ingroup LinesOfCurvature
  */
 template <typename TOutputImage = Image<float, 3>>
@@ -115,6 +123,21 @@ public:
   itkGetConstMacro(FluidDepth, double);
   itkSetMacro(FluidHU, double);
   itkGetConstMacro(FluidHU, double);
+  /** Draw the scan from the randomized family (default off: the fixed phantom of the parameters above). */
+  itkSetMacro(Randomize, bool);
+  itkGetConstMacro(Randomize, bool);
+  itkBooleanMacro(Randomize);
+  /** The stratum of the randomized family, default "standard". */
+  itkSetStringMacro(Stratum);
+  itkGetStringMacro(Stratum);
+  /** Explicit conditions of a randomized scan (e.g. read back from a truth.json with ConditionsFromJson, or
+   * drawn with another voxel budget): while set they are used instead of Seed, Stratum and Randomize. */
+  void
+  SetConditions(const LinesOfCurvature::ColonPhantomConditions & conditions)
+  {
+    m_Conditions = std::make_shared<const LinesOfCurvature::ColonPhantomConditions>(conditions);
+    this->Modified();
+  }
 
   /** The parameters as the model takes them. */
   LinesOfCurvature::ColonPhantomParameters
@@ -135,6 +158,9 @@ protected:
 
   void
   GenerateOutputInformation() override;
+  /** The randomized family adds its noise to the whole volume after the threaded fill. */
+  void
+  GenerateData() override;
   void
   DynamicThreadedGenerateData(const OutputImageRegionType & region) override;
   void
@@ -160,6 +186,10 @@ private:
   double        m_WallThickness{ 2.5 };
   double        m_FluidDepth{ 0.0 };
   double        m_FluidHU{ 450.0 };
+  bool          m_Randomize{ false };
+  std::string   m_Stratum{ "standard" };
+
+  std::shared_ptr<const LinesOfCurvature::ColonPhantomConditions> m_Conditions;
 
   std::shared_ptr<const LinesOfCurvature::ColonPhantomModel> m_Model;
   ModifiedTimeType                                           m_ModelTime{ 0 };

@@ -72,7 +72,19 @@ ColonPhantomImageSource<TOutputImage>::GetModel()
 {
   if (m_Model == nullptr || m_ModelTime < this->GetMTime())
   {
-    m_Model = std::make_shared<const LinesOfCurvature::ColonPhantomModel>(this->GetParameters());
+    if (m_Conditions)
+    {
+      m_Model = std::make_shared<const LinesOfCurvature::ColonPhantomModel>(*m_Conditions);
+    }
+    else if (m_Randomize)
+    {
+      m_Model = std::make_shared<const LinesOfCurvature::ColonPhantomModel>(
+        LinesOfCurvature::DrawPhantomConditions(m_Seed, m_Stratum));
+    }
+    else
+    {
+      m_Model = std::make_shared<const LinesOfCurvature::ColonPhantomModel>(this->GetParameters());
+    }
     m_ModelTime = this->GetMTime();
   }
   return *m_Model;
@@ -89,23 +101,79 @@ template <typename TOutputImage>
 void
 ColonPhantomImageSource<TOutputImage>::GenerateOutputInformation()
 {
-  OutputImageType *                   output = this->GetOutput();
-  const auto &                        model = this->GetModel();
-  const auto                          origin = model.GetOrigin();
-  typename OutputImageType::PointType origin3;
+  OutputImageType *                       output = this->GetOutput();
+  const auto &                            model = this->GetModel();
+  const auto &                            parameters = model.GetParameters();
+  const auto                              origin = model.GetOrigin();
+  const auto                              cosines = model.GetDirection();
+  typename OutputImageType::PointType     origin3;
+  typename OutputImageType::DirectionType direction;
+  SizeType                                size;
+  SpacingType                             spacing;
   for (unsigned int d = 0; d < ImageDimension; ++d)
   {
     origin3[d] = origin[d];
+    size[d] = parameters.Size[d];
+    spacing[d] = parameters.Spacing[d];
+    for (unsigned int c = 0; c < ImageDimension; ++c)
+    {
+      direction(d, c) = cosines[d * 3 + c];
+    }
   }
-  typename OutputImageType::DirectionType direction;
-  direction.SetIdentity();
-  LinesOfCurvature::CheckMemoryBudget(static_cast<double>(sizeof(typename OutputImageType::PixelType)) * m_Size[0] *
-                                        m_Size[1] * m_Size[2],
+  LinesOfCurvature::CheckMemoryBudget(static_cast<double>(sizeof(typename OutputImageType::PixelType)) * size[0] *
+                                        size[1] * size[2] * (model.IsRandomized() ? 3.0 : 1.0),
                                       "the phantom volume");
-  output->SetLargestPossibleRegion(OutputImageRegionType(m_Size));
-  output->SetSpacing(m_Spacing);
+  output->SetLargestPossibleRegion(OutputImageRegionType(size));
+  output->SetSpacing(spacing);
   output->SetOrigin(origin3);
   output->SetDirection(direction);
+}
+
+template <typename TOutputImage>
+void
+ColonPhantomImageSource<TOutputImage>::GenerateData()
+{
+  if (!m_Model || !m_Model->IsRandomized())
+  {
+    Superclass::GenerateData();
+    return;
+  }
+  // Noise-free rows (threaded), then the correlated noise over the whole volume and the rounding to HU.
+  this->AllocateOutputs();
+  OutputImageType *  output = this->GetOutput();
+  const auto &       model = *m_Model;
+  const auto         region = output->GetRequestedRegion();
+  const auto         n = static_cast<std::size_t>(region.GetNumberOfPixels());
+  std::vector<float> temporary(std::is_same<OutputPixelType, float>::value ? 0 : n);
+  float *    volume = temporary.empty() ? reinterpret_cast<float *>(output->GetBufferPointer()) : temporary.data();
+  const auto size = region.GetSize();
+  this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
+    region,
+    [&](const OutputImageRegionType & part) {
+      const auto count = static_cast<long>(part.GetSize(0));
+      for (ImageScanlineIterator<OutputImageType> it(output, part); !it.IsAtEnd(); it.NextLine())
+      {
+        const auto index = it.GetIndex();
+        model.FillRow(index[0],
+                      index[1],
+                      index[2],
+                      count,
+                      volume + index[0] + size[0] * (index[1] + size[1] * static_cast<std::size_t>(index[2])));
+      }
+    },
+    this);
+  model.AddNoiseAndRound(volume, this->GetNumberOfWorkUnits());
+  if (!temporary.empty())
+  {
+    OutputPixelType * out = output->GetBufferPointer();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      out[i] = static_cast<OutputPixelType>(std::min<double>(
+        std::max<double>(temporary[i], static_cast<double>(std::numeric_limits<OutputPixelType>::lowest())),
+        static_cast<double>(std::numeric_limits<OutputPixelType>::max())));
+    }
+  }
 }
 
 template <typename TOutputImage>
@@ -163,6 +231,8 @@ ColonPhantomImageSource<TOutputImage>::PrintSelf(std::ostream & os, Indent inden
   os << indent << "WallThickness: " << m_WallThickness << std::endl;
   os << indent << "FluidDepth: " << m_FluidDepth << std::endl;
   os << indent << "FluidHU: " << m_FluidHU << std::endl;
+  os << indent << "Randomize: " << (m_Randomize ? "On" : "Off") << std::endl;
+  os << indent << "Stratum: " << m_Stratum << std::endl;
   os << indent << "Model: " << (m_Model ? "built" : "not built") << std::endl;
 }
 

@@ -12,10 +12,11 @@
 #ifndef itkColonPhantomModel_h
 #define itkColonPhantomModel_h
 
-#include "LinesOfCurvatureExport.h"
+#include "itkColonPhantomConditions.h"
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -56,14 +57,6 @@ LinesOfCurvature_EXPORT std::uint64_t
 LinesOfCurvature_EXPORT double
 NormalFromHash(std::uint64_t hash);
 
-/** Shape classes of the Paris classification that the phantom draws. */
-enum class PolypShape
-{
-  Sessile,      ///< 0-Is: a dome (spherical cap), height 0.8..1.2 times its radius
-  Pedunculated, ///< 0-Ip: a spherical head on a stalk
-  Flat          ///< 0-IIa: a low plaque (flattened ellipsoid), elevation 2.0..2.8 mm (< 3 mm)
-};
-
 /** Kinds of false-positive mimic in the phantom. */
 enum class MimicKind
 {
@@ -71,7 +64,11 @@ enum class MimicKind
   TaggedStoolBall, ///< stool ball tagged with oral contrast (300..600 HU)
   FoldEnd,         ///< an end of a haustral fold (the fold's crescent tapers there)
   Bump,            ///< a low, broad bump of the wall (an ellipsoidal swelling 1..2 mm high)
-  RectalTube       ///< a rectal-tube-like closed hollow cylinder lying in the lumen near the rectal end
+  RectalTube,      ///< a rectal-tube-like hollow cylinder lying in the lumen near the rectal end
+  CoatedStool,     ///< randomized family: untagged stool with a thin bright shell of contrast over part of it
+  FoldKnob,        ///< randomized family: a thickened knob on a fold's crest, or a fold end swollen into a polypoid tip
+  IleocecalValve,  ///< randomized family: a lipomatous lip-shaped bulge of the wall (fat inside)
+  Balloon          ///< randomized family: the inflated retention balloon near the rectal tube's tip
 };
 
 LinesOfCurvature_EXPORT const char *
@@ -84,11 +81,14 @@ struct PhantomPolyp
 {
   int                   Id{ 0 };
   PolypShape            Shape{ PolypShape::Sessile };
-  std::array<double, 3> Centre{};   ///< centre of the part that protrudes into the lumen (inside the tissue)
-  double                Diameter{}; ///< across the polyp (head diameter for a pedunculated one), mm
-  double                Height{};   ///< how far its top stands above the wall, mm
-  std::array<double, 3> Base{};     ///< point of the undisturbed inner wall under the polyp
-  std::array<double, 3> Axis{};     ///< unit vector from the wall into the lumen at the base
+  std::array<double, 3> Centre{};        ///< centre of the part that protrudes into the lumen (inside the tissue)
+  double                Diameter{};      ///< across the polyp (head diameter for a pedunculated one), mm
+  double                Height{};        ///< how far its top stands above the wall, mm
+  std::array<double, 3> Base{};          ///< point of the undisturbed inner wall under the polyp
+  std::array<double, 3> Axis{};          ///< unit vector from the wall into the lumen at the base
+  double                HU{};            ///< its attenuation
+  std::array<double, 3> HeadCentre{};    ///< centre of the head (or lobe cluster); randomized family
+  int                   Condition{ -1 }; ///< randomized family: index into the conditions' Polyps
 };
 
 /** One mimic of the phantom's truth. */
@@ -98,8 +98,10 @@ struct PhantomMimic
   MimicKind             Kind{ MimicKind::StoolBall };
   std::array<double, 3> Centre{}; ///< its centre (mm)
   double                Diameter{};
-  double                HU{};  ///< its attenuation (for folds and bumps: the wall's)
-  std::array<double, 3> End{}; ///< rectal tube only: the other end of its axis (Centre is one end)
+  double                HU{};              ///< its attenuation (for folds and bumps: the wall's)
+  std::array<double, 3> End{};             ///< rectal tube only: the other end of its axis (Centre is one end)
+  std::string           Detail;            ///< randomized family: stool placement, tube "open" / "closed", knob or tip
+  std::vector<std::array<double, 3>> Path; ///< randomized rectal tube: its axis from the tip, out of the body when open
 };
 
 /** One haustral fold: a crescent ridge across part of the circumference. */
@@ -111,6 +113,15 @@ struct PhantomFold
   double                Angle{};     ///< angle of its middle around the centreline, rad
   double                HalfSpan{};  ///< half its angular extent, rad (a crescent of 120..240 degrees)
   std::array<double, 3> Crest{};     ///< the top of its middle, mm
+};
+
+/** The fold ranges of the default phantom: spacing 20..40 mm, height 3..8 mm, half width 2..3 mm. */
+struct PhantomFoldRanges
+{
+  double Gap[2]{ 20.0, 40.0 };
+  double Height[2]{ 3.0, 8.0 };
+  double HalfWidth[2]{ 2.0, 3.0 };
+  double MaximumHeightFraction{ 1e300 }; ///< height at most this fraction of the local lumen radius
 };
 
 /** Parameters of the phantom.  Lengths in mm, attenuations in HU. */
@@ -171,11 +182,48 @@ struct ColonPhantomParameters
  *
  * Throws itk::ExceptionObject (one line) when the parameters are out of range or the volume is too small
  * to hold the colon with the requested polyps.
+ *
+ * The randomized family (the constructor from ColonPhantomConditions, drawn by DrawPhantomConditions) builds
+ * the same kind of scene under conditions drawn from a seed: any pixel and slice spacing, slice thickness,
+ * point spread (with the overshoot of a sharp kernel), CT-like correlated noise, supine or prone, head- or
+ * feet-first, axial, coronal or sagittal grids (direction cosines), a lumen radius profile with collapsed
+ * stretches, folds with knobs, polyps of four shapes with ellipsoidal heads, fillets and undercut necks,
+ * irregular and coated stool with gas inside, a rectal tube with a balloon and an optionally open air
+ * channel to the outside, an ileocecal-valve-like fatty lump (itkColonPhantomScene.cxx).  There the blur is
+ * anisotropic: a surface whose normal n makes an angle with the slice direction t is blurred with
+ * s(n)^2 = s_xy^2 (1 - (n.t)^2) + s_z^2 (n.t)^2 (s_xy from the PSF FWHM, s_z from the slice thickness); FillRow
+ * gives the noise-free values and AddNoiseAndRound adds the noise to the whole volume and rounds to HU
+ * integers.
  */
 class LinesOfCurvature_EXPORT ColonPhantomModel
 {
 public:
   explicit ColonPhantomModel(const ColonPhantomParameters & parameters);
+  /** A scan of the randomized family (checked by CheckPhantomConditions). */
+  explicit ColonPhantomModel(const ColonPhantomConditions & conditions);
+  ~ColonPhantomModel();
+
+  /** True for a scan of the randomized family. */
+  bool
+  IsRandomized() const
+  {
+    return m_Scene != nullptr;
+  }
+  /** The conditions of a randomized scan; nullptr for the default phantom. */
+  const ColonPhantomConditions *
+  GetConditions() const;
+  /** Direction cosines, row-major (columns are the image axes in LPS): the identity for the default phantom. */
+  std::array<double, 9>
+  GetDirection() const
+  {
+    return m_Direction;
+  }
+  /** +1 when the dependent wall is posterior (supine; LPS +y), -1 when anterior (prone). */
+  double
+  GetGravity() const
+  {
+    return m_Gravity;
+  }
 
   const ColonPhantomParameters &
   GetParameters() const
@@ -213,7 +261,8 @@ public:
   /** Lumen radius (without folds) at arc length s, mm. */
   double
   LumenRadius(double s) const;
-  /** The y (LPS, posterior) of the air-fluid level; fluid lies at larger y.  Without fluid: +infinity. */
+  /** The y (LPS, posterior) of the air-fluid level; fluid lies at larger y (supine) or smaller y (prone,
+   * GetGravity() < 0).  Without fluid: +infinity. */
   double
   GetFluidLevel() const
   {
@@ -234,9 +283,16 @@ public:
   double
   EvaluateNoiseFree(const std::array<double, 3> & point) const;
 
-  /** Fills one row of the volume: voxels (i0 .. i0 + count - 1, j, k), noise included, in HU. */
+  /** Fills one row of the volume: voxels (i0 .. i0 + count - 1, j, k), in HU; noise included except in a
+   * randomized scan, whose noise AddNoiseAndRound adds. */
   void
   FillRow(long i0, long j, long k, long count, float * out) const;
+
+  /** Randomized scans: adds the noise to the whole volume (size of the conditions, x fastest) and rounds every
+   * voxel to whole HU, with up to `workUnits` threads (the result does not depend on them).  Does nothing for
+   * the default phantom. */
+  void
+  AddNoiseAndRound(float * volume, unsigned int workUnits) const;
 
   /** The truth as JSON (mm, HU, LPS):
    * `{"generator", "seed", "size":[nx,ny,nz], "spacing":[..], "origin":[..], "direction":[9 numbers],
@@ -267,16 +323,21 @@ private:
   };
   struct TubePoint
   {
-    double R{ 0 };     // distance from the centreline
-    double S{ 0 };     // arc length of the nearest point
-    double Theta{ 0 }; // angle around the centreline
-    bool   Cap{ false };
+    double      R{ 0 };     // distance from the centreline
+    double      S{ 0 };     // arc length of the nearest point
+    double      Theta{ 0 }; // angle around the centreline
+    bool        Cap{ false };
+    std::size_t Segment{ 0 }; // the nearest centreline segment
+    double      U{ 0 };       // where on it (0..1)
   };
+  struct Scene; // the randomized family's objects, blur and noise (itkColonPhantomScene.cxx)
 
   void
   BuildCentreline(PortableRandom & random);
   void
-  PlaceFolds(PortableRandom & random);
+  TraceCentreline(PortableRandom & random, const double room[2]);
+  void
+  PlaceFolds(PortableRandom & random, const PhantomFoldRanges & ranges);
   void
   PlacePolyps(PortableRandom & random);
   void
@@ -300,6 +361,17 @@ private:
   ValueAt(const std::array<double, 3> & p, bool nearColon, std::size_t hint) const;
   bool
   IsFree(const std::array<double, 3> & c, double radius) const;
+  // The randomized family (itkColonPhantomScene.cxx).
+  void
+  BuildScene(PortableRandom & random);
+  void
+  BuildSceneBlocks();
+  double
+  SceneValueAt(const std::array<double, 3> & p, bool nearColon, std::size_t hint) const;
+  double
+  FluidLevelFromDepth(double depth) const;
+  std::string
+  SceneTruthJson() const;
 
   ColonPhantomParameters             m_Parameters;
   std::array<double, 3>              m_Origin{};
@@ -321,6 +393,11 @@ private:
   std::vector<double>                m_NoiseKernelX, m_NoiseKernelY;
   std::uint64_t                      m_NoiseSeed{ 0 };
   double                             m_FluidLevel{ 1e300 };
+  std::array<double, 9>              m_Direction{ { 1, 0, 0, 0, 1, 0, 0, 0, 1 } };
+  double                             m_Gravity{ 1.0 };
+  double                             m_HalfExtent[3]{ 0, 0, 0 }; // of the scanned box along LPS x, y, z
+  double                             m_NarrowRadius{ 0 }, m_NarrowCentre{ 0 }, m_NarrowLength{ 0 };
+  std::shared_ptr<Scene>             m_Scene;
 };
 
 } // end namespace LinesOfCurvature

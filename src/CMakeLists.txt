@@ -8,7 +8,9 @@ set(LinesOfCurvature_SRCS
   itkDicomFileCheck.cxx
   itkIsolatedProcess.cxx
   itkCTVolumeReader.cxx
+  itkColonPhantomConditions.cxx
   itkColonPhantomModel.cxx
+  itkColonPhantomScene.cxx
   itkDicomSeriesWriter.cxx
   itkColonLumenSegmentation.cxx
   itkPolypCandidateRegions.cxx

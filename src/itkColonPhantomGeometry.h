@@ -13,16 +13,24 @@
 #ifndef itkColonPhantomGeometry_h
 #define itkColonPhantomGeometry_h
 
+#include "itkColonPhantomModel.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 namespace itk {
 namespace LinesOfCurvature {
 namespace PhantomGeometry {
 constexpr double Pi = 3.14159265358979323846;
 using P3 = std::array<double, 3>;
+constexpr double TableRange = 4.0; // the fraction table covers |d| <= 4 s
+constexpr int    TableSteps = 512; // entries per unit of d / s
+constexpr double SkinThickness = 8.0;
 
 inline std::uint64_t
 SplitMix(std::uint64_t z)
@@ -120,6 +128,34 @@ EllipseDistance(double x, double y, double a, double b)
   return k1 > 0 ? k0 * (k0 - 1.0) / k1 : -std::min(a, b);
 }
 
+/** Conflict with a fold: near it along the colon and within its angular span (plus the object's size). */
+inline bool
+HitsFold(const std::vector<PhantomFold> & folds, double s, double theta, double halfSize, double radius)
+{
+  for (const auto & f : folds)
+  {
+    if (std::abs(s - f.ArcLength) < f.HalfWidth + halfSize + 1.5 &&
+        std::abs(AngleDifference(theta, f.Angle)) < f.HalfSpan + (halfSize + 1.5) / radius)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+inline std::string
+Triple(const P3 & p)
+{
+  char buffer[128];
+  std::snprintf(buffer, sizeof(buffer), "[%.4f, %.4f, %.4f]", p[0], p[1], p[2]);
+  return buffer;
+}
+inline std::string
+Number(double v)
+{
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%.4f", v);
+  return buffer;
+}
 } // namespace PhantomGeometry
 } // end namespace LinesOfCurvature
 } // end namespace itk

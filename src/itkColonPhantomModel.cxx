@@ -25,9 +25,6 @@ namespace LinesOfCurvature {
 namespace {
 using namespace PhantomGeometry;
 
-constexpr double TableRange = 4.0; // the fraction table covers |d| <= 4 s
-constexpr int    TableSteps = 512; // entries per unit of d / s
-constexpr double SkinThickness = 8.0;
 constexpr double StepZ = 1.0; // centreline sampling along z, mm
 constexpr double TubeHU = 150.0;
 constexpr double TubeOuterRadius = 4.0;
@@ -92,6 +89,8 @@ PolypShapeName(PolypShape shape)
       return "pedunculated";
     case PolypShape::Flat:
       return "flat";
+    case PolypShape::Lobulated:
+      return "lobulated";
   }
   return "unknown";
 }
@@ -111,6 +110,14 @@ MimicKindName(MimicKind kind)
       return "bump";
     case MimicKind::RectalTube:
       return "rectal_tube";
+    case MimicKind::CoatedStool:
+      return "coated_stool";
+    case MimicKind::FoldKnob:
+      return "fold_knob";
+    case MimicKind::IleocecalValve:
+      return "ileocecal_valve";
+    case MimicKind::Balloon:
+      return "balloon";
   }
   return "unknown";
 }
@@ -199,7 +206,7 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomParameters & parameters)
 
   PortableRandom random(p.Seed);
   BuildCentreline(random);
-  PlaceFolds(random);
+  PlaceFolds(random, PhantomFoldRanges{});
   PlacePolyps(random);
   PlaceMimics(random);
   BuildBlocks();
@@ -220,7 +227,17 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomParameters & parameters)
 double
 ColonPhantomModel::LumenRadius(double s) const
 {
-  return m_R0 + m_RAmplitude * std::sin(2.0 * Pi * s / m_RWave + m_RPhase);
+  const double r = m_R0 + m_RAmplitude * std::sin(2.0 * Pi * s / m_RWave + m_RPhase);
+  if (m_NarrowRadius <= 0.0)
+  {
+    return r;
+  }
+  // A collapsed stretch of m_NarrowRadius over m_NarrowLength, eased in and out over at least 10 mm (and at
+  // least the radius lost) at each end.
+  const double u = std::abs(s - m_NarrowCentre) - 0.5 * m_NarrowLength;
+  const double ramp = std::max(10.0, m_R0 - m_NarrowRadius);
+  const double w = u <= 0.0 ? 1.0 : Smoothstep(1.0 - u / ramp);
+  return r - w * (r - m_NarrowRadius);
 }
 
 void
@@ -247,13 +264,6 @@ ColonPhantomModel::BuildCentreline(PortableRandom & random)
                              << " mm is too small for a colon of " << 2 * outer
                              << " mm inside a body; use a larger size or spacing");
   }
-  for (unsigned d = 0; d < 2; ++d)
-  {
-    m_Wave[d] = random.Uniform(180.0, 320.0);
-    const double curvatureBound = m_Wave[d] * m_Wave[d] / (4.0 * Pi * Pi * 110.0); // keeps curvature < 1/110
-    m_Amp[d] = random.Uniform(0.6, 1.0) * std::min(room[d], curvatureBound);
-    m_Phase[d] = random.Uniform(0.0, 2.0 * Pi);
-  }
   m_Z0 = -hz + outer + 8.0;
   m_Z1 = hz - outer - 8.0;
   if (m_Z1 - m_Z0 < 60.0)
@@ -261,6 +271,19 @@ ColonPhantomModel::BuildCentreline(PortableRandom & random)
     itkGenericExceptionMacro(<< "phantom: a field of view " << 2 * hz
                              << " mm long is too short for a colon segment (at least " << 60.0 + 2 * (outer + 8.0)
                              << " mm needed)");
+  }
+  TraceCentreline(random, room);
+}
+
+void
+ColonPhantomModel::TraceCentreline(PortableRandom & random, const double room[2])
+{
+  for (unsigned d = 0; d < 2; ++d)
+  {
+    m_Wave[d] = random.Uniform(180.0, 320.0);
+    const double curvatureBound = m_Wave[d] * m_Wave[d] / (4.0 * Pi * Pi * 110.0); // keeps curvature < 1/110
+    m_Amp[d] = random.Uniform(0.6, 1.0) * std::min(room[d], curvatureBound);
+    m_Phase[d] = random.Uniform(0.0, 2.0 * Pi);
   }
   const auto   n = static_cast<std::size_t>(std::ceil((m_Z1 - m_Z0) / StepZ)) + 1;
   const double step = (m_Z1 - m_Z0) / static_cast<double>(n - 1);
@@ -318,7 +341,7 @@ ColonPhantomModel::ThetaOfDirection(double s, const std::array<double, 3> & dire
 }
 
 void
-ColonPhantomModel::PlaceFolds(PortableRandom & random)
+ColonPhantomModel::PlaceFolds(PortableRandom & random, const PhantomFoldRanges & ranges)
 {
   const double length = m_Arc.back();
   const double last = length - m_MaxRadius - 5.0;
@@ -328,15 +351,16 @@ ColonPhantomModel::PlaceFolds(PortableRandom & random)
   {
     PhantomFold f;
     f.ArcLength = s;
-    f.Height = random.Uniform(3.0, 8.0);
-    f.HalfWidth = random.Uniform(2.0, 3.0);
+    f.Height =
+      std::min(random.Uniform(ranges.Height[0], ranges.Height[1]), ranges.MaximumHeightFraction * LumenRadius(s));
+    f.HalfWidth = random.Uniform(ranges.HalfWidth[0], ranges.HalfWidth[1]);
     f.Angle = theta;
     f.HalfSpan = random.Uniform(Pi / 3.0, 2.0 * Pi / 3.0);
     P3       inward;
     const P3 wall = WallPoint(s, theta, &inward); // before inward is read: argument order is unspecified
     f.Crest = Add(wall, Scale(inward, f.Height));
     m_Folds.push_back(f);
-    s += random.Uniform(20.0, 40.0);
+    s += random.Uniform(ranges.Gap[0], ranges.Gap[1]);
     theta = std::fmod(theta + 2.0 * Pi / 3.0 + random.Uniform(-0.3, 0.3), 2.0 * Pi);
   }
 }
@@ -397,22 +421,6 @@ ColonPhantomModel::IsFree(const std::array<double, 3> & c, double radius) const
   return true;
 }
 
-namespace {
-/** Conflict with a fold: near it along the colon and within its angular span (plus the object's size). */
-bool
-HitsFold(const std::vector<PhantomFold> & folds, double s, double theta, double halfSize, double radius)
-{
-  for (const auto & f : folds)
-  {
-    if (std::abs(s - f.ArcLength) < f.HalfWidth + halfSize + 1.5 &&
-        std::abs(AngleDifference(theta, f.Angle)) < f.HalfSpan + (halfSize + 1.5) / radius)
-    {
-      return true;
-    }
-  }
-  return false;
-}
-} // namespace
 
 void
 ColonPhantomModel::PlacePolyps(PortableRandom & random)
@@ -771,6 +779,8 @@ ColonPhantomModel::Tube(const std::array<double, 3> & p, std::size_t & hint) con
   t.S = m_Arc[i] + u * (m_Arc[i + 1] - m_Arc[i]);
   t.Theta = std::atan2(Dot(v, bin), Dot(v, nrm));
   t.Cap = (i == 0 && u <= 0.0) || (i + 1 == segments && u >= 1.0);
+  t.Segment = i;
+  t.U = u;
   return t;
 }
 
@@ -873,7 +883,11 @@ ColonPhantomModel::EvaluateNoiseFree(const std::array<double, 3> & point) const
 {
   double            distance = 0.0;
   const std::size_t segment = NearestSegmentBruteForce(point, &distance);
-  const bool        near = distance < m_MaxRadius + m_Parameters.WallThickness + TableRange * m_Blur + 1.0;
+  if (m_Scene)
+  {
+    return SceneValueAt(point, true, segment);
+  }
+  const bool near = distance < m_MaxRadius + m_Parameters.WallThickness + TableRange * m_Blur + 1.0;
   return ValueAt(point, near, segment);
 }
 
@@ -881,6 +895,27 @@ void
 ColonPhantomModel::FillRow(long i0, long j, long k, long count, float * out) const
 {
   const auto & par = m_Parameters;
+  if (m_Scene)
+  {
+    // Any direction cosines: the physical point of each voxel; the blocks are those of the index grid.
+    const long kb = k / 4, jb = j / 8;
+    P3         p0, step;
+    for (unsigned r = 0; r < 3; ++r)
+    {
+      p0[r] = m_Origin[r] + m_Direction[r * 3 + 1] * par.Spacing[1] * static_cast<double>(j) +
+              m_Direction[r * 3 + 2] * par.Spacing[2] * static_cast<double>(k) +
+              m_Direction[r * 3] * par.Spacing[0] * static_cast<double>(i0);
+      step[r] = m_Direction[r * 3] * par.Spacing[0];
+    }
+    for (long n = 0; n < count; ++n)
+    {
+      const std::int32_t hint =
+        m_BlockHint[static_cast<std::size_t>((kb * m_Blocks[1] + jb) * m_Blocks[0] + (i0 + n) / 8)];
+      out[n] = static_cast<float>(SceneValueAt(
+        Add(p0, Scale(step, static_cast<double>(n))), hint >= 0, hint >= 0 ? static_cast<std::size_t>(hint) : 0));
+    }
+    return;
+  }
   const long   jb = j / 8, kb = k / 4;
   const double y = m_Origin[1] + par.Spacing[1] * static_cast<double>(j);
   const double z = m_Origin[2] + par.Spacing[2] * static_cast<double>(k);
@@ -927,26 +962,14 @@ ColonPhantomModel::FillRow(long i0, long j, long k, long count, float * out) con
 }
 
 // ----------------------------------------------------------------------------------------------------
-namespace {
-std::string
-Triple(const P3 & p)
-{
-  char buffer[128];
-  std::snprintf(buffer, sizeof(buffer), "[%.4f, %.4f, %.4f]", p[0], p[1], p[2]);
-  return buffer;
-}
-std::string
-Number(double v)
-{
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.4f", v);
-  return buffer;
-}
-} // namespace
 
 std::string
 ColonPhantomModel::TruthJson() const
 {
+  if (m_Scene)
+  {
+    return SceneTruthJson();
+  }
   const auto & p = m_Parameters;
   std::string  s = "{\n";
   s += "  \"generator\": \"itk::ColonPhantomImageSource\",\n";
