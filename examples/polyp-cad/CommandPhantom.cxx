@@ -17,6 +17,7 @@
 #include "itkLinesOfCurvatureIO.h"
 #include "itksys/SystemTools.hxx"
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
 
@@ -29,7 +30,10 @@ RunPhantom(const std::vector<std::string> & arguments)
   CommandLine cli("phantom",
                   "A synthetic CT colonography scan: a colon segment with haustral folds, sessile, pedunculated and\n"
                   "flat polyps, stool balls (some tagged), wall bumps and a rectal tube, partial volume and noise.\n"
-                  "Writes DIR/dicom/ (one CT file per slice) or DIR/volume.nrrd, and DIR/truth.json.");
+                  "Writes DIR/dicom/ (one CT file per slice) or DIR/volume.nrrd, and DIR/truth.json.\n"
+                  "With --randomize every condition of the scan (grid, orientation, position, blur, noise, anatomy,\n"
+                  "lesions, mimics) is drawn from the seed within the ranges of a stratum (--list-strata), and\n"
+                  "--polyps, --spacing, --size, --noise, --noise-correlation and --fluid are not used.");
   cli.AddOption("out", "DIR", "output folder (created if missing)");
   cli.AddOption("seed", "N", "random seed: the same seed gives the same scan", "1");
   cli.AddOption("polyps", "N", "number of polyps (0..100)", "8");
@@ -39,12 +43,46 @@ RunPhantom(const std::vector<std::string> & arguments)
   cli.AddOption("noise-correlation", "MM", "in-plane correlation length of the noise (0 = white)", "0");
   cli.AddOption("fluid", "MM", "depth of tagged fluid (450 HU) pooled on the posterior wall (0 = none)", "0");
   cli.AddOption("format", "dicom|nrrd", "volume format", "dicom");
+  cli.AddFlag("randomize", "draw the scan from the randomized phantom family");
+  cli.AddOption("stratum", "NAME", "stratum of the randomized family (any: drawn from the seed)", "standard");
+  cli.AddOption(
+    "max-voxels", "MILLIONS", "voxel budget of a randomized scan (1..100; a smaller one shortens it)", "30");
+  cli.AddFlag("list-strata", "print the strata of the randomized family, one a line, and exit");
   AddMemoryOption(cli);
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
     return 0;
   }
+  if (cli.Has("list-strata"))
+  {
+    for (const auto & s : PhantomStrata())
+    {
+      std::cout << s.Name << std::string(s.Name.size() < 15 ? 15 - s.Name.size() : 1, ' ') << s.Description << "\n";
+    }
+    return 0;
+  }
+  const bool        randomize = cli.Has("randomize");
+  const std::string stratum = cli.Get("stratum");
+  if (!randomize && stratum != "standard")
+  {
+    throw UsageError("--stratum needs --randomize");
+  }
+  bool known = false;
+  for (const auto & s : PhantomStrata())
+  {
+    known |= s.Name == stratum;
+  }
+  if (!known)
+  {
+    std::string names;
+    for (const auto & s : PhantomStrata())
+    {
+      names += (names.empty() ? "" : ", ") + s.Name;
+    }
+    throw UsageError("unknown --stratum \"" + stratum + "\" (known: " + names + "; see --list-strata)");
+  }
+  const double      budget = cli.GetDouble("max-voxels", 1.0, 100.0);
   const std::string out = cli.Require("out");
   const long        seed = cli.GetInteger("seed", 0, 2147483647L);
   const long        polyps = cli.GetInteger("polyps", 0, 100);
@@ -80,7 +118,13 @@ RunPhantom(const std::vector<std::string> & arguments)
   source->SetNoiseSigma(noise);
   source->SetNoiseCorrelation(correlation);
   source->SetFluidDepth(fluid);
+  if (randomize)
+  {
+    source->SetConditions(DrawPhantomConditions(static_cast<std::uint64_t>(seed), stratum, budget * 1e6));
+  }
+  const auto start = std::chrono::steady_clock::now();
   source->Update();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   if (!itksys::SystemTools::FileIsDirectory(out) && !itksys::SystemTools::MakeDirectory(out))
   {
@@ -91,6 +135,12 @@ RunPhantom(const std::vector<std::string> & arguments)
     DicomSeriesOptions options;
     options.PatientID = "LOC-PHANTOM-" + std::to_string(seed);
     options.SeriesDescription = "colon phantom seed " + std::to_string(seed);
+    if (const auto * conditions = source->GetModel().GetConditions())
+    {
+      options.SliceThickness = conditions->SliceThickness;
+      options.PatientPosition = std::string(conditions->FeetFirst ? "FF" : "HF") + (conditions->Prone ? "P" : "S");
+      options.SeriesDescription += " " + conditions->Stratum;
+    }
     WriteCTDicomSeries(source->GetOutput(), out + "/dicom", options);
   }
   else
@@ -106,9 +156,17 @@ RunPhantom(const std::vector<std::string> & arguments)
   }
   source->WriteTruth(out + "/truth.json");
   const auto & model = source->GetModel();
-  std::cerr << "polyp-cad phantom: " << sz[0] << " x " << sz[1] << " x " << sz[2] << " voxels, "
-            << model.GetPolyps().size() << " polyps, " << model.GetMimics().size() << " mimics -> " << out
-            << (format == "dicom" ? "/dicom/" : "/volume.nrrd") << " and " << out << "/truth.json" << std::endl;
+  const auto   grid = source->GetOutput()->GetLargestPossibleRegion().GetSize();
+  std::cerr << "polyp-cad phantom: " << grid[0] << " x " << grid[1] << " x " << grid[2] << " voxels";
+  if (const auto * conditions = model.GetConditions())
+  {
+    std::cerr << " (stratum " << conditions->Stratum << ", " << PhantomPlaneName(conditions->Plane) << ", "
+              << (conditions->Prone ? "prone" : "supine") << ", " << (conditions->FeetFirst ? "feet" : "head")
+              << "-first)";
+  }
+  std::cerr << ", " << model.GetPolyps().size() << " polyps, " << model.GetMimics().size() << " mimics in " << seconds
+            << " s -> " << out << (format == "dicom" ? "/dicom/" : "/volume.nrrd") << " and " << out << "/truth.json"
+            << std::endl;
   return 0;
 }
 

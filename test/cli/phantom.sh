@@ -36,6 +36,47 @@ check "an answer per polyp" "$([ "$(tail -n +2 curv.csv | grep -c ',ok$\|,umbili
 check "still one file per slice" "$([ "$(ls d1/dicom | wc -l)" -eq 150 ]; echo $?)"
 check "no temporary left" "$(! ls -d d1/dicom.tmp-* > /dev/null 2>&1; echo $?)"
 
+# The randomized family: strata listed one a line, the conditions in the truth, the same scan for a seed.
+"$cad" phantom --list-strata > strata.txt; check "list-strata runs" $?
+check "one line per stratum" "$([ "$(wc -l < strata.txt)" -ge 12 ] && grep -q '^low-dose ' strata.txt && grep -q '^any ' strata.txt; echo $?)"
+fam="--randomize --max-voxels 4 --format nrrd"
+"$cad" phantom --out f1 --seed 3 --stratum coronal $fam 2> f1.log; check "randomized coronal runs" $?
+"$cad" phantom --out f2 --seed 3 --stratum coronal $fam 2> /dev/null
+check "randomized: same seed, same volume" "$(cmp -s f1/volume.nrrd f2/volume.nrrd && cmp -s f1/truth.json f2/truth.json; echo $?)"
+python3 -c "
+import json, sys
+t = json.load(open('f1/truth.json'))
+c = t['conditions']
+assert t['stratum'] == 'coronal' and c['plane'] == 'coronal', 'stratum'
+assert t['direction'] == [1, 0, 0, 0, 0, 1, 0, -1, 0], t['direction']
+for key in ('noise_hu', 'noise_kind', 'psf_fwhm_mm', 'kernel', 'spacing_mm', 'slice_thickness_mm', 'prone', 'feet_first',
+            'lumen_radius_mm', 'fold_height_mm', 'polyps', 'stool', 'rectal_tube_open', 'generator_version'):
+    assert key in c, key
+assert len(t['polyps']) >= 2
+" 2> py.err; check "randomized truth has the conditions and the coronal direction" $?
+python3 -c "
+import re
+head = open('f1/volume.nrrd', 'rb').read(4000).split(b'\\n\\n')[0].decode()
+line = [l for l in head.splitlines() if l.startswith('space directions:')][0]
+axes = [[float(x) for x in v.split(',')] for v in re.findall(r'\\(([^)]*)\\)', line)]
+unit = [[round(x / max(abs(y) for y in a)) for x in a] for a in axes]
+assert unit == [[1, 0, 0], [0, 0, -1], [0, 1, 0]], unit
+" 2>> py.err
+check "nrrd keeps the coronal direction" $?
+"$cad" phantom --out f3 --seed 4 --stratum any $fam 2> /dev/null; check "stratum any runs" $?
+check "any draws a named stratum" "$(grep -q '"stratum": "any"' f3/truth.json; [ $? -ne 0 ]; echo $?)"
+"$cad" phantom --out f4 --seed 5 --stratum prone --randomize --max-voxels 3 2> /dev/null; check "randomized DICOM runs" $?
+python3 -c "
+import json
+t = json.load(open('f4/truth.json'))
+print('x,y,z')
+for p in t['polyps']: print(','.join(str(c) for c in p['centre']))" > fcentres.csv
+"$cad" curvature --dicom f4/dicom --points fcentres.csv --out fcurv.csv 2> fcurv.err; check "randomized DICOM is read back" $?
+check "an answer per polyp of the randomized scan" "$([ "$(tail -n +2 fcurv.csv | wc -l)" -eq "$(tail -n +2 fcentres.csv | wc -l)" ]; echo $?)"
+expect_error "unknown stratum" 2 "unknown --stratum" "$cad" phantom --out x --randomize --stratum noisy
+expect_error "stratum without randomize" 2 "needs --randomize" "$cad" phantom --out x --stratum prone
+expect_error "voxel budget" 2 "max-voxels" "$cad" phantom --out x --randomize --max-voxels 0.1
+
 expect_error "no --out" 2 "out" "$cad" phantom $small
 expect_error "bad size" 2 "size" "$cad" phantom --out x --size 4,4
 expect_error "bad spacing" 2 "spacing" "$cad" phantom --out x --spacing 0,0.7,1
