@@ -695,7 +695,10 @@ Phantom(std::uint64_t               seed,
         bool                        rectalTube,
         double                      minimumDiameter,
         double                      maximumDiameter,
-        double                      fluidDepth)
+        double                      fluidDepth,
+        bool                        randomize,
+        const std::string &         stratum,
+        double                      maxVoxels)
 {
   using SourceType = itk::ColonPhantomImageSource<ImageType>;
   const Triple            n = ToTriple(size, "size");
@@ -723,6 +726,11 @@ Phantom(std::uint64_t               seed,
   source->SetMinimumPolypDiameter(minimumDiameter);
   source->SetMaximumPolypDiameter(maximumDiameter);
   source->SetFluidDepth(fluidDepth);
+  if (randomize)
+  {
+    // As polyp-cad phantom --randomize --stratum S --max-voxels M: the same conditions, voxels and truth.
+    source->SetConditions(itk::LinesOfCurvature::DrawPhantomConditions(seed, stratum, maxVoxels * 1e6));
+  }
   std::string truth;
   {
     py::gil_scoped_release release;
@@ -960,7 +968,18 @@ PYBIND11_MODULE(_linesofcurvature, m)
         py::arg("rectal_tube"),
         py::arg("minimum_diameter"),
         py::arg("maximum_diameter"),
-        py::arg("fluid_depth"));
+        py::arg("fluid_depth"),
+        py::arg("randomize"),
+        py::arg("stratum"),
+        py::arg("max_voxels"));
+  m.def("phantom_strata", [] {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto & s : itk::LinesOfCurvature::PhantomStrata())
+    {
+      out.emplace_back(s.Name, s.Description);
+    }
+    return out;
+  });
   m.def(
     "detect_path",
     [](const std::string & path,

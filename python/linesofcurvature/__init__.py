@@ -34,6 +34,7 @@ __all__ = [
     "streamlines",
     "candidate_features",
     "phantom",
+    "phantom_strata",
     "read_volume",
     "write_volume",
     "detect",
@@ -304,12 +305,21 @@ def phantom(
     minimum_diameter=3.0,
     maximum_diameter=15.0,
     fluid_depth=0.0,
+    randomize=False,
+    stratum="standard",
+    max_voxels=30.0,
 ):
     """A synthetic CT colonography scan with known polyps (``ColonPhantomImageSource``).
 
     ``size`` in voxels and ``spacing`` in mm are (x, y, z); the returned array is [z, y, x].  The same
     seed gives the same volume.  Returns ``(volume, truth)``: a :class:`Volume` in HU and the truth dict
-    (polyps with centre, diameter, shape; mimics; folds) as ``polyp-cad phantom`` writes truth.json."""
+    (polyps with centre, diameter, shape; mimics; folds) as ``polyp-cad phantom`` writes truth.json.
+
+    ``randomize=True`` draws the scan from the randomized family instead: every condition (grid and its
+    direction cosines, patient position, blur, noise, anatomy, lesions, mimics) comes from ``seed`` within
+    the ranges of ``stratum`` (a name of :func:`phantom_strata`, or ``"any"``), at most ``max_voxels``
+    million voxels; the other arguments are not used.  The same as ``polyp-cad phantom --randomize
+    --stratum S --seed N``; ``truth["conditions"]`` lists what was drawn."""
     if int(seed) < 0 or min(int(polyps), int(stool_balls), int(bumps)) < 0:
         raise ValueError("phantom: seed and counts must be >= 0")
     d = _core.phantom(
@@ -324,8 +334,16 @@ def phantom(
         float(minimum_diameter),
         float(maximum_diameter),
         float(fluid_depth),
+        bool(randomize),
+        str(stratum),
+        float(max_voxels),
     )
     return _volume_from_core(d), _json.loads(d["truth"])
+
+
+def phantom_strata():
+    """The strata of the randomized phantom family: a list of ``(name, description)``."""
+    return list(_core.phantom_strata())
 
 
 def read_volume(path, series=""):

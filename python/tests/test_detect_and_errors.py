@@ -49,6 +49,30 @@ class PhantomAndDetect(unittest.TestCase):
             self.assertEqual(json.load(f), self.truth)
         self.assertEqual(len(self.truth["polyps"]), 4)
 
+    def test_randomized_phantom_matches_the_command_line(self):
+        self.need_cad()
+        out = os.path.join(self.dir, "randomized")
+        subprocess.run(
+            [self.cad, "phantom", "--out", out, "--seed", "12", "--randomize", "--stratum", "sagittal", "--max-voxels", "3", "--format", "nrrd"],
+            check=True,
+            capture_output=True,
+        )
+        volume, truth = loc.phantom(seed=12, randomize=True, stratum="sagittal", max_voxels=3)
+        cli = loc.read_volume(os.path.join(out, "volume.nrrd"))
+        np.testing.assert_array_equal(cli.array, volume.array)
+        np.testing.assert_allclose(cli.direction, volume.direction, atol=1e-12)
+        np.testing.assert_allclose(cli.origin, volume.origin, atol=1e-9)
+        with open(os.path.join(out, "truth.json")) as f:
+            self.assertEqual(json.load(f), truth)
+        self.assertEqual(truth["conditions"]["plane"], "sagittal")
+        np.testing.assert_allclose(np.asarray(volume.direction).reshape(9), truth["direction"], atol=1e-12)
+        names = [name for name, _ in loc.phantom_strata()]
+        self.assertIn("low-dose", names)
+        self.assertIn("any", names)
+        with self.assertRaises(RuntimeError) as caught:
+            loc.phantom(randomize=True, stratum="noisy")
+        self.assertIn("unknown phantom stratum", str(caught.exception))
+
     def test_detect_on_dicom_matches_the_command_line(self):
         self.need_cad()
         series = os.path.join(self.dir, "dicom-scan")
