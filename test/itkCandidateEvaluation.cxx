@@ -15,7 +15,10 @@
 // scan (candidates that match no polyp of any size).  A measuring program, not a test: it prints and
 // returns 0 unless something fails to run.
 //
-// usage: itkCandidateEvaluation [FIRST LAST]
+// With a STRATUM the scans are those of the randomized family (ColonPhantomImageSource with Randomize on),
+// the polyps counted 3..20 mm.
+//
+// usage: itkCandidateEvaluation [FIRST LAST [STRATUM]]
 #include "itkColonLumenSegmentation.h"
 #include "itkColonPhantomImageSource.h"
 #include "itkPolypCandidateDetector.h"
@@ -42,15 +45,17 @@ Distance(const std::array<double, 3> & a, const std::array<double, 3> & b)
 int
 main(int argc, char * argv[])
 {
-  long first = 1, last = 10;
-  if (argc == 3)
+  long        first = 1, last = 10;
+  std::string stratum;
+  if (argc == 3 || argc == 4)
   {
     first = std::strtol(argv[1], nullptr, 10);
     last = std::strtol(argv[2], nullptr, 10);
+    stratum = argc == 4 ? argv[3] : "";
   }
   else if (argc != 1)
   {
-    std::cerr << "usage: itkCandidateEvaluation [FIRST LAST]" << std::endl;
+    std::cerr << "usage: itkCandidateEvaluation [FIRST LAST [STRATUM]]" << std::endl;
     return 2;
   }
   if (first < 0 || last < first)
@@ -60,7 +65,7 @@ main(int argc, char * argv[])
   }
   using ImageType = itk::Image<float, 3>;
   unsigned int                        large = 0, largeFound = 0, all = 0, allFound = 0;
-  unsigned int                        falseTotal = 0, scans = 0;
+  unsigned int                        falseTotal = 0, scans = 0, failedScans = 0;
   std::map<std::string, unsigned int> falseNear; // what the false candidates lie on
   std::map<std::string, unsigned int> shapeTotal, shapeFound;
   try
@@ -70,15 +75,62 @@ main(int argc, char * argv[])
       const auto start = std::chrono::steady_clock::now();
       auto       source = itk::ColonPhantomImageSource<ImageType>::New();
       source->SetSeed(static_cast<std::uint64_t>(seed));
+      if (!stratum.empty())
+      {
+        source->RandomizeOn();
+        source->SetStratum(stratum);
+      }
       source->Update();
       const auto & model = source->GetModel();
       const auto   made = std::chrono::steady_clock::now();
+      if (const auto * c = model.GetConditions())
+      {
+        std::printf("seed %2ld: %s, %s %s %s-first, %u x %u x %u of %.2f x %.2f x %.2f mm (slice %.2f mm), %s kernel "
+                    "FWHM %.2f mm, %s noise %.0f HU, lumen %.0f mm%s%s%s\n",
+                    seed,
+                    c->Stratum.c_str(),
+                    loc::PhantomPlaneName(c->Plane),
+                    c->Prone ? "prone" : "supine",
+                    c->FeetFirst ? "feet" : "head",
+                    c->Size[0],
+                    c->Size[1],
+                    c->Size[2],
+                    c->Spacing[0],
+                    c->Spacing[1],
+                    c->Spacing[2],
+                    c->SliceThickness,
+                    loc::PhantomKernelName(c->Kernel),
+                    c->PsfFwhm,
+                    loc::PhantomNoiseKindName(c->NoiseKind),
+                    c->NoiseHU,
+                    c->LumenRadius,
+                    c->NarrowingRadius > 0.0 ? ", collapsed stretch" : "",
+                    c->FluidDepth > 0.0 ? ", tagged fluid" : "",
+                    c->RectalTubeOpen ? ", open rectal tube" : "");
+      }
 
-      const auto lumen = loc::SegmentColonLumen(source->GetOutput());
-      auto       detector = itk::PolypCandidateDetector<ImageType>::New();
-      detector->SetInput(source->GetOutput());
-      detector->SetLumenMask(lumen.Mask);
-      detector->Update();
+      auto detector = itk::PolypCandidateDetector<ImageType>::New();
+      try
+      {
+        const auto lumen = loc::SegmentColonLumen(source->GetOutput());
+        detector->SetInput(source->GetOutput());
+        detector->SetLumenMask(lumen.Mask);
+        detector->Update();
+      }
+      catch (const itk::ExceptionObject & e)
+      {
+        // A scan the pre-detection cannot take (no lumen found): its polyps count as missed.
+        std::printf("seed %2ld: no candidates: %s\n", seed, e.GetDescription());
+        for (const auto & polyp : model.GetPolyps())
+        {
+          ++all;
+          large += polyp.Diameter >= 6.0 ? 1 : 0;
+          shapeTotal[loc::PolypShapeName(polyp.Shape)] += polyp.Diameter >= 6.0 ? 1 : 0;
+        }
+        ++scans;
+        ++failedScans;
+        continue;
+      }
       const auto & candidates = detector->GetCandidates();
       const auto   done = std::chrono::steady_clock::now();
 
@@ -163,7 +215,15 @@ main(int argc, char * argv[])
     std::cerr << "itkCandidateEvaluation: " << e.GetDescription() << std::endl;
     return 1;
   }
-  std::printf("\nseeds %ld-%ld, default settings:\n", first, last);
+  std::printf("\nseeds %ld-%ld%s%s, default settings:\n",
+              first,
+              last,
+              stratum.empty() ? "" : ", randomized stratum ",
+              stratum.c_str());
+  if (failedScans > 0)
+  {
+    std::printf("  scans without candidates (no lumen found): %u\n", failedScans);
+  }
   std::printf("  by-polyp sensitivity, polyps >= 6 mm: %u/%u = %.1f %%\n",
               largeFound,
               large,
@@ -172,7 +232,7 @@ main(int argc, char * argv[])
   {
     std::printf("    %s: %u/%u\n", s.first.c_str(), shapeFound[s.first], s.second);
   }
-  std::printf("  all polyps (3-15 mm): %u/%u = %.1f %%\n", allFound, all, all > 0 ? 100.0 * allFound / all : 0.0);
+  std::printf("  all polyps: %u/%u = %.1f %%\n", allFound, all, all > 0 ? 100.0 * allFound / all : 0.0);
   std::printf("  false candidates: %u in %u scans = %.1f per scan\n",
               falseTotal,
               scans,
