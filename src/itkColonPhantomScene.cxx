@@ -692,13 +692,15 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
     {
       tube.Parts.push_back(capsule(path[n], path[n + 1], ro));
       P3 a = path[n], b = path[n + 1];
+      // An open tube's channel pierces its tip, so the lumen's air runs through it to the outside; a closed
+      // one stops short of both ends.
       if (n == 0)
       {
-        a = Add(a, Scale(Normalized(Sub(b, a)), ri + 1.0)); // a closed tip
+        a = Add(a, Scale(Normalized(Sub(b, a)), c.RectalTubeOpen ? -(ro + 1.0) : ri + 1.0));
       }
       if (n + 2 == path.size() && !c.RectalTubeOpen)
       {
-        b = Add(b, Scale(Normalized(Sub(a, b)), ri + 1.0)); // closed at its other end too
+        b = Add(b, Scale(Normalized(Sub(a, b)), ri + 1.0));
       }
       channel.Parts.push_back(capsule(a, b, ri));
       for (double t = 0.0; t <= 1.0; t += 0.2)

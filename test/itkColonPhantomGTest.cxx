@@ -1298,7 +1298,9 @@ TEST(ColonPhantomFamily, OpenRectalTubeJoinsTheLumenToTheOutsideAir)
       {
         const double length = Distance(m.Path[n], m.Path[n + 1]);
         const double last = n + 2 == m.Path.size() && !c.RectalTubeOpen ? 1.0 - 8.0 / length : 1.0;
-        for (double u = n == 0 ? 8.0 / length : 0.0; u <= last; u += 0.05)
+        // An open tube from 2 mm in front of its tip (in the lumen's air), a closed one from behind its tip.
+        const double from = n > 0 ? 0.0 : c.RectalTubeOpen ? -2.0 / length : 8.0 / length;
+        for (double u = from; u <= last; u += 0.05)
         {
           worst = std::max(worst, model.EvaluateNoiseFree(Lerp(m.Path[n], m.Path[n + 1], u)));
         }
@@ -1316,8 +1318,9 @@ TEST(ColonPhantomFamily, OpenRectalTubeJoinsTheLumenToTheOutsideAir)
         ++closed;
         EXPECT_EQ(m.Detail, "closed");
         EXPECT_EQ(m.Path.size(), 4u);
-        // Closed at its end: plastic, not air, where the channel stops.
+        // Closed at both ends: plastic, not air, where the channel stops.
         EXPECT_GT(model.EvaluateNoiseFree(m.Path.back()), -500.0) << "seed " << seed;
+        EXPECT_GT(model.EvaluateNoiseFree(m.Path.front()), -500.0) << "seed " << seed;
       }
     }
   }
