@@ -1278,7 +1278,11 @@ ColonPhantomModel::AddNoiseAndRound(float * volume, unsigned int workUnits) cons
           const double * line = white.data() + (j + n) * px;
           for (long m = 0; m < width; ++m)
           {
-            const double   w = sc.KernelXY[static_cast<std::size_t>(n * width + m)];
+            const double w = sc.KernelXY[static_cast<std::size_t>(n * width + m)];
+            if (w == 0.0)
+            {
+              continue; // the corners outside the kernel's disc
+            }
             const double * in = line + m;
             for (long i = 0; i < nx; ++i)
             {
