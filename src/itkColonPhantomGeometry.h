@@ -156,6 +156,63 @@ Number(double v)
   std::snprintf(buffer, sizeof(buffer), "%.4f", v);
   return buffer;
 }
+
+/** The fraction of a blurred edge's inside at x standard deviations of the blur from it (negative inside),
+ * erfc(x / sqrt 2) / 2, tabulated over |x| <= TableRange at TableSteps entries per unit. */
+inline std::vector<float>
+MakeEdgeTable()
+{
+  std::vector<float> table(2 * static_cast<std::size_t>(TableRange * TableSteps) + 2);
+  for (std::size_t n = 0; n < table.size(); ++n)
+  {
+    const double x = static_cast<double>(n) / TableSteps - TableRange;
+    table[n] = static_cast<float>(0.5 * std::erfc(x / std::sqrt(2.0)));
+  }
+  return table;
+}
+/** The tabulated edge fraction at x (linear between the entries). */
+inline double
+EdgeTableLookup(const std::vector<float> & table, double x)
+{
+  if (x <= -TableRange)
+  {
+    return 1.0;
+  }
+  if (x >= TableRange)
+  {
+    return 0.0;
+  }
+  const double f = (x + TableRange) * TableSteps;
+  const auto   n = static_cast<std::size_t>(f);
+  const double w = f - static_cast<double>(n);
+  return table[n] + w * (table[n + 1] - table[n]);
+}
+/** The truth's list of folds (the members of its "folds" array). */
+inline std::string
+FoldsJson(const std::vector<PhantomFold> & folds)
+{
+  std::string s;
+  for (std::size_t n = 0; n < folds.size(); ++n)
+  {
+    const auto & f = folds[n];
+    s += std::string(n ? ",\n" : "\n") + "    {\"arc_length\": " + Number(f.ArcLength) +
+         ", \"height\": " + Number(f.Height) + ", \"half_width\": " + Number(f.HalfWidth) +
+         ", \"angle\": " + Number(f.Angle) + ", \"half_span\": " + Number(f.HalfSpan) +
+         ", \"crest\": " + Triple(f.Crest) + "}";
+  }
+  return s;
+}
+/** The truth's centreline: every fifth sample. */
+inline std::string
+CentrelineJson(const std::vector<std::array<double, 3>> & centre)
+{
+  std::string s;
+  for (std::size_t n = 0; n < centre.size(); n += 5)
+  {
+    s += std::string(n ? ", " : "") + Triple(centre[n]);
+  }
+  return s;
+}
 } // namespace PhantomGeometry
 } // end namespace LinesOfCurvature
 } // end namespace itk

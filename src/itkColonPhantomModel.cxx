@@ -173,12 +173,7 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomParameters & parameters)
   const double boxVariance =
     (p.Spacing[0] * p.Spacing[0] + p.Spacing[1] * p.Spacing[1] + p.Spacing[2] * p.Spacing[2]) / 36.0;
   m_Blur = std::sqrt(p.EdgeBlur * p.EdgeBlur + boxVariance);
-  m_FractionTable.resize(2 * static_cast<std::size_t>(TableRange * TableSteps) + 2);
-  for (std::size_t n = 0; n < m_FractionTable.size(); ++n)
-  {
-    const double x = static_cast<double>(n) / TableSteps - TableRange;
-    m_FractionTable[n] = static_cast<float>(0.5 * std::erfc(x / std::sqrt(2.0)));
-  }
+  m_FractionTable = MakeEdgeTable();
 
   // Noise: white, or smoothed in-plane by a separable Gaussian normalised to unit variance.
   m_NoiseSeed = SplitMix(p.Seed ^ 0x6E6F697365ULL);
@@ -787,19 +782,7 @@ ColonPhantomModel::Tube(const std::array<double, 3> & p, std::size_t & hint) con
 double
 ColonPhantomModel::Fraction(double d) const
 {
-  const double x = d / m_Blur;
-  if (x <= -TableRange)
-  {
-    return 1.0;
-  }
-  if (x >= TableRange)
-  {
-    return 0.0;
-  }
-  const double f = (x + TableRange) * TableSteps;
-  const auto   n = static_cast<std::size_t>(f);
-  const double w = f - static_cast<double>(n);
-  return m_FractionTable[n] + w * (m_FractionTable[n + 1] - m_FractionTable[n]);
+  return EdgeTableLookup(m_FractionTable, d / m_Blur);
 }
 
 double
@@ -1009,20 +992,8 @@ ColonPhantomModel::TruthJson() const
     }
     s += "}";
   }
-  s += "\n  ],\n  \"folds\": [";
-  for (std::size_t n = 0; n < m_Folds.size(); ++n)
-  {
-    const auto & f = m_Folds[n];
-    s += std::string(n ? ",\n" : "\n") + "    {\"arc_length\": " + Number(f.ArcLength) +
-         ", \"height\": " + Number(f.Height) + ", \"half_width\": " + Number(f.HalfWidth) +
-         ", \"angle\": " + Number(f.Angle) + ", \"half_span\": " + Number(f.HalfSpan) +
-         ", \"crest\": " + Triple(f.Crest) + "}";
-  }
-  s += "\n  ],\n  \"centreline\": [";
-  for (std::size_t n = 0; n < m_Centre.size(); n += 5)
-  {
-    s += std::string(n ? ", " : "") + Triple(m_Centre[n]);
-  }
+  s += "\n  ],\n  \"folds\": [" + FoldsJson(m_Folds);
+  s += "\n  ],\n  \"centreline\": [" + CentrelineJson(m_Centre);
   s += "]\n}\n";
   return s;
 }

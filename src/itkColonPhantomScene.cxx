@@ -215,18 +215,7 @@ struct ColonPhantomModel::Scene
   double
   Fraction(double x) const
   {
-    if (x <= -TableRange)
-    {
-      return 1.0;
-    }
-    if (x >= TableRange)
-    {
-      return 0.0;
-    }
-    const double f = (x + TableRange) * TableSteps;
-    const auto   n = static_cast<std::size_t>(f);
-    const double w = f - static_cast<double>(n);
-    return Table[n] + w * (Table[n + 1] - Table[n]);
+    return EdgeTableLookup(Table, x);
   }
   /** Fraction of the inside of an edge at signed distance d (negative inside) whose unit normal is n. */
   double
@@ -386,11 +375,7 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomConditions & c)
   sc.Isotropic = std::abs(sc.Sz - sc.S1) < 0.01 * sc.S1 && sc.A == 0.0;
   sc.Reach = TableRange * std::max({ sc.S1, sc.A > 0.0 ? sc.S2 : 0.0, sc.Sz });
   m_Blur = sc.Reach / TableRange;
-  sc.Table.resize(2 * static_cast<std::size_t>(TableRange * TableSteps) + 2);
-  for (std::size_t n = 0; n < sc.Table.size(); ++n)
-  {
-    sc.Table[n] = static_cast<float>(EdgeFraction(static_cast<double>(n) / TableSteps - TableRange));
-  }
+  sc.Table = MakeEdgeTable();
 
   // Noise: white, or white noise filtered to a CT noise power spectrum NPS(f) = f exp(-f^2 / (2 fp^2)) in-plane
   // (the ramp filter times an apodisation window; peak at fp) and correlated along z by the slice profile.
@@ -1378,25 +1363,13 @@ ColonPhantomModel::SceneTruthJson() const
     }
     s += "}";
   }
-  s += "\n  ],\n  \"folds\": [";
-  for (std::size_t n = 0; n < m_Folds.size(); ++n)
-  {
-    const auto & f = m_Folds[n];
-    s += std::string(n ? ",\n" : "\n") + "    {\"arc_length\": " + Number(f.ArcLength) +
-         ", \"height\": " + Number(f.Height) + ", \"half_width\": " + Number(f.HalfWidth) +
-         ", \"angle\": " + Number(f.Angle) + ", \"half_span\": " + Number(f.HalfSpan) +
-         ", \"crest\": " + Triple(f.Crest) + "}";
-  }
+  s += "\n  ],\n  \"folds\": [" + FoldsJson(m_Folds);
   s += "\n  ],\n  \"lumen_radius_profile\": [";
   for (double a = 0.0; a <= GetLength(); a += 5.0)
   {
     s += std::string(a > 0.0 ? ", " : "") + "[" + Number(a) + ", " + Number(LumenRadius(a)) + "]";
   }
-  s += "],\n  \"centreline\": [";
-  for (std::size_t n = 0; n < m_Centre.size(); n += 5)
-  {
-    s += std::string(n ? ", " : "") + Triple(m_Centre[n]);
-  }
+  s += "],\n  \"centreline\": [" + CentrelineJson(m_Centre);
   std::string conditions = ConditionsToJson(c).Write(true);
   for (std::size_t at = conditions.find('\n'); at != std::string::npos; at = conditions.find('\n', at + 3))
   {

@@ -1248,22 +1248,29 @@ TEST(ColonPhantomFamily, StoolAndFluidSettleOnTheDependentWall)
       }
       if (c.FluidDepth > 0.0)
       {
-        // The fluid lies on the dependent side of its level, in the lumen.
+        // The fluid lies on the dependent side of its level, in the lumen: near the dependent wall, below the
+        // level, the lumen holds fluid (mostly: stool rests there too); 3 mm above the level, air.
         ++wet;
-        double deepest = -1e300;
-        P3     bottom{};
+        int below = 0, fluidBelow = 0, above = 0, airAbove = 0;
         for (std::size_t n = 0; n < line.size(); n += 3)
         {
-          const P3 q{ line[n][0], line[n][1] + g * (model.LumenRadius(n * 1.0) - 1.5), line[n][2] };
-          if (g * q[1] > deepest && model.LumenRadius(n * 1.0) > 12.0)
+          const double r = model.LumenRadius(n * 1.0);
+          const P3     q{ line[n][0], line[n][1] + g * (r - 1.5), line[n][2] };
+          if (r > 10.0 && g * (q[1] - model.GetFluidLevel()) > 2.0)
           {
-            deepest = g * q[1];
-            bottom = q;
+            ++below;
+            fluidBelow += model.EvaluateNoiseFree(q) > 0.5 * (c.AirHU + c.FluidHU);
+            const P3 dry{ q[0], model.GetFluidLevel() - g * 3.0, q[2] };
+            if (std::abs(line[n][1] - dry[1]) < r - 5.0 && (!c.RectalTube || n > 80)) // clear of the tube and balloon
+            {
+              ++above;
+              airAbove += model.EvaluateNoiseFree(dry) < -900.0;
+            }
           }
         }
-        EXPECT_GT(g * (bottom[1] - model.GetFluidLevel()), 0.0);
-        const P3 above{ bottom[0], model.GetFluidLevel() - g * 6.0, bottom[2] };
-        (void)above;
+        EXPECT_TRUE(below > 0 || c.FluidDepth < 6.0) << stratum << " seed " << seed;
+        EXPECT_GE(fluidBelow, 0.7 * below) << stratum << " seed " << seed;
+        EXPECT_GE(airAbove, 0.7 * above) << stratum << " seed " << seed;
       }
     }
     EXPECT_GT(dependent, 10) << stratum;
