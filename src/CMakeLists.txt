@@ -10,6 +10,7 @@ set(LinesOfCurvature_SRCS
   itkCTVolumeReader.cxx
   itkColonPhantomConditions.cxx
   itkColonPhantomModel.cxx
+  itkColonPhantomNoise.cxx
   itkColonPhantomScene.cxx
   itkDicomSeriesWriter.cxx
   itkColonLumenSegmentation.cxx

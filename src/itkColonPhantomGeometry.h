@@ -213,6 +213,26 @@ CentrelineJson(const std::vector<std::array<double, 3>> & centre)
   }
   return s;
 }
+
+/** The noise filter of a randomized scan (itkColonPhantomNoise.cxx): an in-plane kernel of (2 RadiusXY + 1)^2
+ * taps (x fastest; RadiusXY 0 and one tap for white noise) and one along z, both of unit energy. */
+struct PhantomNoiseFilter
+{
+  std::vector<double> KernelXY{ 1.0 };
+  int                 RadiusXY{ 0 };
+  std::vector<double> KernelZ{ 1.0 };
+};
+/** The filter of the conditions' noise; sliceSigma is the standard deviation of the slice profile (mm). */
+PhantomNoiseFilter
+DesignPhantomNoise(const ColonPhantomConditions & conditions, double sliceSigma);
+/** Adds the filtered noise (conditions' NoiseHU, white noise hashed from `seed`) to the whole volume of the
+ * conditions' size (x fastest) and rounds every voxel to whole HU, with up to `workUnits` threads. */
+void
+AddPhantomNoise(const PhantomNoiseFilter &     noise,
+                const ColonPhantomConditions & conditions,
+                std::uint64_t                  seed,
+                float *                        volume,
+                unsigned int                   workUnits);
 } // namespace PhantomGeometry
 } // end namespace LinesOfCurvature
 } // end namespace itk
