@@ -27,8 +27,8 @@ class JsonValue;
 /** Shape classes of the Paris classification that the phantom draws. */
 enum class PolypShape
 {
-  Sessile,      ///< 0-Is: a dome (spherical cap, or an ellipsoidal head in the randomized family)
-  Pedunculated, ///< 0-Ip: a head on a stalk
+  Sessile,      ///< 0-Is: a dome; default phantom a spherical cap 0.8..1.2 radii high, randomized an ellipsoidal head
+  Pedunculated, ///< 0-Ip: a head on a stalk (spherical in the default phantom)
   Flat,         ///< 0-IIa: a low plaque (flattened ellipsoid), elevation under 3 mm
   Lobulated     ///< a cluster of 2..4 overlapping lobes (randomized family only)
 };

@@ -131,7 +131,7 @@ public:
   itkSetStringMacro(Stratum);
   itkGetStringMacro(Stratum);
   /** Explicit conditions of a randomized scan (e.g. read back from a truth.json with ConditionsFromJson, or
-   * drawn with another voxel budget): while set they are used instead of Seed, Stratum and Randomize. */
+   * drawn with another voxel budget): from then on they are used instead of Seed, Stratum and Randomize. */
   void
   SetConditions(const LinesOfCurvature::ColonPhantomConditions & conditions)
   {
