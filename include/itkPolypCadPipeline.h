@@ -143,6 +143,16 @@ struct PolypCadResult
   std::size_t                    NumberOfMarks{ 0 };
 };
 
+/** The indices of the marked candidates, by score, highest first (ties: the earlier candidate first): the order in
+ * which marks are reported. */
+LinesOfCurvature_EXPORT std::vector<std::size_t>
+                        MarksByScore(const PolypCadResult & result);
+
+/** The diameter (mm) reported for a mark: twice the mean radius of its neck line, or the candidate's extent when no
+ * line was selected. */
+LinesOfCurvature_EXPORT double
+MarkDiameter(const PolypCadCandidate & candidate);
+
 /** Progress: stage name and fraction done of the whole run, in [0, 1]; called from the calling thread
  * between stages and from worker threads (serialised) while candidates are processed. */
 using PolypCadProgress = std::function<void(const std::string & stage, double fraction)>;

@@ -728,7 +728,10 @@ Phantom(std::uint64_t               seed,
         bool                        rectalTube,
         double                      minimumDiameter,
         double                      maximumDiameter,
-        double                      fluidDepth)
+        double                      fluidDepth,
+        bool                        randomize,
+        const std::string &         stratum,
+        double                      maxVoxels)
 {
   using SourceType = itk::ColonPhantomImageSource<ImageType>;
   const Triple            n = ToTriple(size, "size");
@@ -756,6 +759,11 @@ Phantom(std::uint64_t               seed,
   source->SetMinimumPolypDiameter(minimumDiameter);
   source->SetMaximumPolypDiameter(maximumDiameter);
   source->SetFluidDepth(fluidDepth);
+  if (randomize)
+  {
+    // As polyp-cad phantom --randomize --stratum S --max-voxels M: the same conditions, voxels and truth.
+    source->SetConditions(itk::LinesOfCurvature::DrawPhantomConditions(seed, stratum, maxVoxels * 1e6));
+  }
   std::string truth;
   {
     py::gil_scoped_release release;
@@ -873,16 +881,16 @@ Detect(const ImageType *   image,
       d["streamlines"] = StreamlinesToList(c.Streamlines);
     }
     candidates.append(d);
-    if (c.Mark)
-    {
-      py::dict m;
-      m["id"] = c.Candidate.Id;
-      m["position"] = std::vector<double>(c.Candidate.Center.begin(), c.Candidate.Center.end());
-      // The diameter polyp-cad detect reports: twice the neck line's mean radius, else the patch extent.
-      m["diameter_mm"] = c.Features.BestStreamline >= 0 ? 2.0 * c.Features.MeanRadius : c.Candidate.ExtentMM;
-      m["score"] = c.Score;
-      marks.append(m);
-    }
+  }
+  for (const std::size_t index : MarksByScore(result)) // highest score first, as polyp-cad detect lists them
+  {
+    const auto & c = result.Candidates[index];
+    py::dict     m;
+    m["id"] = c.Candidate.Id;
+    m["position"] = std::vector<double>(c.Candidate.Center.begin(), c.Candidate.Center.end());
+    m["diameter_mm"] = MarkDiameter(c);
+    m["score"] = c.Score;
+    marks.append(m);
   }
   const auto & dictionary = image->GetMetaDataDictionary();
   py::dict     out;
@@ -1031,7 +1039,18 @@ PYBIND11_MODULE(_linesofcurvature, m)
         py::arg("rectal_tube"),
         py::arg("minimum_diameter"),
         py::arg("maximum_diameter"),
-        py::arg("fluid_depth"));
+        py::arg("fluid_depth"),
+        py::arg("randomize"),
+        py::arg("stratum"),
+        py::arg("max_voxels"));
+  m.def("phantom_strata", [] {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto & s : itk::LinesOfCurvature::PhantomStrata())
+    {
+      out.emplace_back(s.Name, s.Description);
+    }
+    return out;
+  });
   m.def(
     "detect_path",
     [](const std::string & path,

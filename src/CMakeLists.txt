@@ -9,7 +9,10 @@ set(LinesOfCurvature_SRCS
   itkDicomFileCheck.cxx
   itkIsolatedProcess.cxx
   itkCTVolumeReader.cxx
+  itkColonPhantomConditions.cxx
   itkColonPhantomModel.cxx
+  itkColonPhantomNoise.cxx
+  itkColonPhantomScene.cxx
   itkDicomSeriesWriter.cxx
   itkColonLumenSegmentation.cxx
   itkPolypCandidateRegions.cxx

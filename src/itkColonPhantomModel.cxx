@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkColonPhantomModel.h"
+#include "itkColonPhantomGeometry.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkMacro.h"
 
@@ -22,108 +23,8 @@ namespace itk {
 namespace LinesOfCurvature {
 
 namespace {
-constexpr double Pi = 3.14159265358979323846;
-using P3 = std::array<double, 3>;
+using namespace PhantomGeometry;
 
-inline std::uint64_t
-SplitMix(std::uint64_t z)
-{
-  z += 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-inline P3
-Add(const P3 & a, const P3 & b)
-{
-  return { a[0] + b[0], a[1] + b[1], a[2] + b[2] };
-}
-inline P3
-Sub(const P3 & a, const P3 & b)
-{
-  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
-}
-inline P3
-Scale(const P3 & a, double s)
-{
-  return { a[0] * s, a[1] * s, a[2] * s };
-}
-inline double
-Dot(const P3 & a, const P3 & b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-inline double
-Norm(const P3 & a)
-{
-  return std::sqrt(Dot(a, a));
-}
-inline P3
-Normalized(const P3 & a)
-{
-  const double n = Norm(a);
-  return n > 0 ? Scale(a, 1.0 / n) : P3{ 1, 0, 0 };
-}
-inline P3
-Cross(const P3 & a, const P3 & b)
-{
-  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-}
-inline P3
-Lerp(const P3 & a, const P3 & b, double u)
-{
-  return { a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]), a[2] + u * (b[2] - a[2]) };
-}
-/** Angle difference wrapped into (-pi, pi]. */
-inline double
-AngleDifference(double a, double b)
-{
-  double d = std::fmod(a - b, 2.0 * Pi);
-  if (d > Pi)
-  {
-    d -= 2.0 * Pi;
-  }
-  else if (d <= -Pi)
-  {
-    d += 2.0 * Pi;
-  }
-  return d;
-}
-/** Distance from p to the segment a-b minus r (a capsule). */
-inline double
-CapsuleDistance(const P3 & p, const P3 & a, const P3 & b, double r)
-{
-  const P3     ab = Sub(b, a);
-  const double l2 = Dot(ab, ab);
-  const double u = l2 > 0 ? std::min(1.0, std::max(0.0, Dot(Sub(p, a), ab) / l2)) : 0.0;
-  return Norm(Sub(p, Lerp(a, b, u))) - r;
-}
-/** Polynomial smooth minimum of two distances (blend width k mm). */
-inline double
-SmoothMin(double a, double b, double k)
-{
-  const double h = std::max(k - std::abs(a - b), 0.0) / k;
-  return std::min(a, b) - h * h * k * 0.25;
-}
-inline double
-Smoothstep(double t)
-{
-  t = std::min(1.0, std::max(0.0, t));
-  return t * t * (3.0 - 2.0 * t);
-}
-/** Approximate signed distance to an ellipse (semi-axes a, b) in the plane. */
-inline double
-EllipseDistance(double x, double y, double a, double b)
-{
-  const double k0 = std::sqrt((x / a) * (x / a) + (y / b) * (y / b));
-  const double k1 = std::sqrt((x / (a * a)) * (x / (a * a)) + (y / (b * b)) * (y / (b * b)));
-  return k1 > 0 ? k0 * (k0 - 1.0) / k1 : -std::min(a, b);
-}
-
-constexpr double TableRange = 4.0; // the fraction table covers |d| <= 4 s
-constexpr int    TableSteps = 512; // entries per unit of d / s
-constexpr double SkinThickness = 8.0;
 constexpr double StepZ = 1.0; // centreline sampling along z, mm
 constexpr double TubeHU = 150.0;
 constexpr double TubeOuterRadius = 4.0;
@@ -188,6 +89,8 @@ PolypShapeName(PolypShape shape)
       return "pedunculated";
     case PolypShape::Flat:
       return "flat";
+    case PolypShape::Lobulated:
+      return "lobulated";
   }
   return "unknown";
 }
@@ -207,6 +110,14 @@ MimicKindName(MimicKind kind)
       return "bump";
     case MimicKind::RectalTube:
       return "rectal_tube";
+    case MimicKind::CoatedStool:
+      return "coated_stool";
+    case MimicKind::FoldKnob:
+      return "fold_knob";
+    case MimicKind::IleocecalValve:
+      return "ileocecal_valve";
+    case MimicKind::Balloon:
+      return "balloon";
   }
   return "unknown";
 }
@@ -262,12 +173,7 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomParameters & parameters)
   const double boxVariance =
     (p.Spacing[0] * p.Spacing[0] + p.Spacing[1] * p.Spacing[1] + p.Spacing[2] * p.Spacing[2]) / 36.0;
   m_Blur = std::sqrt(p.EdgeBlur * p.EdgeBlur + boxVariance);
-  m_FractionTable.resize(2 * static_cast<std::size_t>(TableRange * TableSteps) + 2);
-  for (std::size_t n = 0; n < m_FractionTable.size(); ++n)
-  {
-    const double x = static_cast<double>(n) / TableSteps - TableRange;
-    m_FractionTable[n] = static_cast<float>(0.5 * std::erfc(x / std::sqrt(2.0)));
-  }
+  m_FractionTable = MakeEdgeTable();
 
   // Noise: white, or smoothed in-plane by a separable Gaussian normalised to unit variance.
   m_NoiseSeed = SplitMix(p.Seed ^ 0x6E6F697365ULL);
@@ -295,7 +201,7 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomParameters & parameters)
 
   PortableRandom random(p.Seed);
   BuildCentreline(random);
-  PlaceFolds(random);
+  PlaceFolds(random, PhantomFoldRanges{});
   PlacePolyps(random);
   PlaceMimics(random);
   BuildBlocks();
@@ -316,7 +222,17 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomParameters & parameters)
 double
 ColonPhantomModel::LumenRadius(double s) const
 {
-  return m_R0 + m_RAmplitude * std::sin(2.0 * Pi * s / m_RWave + m_RPhase);
+  const double r = m_R0 + m_RAmplitude * std::sin(2.0 * Pi * s / m_RWave + m_RPhase);
+  if (m_NarrowRadius <= 0.0)
+  {
+    return r;
+  }
+  // A collapsed stretch of m_NarrowRadius over m_NarrowLength, eased in and out over at least 10 mm (and at
+  // least the radius lost) at each end.
+  const double u = std::abs(s - m_NarrowCentre) - 0.5 * m_NarrowLength;
+  const double ramp = std::max(10.0, m_R0 - m_NarrowRadius);
+  const double w = u <= 0.0 ? 1.0 : Smoothstep(1.0 - u / ramp);
+  return r - w * (r - m_NarrowRadius);
 }
 
 void
@@ -343,13 +259,6 @@ ColonPhantomModel::BuildCentreline(PortableRandom & random)
                              << " mm is too small for a colon of " << 2 * outer
                              << " mm inside a body; use a larger size or spacing");
   }
-  for (unsigned d = 0; d < 2; ++d)
-  {
-    m_Wave[d] = random.Uniform(180.0, 320.0);
-    const double curvatureBound = m_Wave[d] * m_Wave[d] / (4.0 * Pi * Pi * 110.0); // keeps curvature < 1/110
-    m_Amp[d] = random.Uniform(0.6, 1.0) * std::min(room[d], curvatureBound);
-    m_Phase[d] = random.Uniform(0.0, 2.0 * Pi);
-  }
   m_Z0 = -hz + outer + 8.0;
   m_Z1 = hz - outer - 8.0;
   if (m_Z1 - m_Z0 < 60.0)
@@ -357,6 +266,19 @@ ColonPhantomModel::BuildCentreline(PortableRandom & random)
     itkGenericExceptionMacro(<< "phantom: a field of view " << 2 * hz
                              << " mm long is too short for a colon segment (at least " << 60.0 + 2 * (outer + 8.0)
                              << " mm needed)");
+  }
+  TraceCentreline(random, room);
+}
+
+void
+ColonPhantomModel::TraceCentreline(PortableRandom & random, const double room[2])
+{
+  for (unsigned d = 0; d < 2; ++d)
+  {
+    m_Wave[d] = random.Uniform(180.0, 320.0);
+    const double curvatureBound = m_Wave[d] * m_Wave[d] / (4.0 * Pi * Pi * 110.0); // keeps curvature < 1/110
+    m_Amp[d] = random.Uniform(0.6, 1.0) * std::min(room[d], curvatureBound);
+    m_Phase[d] = random.Uniform(0.0, 2.0 * Pi);
   }
   const auto   n = static_cast<std::size_t>(std::ceil((m_Z1 - m_Z0) / StepZ)) + 1;
   const double step = (m_Z1 - m_Z0) / static_cast<double>(n - 1);
@@ -414,7 +336,7 @@ ColonPhantomModel::ThetaOfDirection(double s, const std::array<double, 3> & dire
 }
 
 void
-ColonPhantomModel::PlaceFolds(PortableRandom & random)
+ColonPhantomModel::PlaceFolds(PortableRandom & random, const PhantomFoldRanges & ranges)
 {
   const double length = m_Arc.back();
   const double last = length - m_MaxRadius - 5.0;
@@ -424,14 +346,16 @@ ColonPhantomModel::PlaceFolds(PortableRandom & random)
   {
     PhantomFold f;
     f.ArcLength = s;
-    f.Height = random.Uniform(3.0, 8.0);
-    f.HalfWidth = random.Uniform(2.0, 3.0);
+    f.Height =
+      std::min(random.Uniform(ranges.Height[0], ranges.Height[1]), ranges.MaximumHeightFraction * LumenRadius(s));
+    f.HalfWidth = random.Uniform(ranges.HalfWidth[0], ranges.HalfWidth[1]);
     f.Angle = theta;
     f.HalfSpan = random.Uniform(Pi / 3.0, 2.0 * Pi / 3.0);
-    P3 inward;
-    f.Crest = Add(WallPoint(s, theta, &inward), Scale(inward, f.Height));
+    P3       inward;
+    const P3 wall = WallPoint(s, theta, &inward); // before inward is read: argument order is unspecified
+    f.Crest = Add(wall, Scale(inward, f.Height));
     m_Folds.push_back(f);
-    s += random.Uniform(20.0, 40.0);
+    s += random.Uniform(ranges.Gap[0], ranges.Gap[1]);
     theta = std::fmod(theta + 2.0 * Pi / 3.0 + random.Uniform(-0.3, 0.3), 2.0 * Pi);
   }
 }
@@ -492,22 +416,6 @@ ColonPhantomModel::IsFree(const std::array<double, 3> & c, double radius) const
   return true;
 }
 
-namespace {
-/** Conflict with a fold: near it along the colon and within its angular span (plus the object's size). */
-bool
-HitsFold(const std::vector<PhantomFold> & folds, double s, double theta, double halfSize, double radius)
-{
-  for (const auto & f : folds)
-  {
-    if (std::abs(s - f.ArcLength) < f.HalfWidth + halfSize + 1.5 &&
-        std::abs(AngleDifference(theta, f.Angle)) < f.HalfSpan + (halfSize + 1.5) / radius)
-    {
-      return true;
-    }
-  }
-  return false;
-}
-} // namespace
 
 void
 ColonPhantomModel::PlacePolyps(PortableRandom & random)
@@ -866,25 +774,15 @@ ColonPhantomModel::Tube(const std::array<double, 3> & p, std::size_t & hint) con
   t.S = m_Arc[i] + u * (m_Arc[i + 1] - m_Arc[i]);
   t.Theta = std::atan2(Dot(v, bin), Dot(v, nrm));
   t.Cap = (i == 0 && u <= 0.0) || (i + 1 == segments && u >= 1.0);
+  t.Segment = i;
+  t.U = u;
   return t;
 }
 
 double
 ColonPhantomModel::Fraction(double d) const
 {
-  const double x = d / m_Blur;
-  if (x <= -TableRange)
-  {
-    return 1.0;
-  }
-  if (x >= TableRange)
-  {
-    return 0.0;
-  }
-  const double f = (x + TableRange) * TableSteps;
-  const auto   n = static_cast<std::size_t>(f);
-  const double w = f - static_cast<double>(n);
-  return m_FractionTable[n] + w * (m_FractionTable[n + 1] - m_FractionTable[n]);
+  return EdgeTableLookup(m_FractionTable, d / m_Blur);
 }
 
 double
@@ -968,7 +866,11 @@ ColonPhantomModel::EvaluateNoiseFree(const std::array<double, 3> & point) const
 {
   double            distance = 0.0;
   const std::size_t segment = NearestSegmentBruteForce(point, &distance);
-  const bool        near = distance < m_MaxRadius + m_Parameters.WallThickness + TableRange * m_Blur + 1.0;
+  if (m_Scene)
+  {
+    return SceneValueAt(point, true, segment);
+  }
+  const bool near = distance < m_MaxRadius + m_Parameters.WallThickness + TableRange * m_Blur + 1.0;
   return ValueAt(point, near, segment);
 }
 
@@ -976,6 +878,27 @@ void
 ColonPhantomModel::FillRow(long i0, long j, long k, long count, float * out) const
 {
   const auto & par = m_Parameters;
+  if (m_Scene)
+  {
+    // Any direction cosines: the physical point of each voxel; the blocks are those of the index grid.
+    const long kb = k / 4, jb = j / 8;
+    P3         p0, step;
+    for (unsigned r = 0; r < 3; ++r)
+    {
+      p0[r] = m_Origin[r] + m_Direction[r * 3 + 1] * par.Spacing[1] * static_cast<double>(j) +
+              m_Direction[r * 3 + 2] * par.Spacing[2] * static_cast<double>(k) +
+              m_Direction[r * 3] * par.Spacing[0] * static_cast<double>(i0);
+      step[r] = m_Direction[r * 3] * par.Spacing[0];
+    }
+    for (long n = 0; n < count; ++n)
+    {
+      const std::int32_t hint =
+        m_BlockHint[static_cast<std::size_t>((kb * m_Blocks[1] + jb) * m_Blocks[0] + (i0 + n) / 8)];
+      out[n] = static_cast<float>(SceneValueAt(
+        Add(p0, Scale(step, static_cast<double>(n))), hint >= 0, hint >= 0 ? static_cast<std::size_t>(hint) : 0));
+    }
+    return;
+  }
   const long   jb = j / 8, kb = k / 4;
   const double y = m_Origin[1] + par.Spacing[1] * static_cast<double>(j);
   const double z = m_Origin[2] + par.Spacing[2] * static_cast<double>(k);
@@ -1022,26 +945,14 @@ ColonPhantomModel::FillRow(long i0, long j, long k, long count, float * out) con
 }
 
 // ----------------------------------------------------------------------------------------------------
-namespace {
-std::string
-Triple(const P3 & p)
-{
-  char buffer[128];
-  std::snprintf(buffer, sizeof(buffer), "[%.4f, %.4f, %.4f]", p[0], p[1], p[2]);
-  return buffer;
-}
-std::string
-Number(double v)
-{
-  char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%.4f", v);
-  return buffer;
-}
-} // namespace
 
 std::string
 ColonPhantomModel::TruthJson() const
 {
+  if (m_Scene)
+  {
+    return SceneTruthJson();
+  }
   const auto & p = m_Parameters;
   std::string  s = "{\n";
   s += "  \"generator\": \"itk::ColonPhantomImageSource\",\n";
@@ -1081,20 +992,8 @@ ColonPhantomModel::TruthJson() const
     }
     s += "}";
   }
-  s += "\n  ],\n  \"folds\": [";
-  for (std::size_t n = 0; n < m_Folds.size(); ++n)
-  {
-    const auto & f = m_Folds[n];
-    s += std::string(n ? ",\n" : "\n") + "    {\"arc_length\": " + Number(f.ArcLength) +
-         ", \"height\": " + Number(f.Height) + ", \"half_width\": " + Number(f.HalfWidth) +
-         ", \"angle\": " + Number(f.Angle) + ", \"half_span\": " + Number(f.HalfSpan) +
-         ", \"crest\": " + Triple(f.Crest) + "}";
-  }
-  s += "\n  ],\n  \"centreline\": [";
-  for (std::size_t n = 0; n < m_Centre.size(); n += 5)
-  {
-    s += std::string(n ? ", " : "") + Triple(m_Centre[n]);
-  }
+  s += "\n  ],\n  \"folds\": [" + FoldsJson(m_Folds);
+  s += "\n  ],\n  \"centreline\": [" + CentrelineJson(m_Centre);
   s += "]\n}\n";
   return s;
 }

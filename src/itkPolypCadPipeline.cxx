@@ -18,6 +18,7 @@
 #include "itkMultiThreaderBase.h"
 #include "itkDefaultPolypModel.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -226,6 +227,29 @@ CandidateFeatures(const PolypCandidate &                candidate,
   return calculator->GetFeatures();
 }
 } // namespace
+
+std::vector<std::size_t>
+MarksByScore(const PolypCadResult & result)
+{
+  std::vector<std::size_t> marked;
+  for (std::size_t i = 0; i < result.Candidates.size(); ++i)
+  {
+    if (result.Candidates[i].Mark)
+    {
+      marked.push_back(i);
+    }
+  }
+  std::stable_sort(marked.begin(), marked.end(), [&](std::size_t a, std::size_t b) {
+    return result.Candidates[a].Score > result.Candidates[b].Score;
+  });
+  return marked;
+}
+
+double
+MarkDiameter(const PolypCadCandidate & c)
+{
+  return c.Features.BestStreamline >= 0 ? 2.0 * c.Features.MeanRadius : c.Candidate.ExtentMM;
+}
 
 PolypCadResult
 RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters, const PolypCadProgress & progress)

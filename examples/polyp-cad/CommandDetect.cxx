@@ -73,14 +73,6 @@ CandidatesCsv(const PolypCadResult & result)
   }
   return out.str();
 }
-
-/** The diameter reported with a mark: twice the mean radius of the neck line when one was selected, else
- * the candidate patch's extent. */
-double
-MarkDiameter(const PolypCadCandidate & c)
-{
-  return c.Features.BestStreamline >= 0 ? 2.0 * c.Features.MeanRadius : c.Candidate.ExtentMM;
-}
 } // namespace
 
 std::string
@@ -247,22 +239,10 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   marks.Set("series_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000e")));
   marks.Set("source", JsonValue::MakeString(source));
   marks.Set("scoring", JsonValue::MakeString(ScoringModeName(parameters.Scoring)));
-  // Marks by score, highest first (ties: the lower candidate id first).
-  std::vector<const PolypCadCandidate *> marked;
-  for (const auto & c : result.Candidates)
-  {
-    if (c.Mark)
-    {
-      marked.push_back(&c);
-    }
-  }
-  std::stable_sort(marked.begin(), marked.end(), [](const PolypCadCandidate * a, const PolypCadCandidate * b) {
-    return a->Score > b->Score;
-  });
   JsonValue list = JsonValue::MakeArray();
-  for (const PolypCadCandidate * mark : marked)
+  for (const std::size_t index : MarksByScore(result)) // highest score first
   {
-    const PolypCadCandidate & c = *mark;
+    const PolypCadCandidate & c = result.Candidates[index];
     JsonValue                 m = JsonValue::MakeObject();
     m.Set("id", Number(c.Candidate.Id));
     JsonValue position = JsonValue::MakeArray();

@@ -40,12 +40,20 @@ check "old result intact" "$([ -f keep/marker ] && [ -f keep/marks.json ]; echo 
 expect_error "missing parent folder" 1 "parent folder" "$cad" detect --image scanB/volume.nrrd --out no/such/dir --quiet
 echo '{"type": "logistic", "features": ["nope"], "mean": [0], "scale": [1], "weights": [1], "bias": 0}' > model.json
 expect_error "model with an unknown feature" 1 "unknown feature" "$cad" detect --image scanB/volume.nrrd --out bad3 --model model.json --quiet
-expect_error "bad scoring" 2 "logistic|features" "$cad" detect --image scanB/volume.nrrd --out bad4 --scoring votes
+expect_error "bad scoring" 2 "logistic|paper" "$cad" detect --image scanB/volume.nrrd --out bad4 --scoring votes
 expect_error "bad termination" 2 "paper|closure" "$cad" detect --image scanB/volume.nrrd --out bad4 --termination never
 expect_error "negative closure distance" 2 "closure-distance" "$cad" detect --image scanB/volume.nrrd --out bad4 \
   --closure-distance -1
 expect_error "zero closure distance" 2 "closure-distance must be > 0" "$cad" detect --image scanB/volume.nrrd \
   --out bad4 --closure-distance 0
+expect_error "unknown operating point" 2 "expected fp=N" "$cad" detect --image scanB/volume.nrrd --out bad4 \
+  --operating-point fp3
+expect_error "operating point with an unknown key" 2 "expected fp=N" "$cad" detect --image scanB/volume.nrrd \
+  --out bad4 --operating-point sensitivity=0.9
+expect_error "fp with the paper's scoring" 2 "threshold=T" "$cad" detect --image scanB/volume.nrrd --out bad4 \
+  --scoring paper --operating-point fp=3
+expect_error "threshold and operating point" 2 "not both" "$cad" detect --image scanB/volume.nrrd --out bad4 \
+  --threshold 0.5 --operating-point fp=3
 expect_error "zero max steps" 2 "max-steps" "$cad" detect --image scanB/volume.nrrd --out bad4 --max-steps 0
 expect_error "negative hyperbolic tolerance" 2 "hyperbolic-tolerance" "$cad" detect --image scanB/volume.nrrd \
   --out bad4 --hyperbolic-tolerance -0.01
