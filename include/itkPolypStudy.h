@@ -16,6 +16,7 @@
 #include "itkCohortStatistics.h"
 #include "itkImage.h"
 #include "itkLinesOfCurvatureJson.h"
+#include "itkLogisticModel.h"
 
 #include <array>
 #include <map>
@@ -43,6 +44,8 @@ struct ScanTruth
   std::array<double, 3>   Size{ { 0, 0, 0 } };
   std::array<double, 3>   Spacing{ { 0, 0, 0 } };
   std::array<double, 3>   Origin{ { 0, 0, 0 } };
+  /** The stratum of a randomized phantom ("conditions": {"stratum": ...} in truth.json); empty otherwise. */
+  std::string Stratum;
 };
 
 /** Reads truth.json; throws a one-line message naming the file and the member on any problem. */
@@ -87,6 +90,19 @@ struct TerminationWindingReport
   double        LargestLoopGap{ 0.0 }; ///< mm
 };
 
+/** The figures of the candidates of one stratum's scans (or of all scans), for an out-of-distribution report. */
+struct StratumReport
+{
+  std::string Name;
+  std::size_t Scans{ 0 };
+  std::size_t Polyps6{ 0 };            ///< polyps >= 6 mm
+  double      PreDetection6{ 0.0 };    ///< fraction of them with a candidate
+  FrocPoint   At[4];                   ///< the most sensitive FROC points (>= 6 mm) with <= 1, 2, 3, 4 FP/scan
+  std::size_t FlatPolyps6{ 0 };        ///< flat polyps >= 6 mm (shape "flat")
+  double      FlatSensitivity3{ 0.0 }; ///< of them, found at the threshold of At[2]
+  std::size_t FailedScans{ 0 };        ///< scans whose detect run failed (their polyps count as missed)
+};
+
 /** The cohort figures of paper §6.1 and of today's CAD evaluation. */
 struct StudyReport
 {
@@ -110,15 +126,45 @@ struct StudyReport
   /** The §6.1 figures per termination rule: the rule the lines were traced with, then the comparison rule when
    * every candidate has ComparisonFeatures. */
   std::vector<TerminationWindingReport> Terminations;
+  /** The FROC (>= 6 mm) of the paper's two-feature rule on the same candidates: score = winding angle where the
+   * mean radius lies in [1.5, 10] mm, else 0. */
+  std::vector<FrocPoint> PaperFroc6;
+  /** Per stratum (when the scans have strata), then "all"; the score's and the paper rule's. */
+  std::vector<StratumReport> Strata;
+  std::vector<StratumReport> PaperStrata;
+  /** Scans whose detect run failed, with the reason (their polyps count as missed). */
+  std::vector<std::pair<std::string, std::string>> FailedScans;
 };
 
+/** The paper's two-feature score (Fig. 11): the winding angle when the mean radius lies within [minimumRadius,
+ * maximumRadius] mm, else 0. */
+LinesOfCurvature_EXPORT double
+PaperRuleScore(const std::map<std::string, double> & features, double minimumRadius = 1.5, double maximumRadius = 10.0);
+
+/** The report of the candidates of the scans whose stratum is `stratum` (all scans when empty), named `name`;
+ * `failed[s]` marks scans whose detect run failed.  `paper`: score them by PaperRuleScore instead. */
+LinesOfCurvature_EXPORT StratumReport
+ComputeStratum(const std::vector<StudyCandidate> & candidates,
+               const std::vector<ScanTruth> &      truths,
+               const std::vector<bool> &           failed,
+               const std::string &                 stratum,
+               const std::string &                 name,
+               bool                                paper);
+
+/** Operating points for a scoring model from its FROC on training data: for every budget 0.25, 0.5, ..., 10 false
+ * marks per scan the most sensitive point within it (duplicates dropped), ascending. */
+LinesOfCurvature_EXPORT std::vector<ModelOperatingPoint>
+                        CalibrateOperatingPoints(const std::vector<FrocPoint> & froc);
+
 /** Computes the report; `truths[s]` is scan s's truth.  `rule` names the termination rule of the candidates'
- * features, `comparisonRule` that of their ComparisonFeatures (empty: none). */
+ * features, `comparisonRule` that of their ComparisonFeatures (empty: none); `failed[s]` marks scans whose detect run
+ * failed (counted per stratum). */
 LinesOfCurvature_EXPORT StudyReport
 ComputeStudy(const std::vector<StudyCandidate> & candidates,
              const std::vector<ScanTruth> &      truths,
              const std::string &                 rule = "paper",
-             const std::string &                 comparisonRule = "");
+             const std::string &                 comparisonRule = "",
+             const std::vector<bool> &           failed = {});
 
 /** The FROC of one size limit: candidates on smaller polyps are neither found nor false. */
 LinesOfCurvature_EXPORT std::vector<FrocPoint>

@@ -68,6 +68,11 @@ ParseScanTruth(const JsonValue & json, const std::string & context)
     }
     truth.Polyps.push_back(p);
   }
+  if (json.Has("conditions") && json.Get("conditions", context).IsObject() &&
+      json.Get("conditions", context).Has("stratum"))
+  {
+    truth.Stratum = json.Get("conditions", context).Get("stratum", context).AsString(context + ": conditions.stratum");
+  }
   if (json.Has("size") && json.Has("spacing") && json.Has("origin"))
   {
     truth.HasGrid = true;
@@ -165,6 +170,111 @@ StudyFroc(const std::vector<StudyCandidate> & candidates, const std::vector<Scan
   return FrocCurve(scored, counted);
 }
 
+double
+PaperRuleScore(const std::map<std::string, double> & features, double minimumRadius, double maximumRadius)
+{
+  const auto radius = features.find("mean_radius_mm");
+  const auto winding = features.find("winding_angle");
+  if (radius == features.end() || winding == features.end())
+  {
+    return 0.0;
+  }
+  return radius->second >= minimumRadius && radius->second <= maximumRadius ? winding->second : 0.0;
+}
+
+StratumReport
+ComputeStratum(const std::vector<StudyCandidate> & candidates,
+               const std::vector<ScanTruth> &      truths,
+               const std::vector<bool> &           failed,
+               const std::string &                 stratum,
+               const std::string &                 name,
+               bool                                paper)
+{
+  StratumReport r;
+  r.Name = name;
+  // The stratum's scans, re-indexed 0..n-1.
+  std::vector<long>           index(truths.size(), -1);
+  std::vector<ScanTruth>      subset;
+  std::vector<StudyCandidate> chosen;
+  for (std::size_t s = 0; s < truths.size(); ++s)
+  {
+    if (stratum.empty() || truths[s].Stratum == stratum)
+    {
+      index[s] = static_cast<long>(subset.size());
+      subset.push_back(truths[s]);
+      r.FailedScans += s < failed.size() && failed[s] ? 1 : 0;
+    }
+  }
+  for (const auto & c : candidates)
+  {
+    if (c.Scan < index.size() && index[c.Scan] >= 0)
+    {
+      StudyCandidate copy = c;
+      copy.Scan = static_cast<std::size_t>(index[c.Scan]);
+      if (paper)
+      {
+        copy.Score = PaperRuleScore(c.Features);
+      }
+      chosen.push_back(copy);
+    }
+  }
+  r.Scans = subset.size();
+  std::set<std::pair<std::size_t, long>> detected;
+  for (const auto & c : chosen)
+  {
+    if (c.Polyp >= 0 && subset[c.Scan].Polyps[c.Polyp].Diameter >= 6.0)
+    {
+      detected.insert({ c.Scan, c.Polyp });
+    }
+  }
+  for (const auto & t : subset)
+  {
+    for (const auto & p : t.Polyps)
+    {
+      r.Polyps6 += p.Diameter >= 6.0 ? 1 : 0;
+      r.FlatPolyps6 += p.Diameter >= 6.0 && p.Shape == "flat" ? 1 : 0;
+    }
+  }
+  r.PreDetection6 = r.Polyps6 == 0 ? 0.0 : static_cast<double>(detected.size()) / r.Polyps6;
+  const auto froc = StudyFroc(chosen, subset, 6.0);
+  for (unsigned int k = 0; k < 4; ++k)
+  {
+    r.At[k] = SensitivityAt(froc, k + 1.0);
+  }
+  // Flat polyps found at the threshold of the <= 3 FP/scan point.
+  std::set<std::pair<std::size_t, long>> flatFound;
+  for (const auto & c : chosen)
+  {
+    if (c.Polyp >= 0 && c.Score >= r.At[2].Threshold && subset[c.Scan].Polyps[c.Polyp].Diameter >= 6.0 &&
+        subset[c.Scan].Polyps[c.Polyp].Shape == "flat")
+    {
+      flatFound.insert({ c.Scan, c.Polyp });
+    }
+  }
+  r.FlatSensitivity3 = r.FlatPolyps6 == 0 ? 0.0 : static_cast<double>(flatFound.size()) / r.FlatPolyps6;
+  return r;
+}
+
+std::vector<ModelOperatingPoint>
+CalibrateOperatingPoints(const std::vector<FrocPoint> & froc)
+{
+  std::vector<ModelOperatingPoint> points;
+  for (unsigned int k = 1; k <= 40; ++k)
+  {
+    const FrocPoint p = SensitivityAt(froc, 0.25 * k);
+    if (!std::isfinite(p.Threshold))
+    {
+      continue;
+    }
+    if (!points.empty() && points.back().Threshold == p.Threshold)
+    {
+      continue;
+    }
+    points.push_back({ p.FalsePositivesPerScan, p.Threshold, p.Sensitivity });
+  }
+  return points;
+}
+
 namespace {
 /** The winding-angle figures of one set of features (the candidates' own, or their comparison features). */
 TerminationWindingReport
@@ -208,7 +318,8 @@ StudyReport
 ComputeStudy(const std::vector<StudyCandidate> & candidates,
              const std::vector<ScanTruth> &      truths,
              const std::string &                 rule,
-             const std::string &                 comparisonRule)
+             const std::string &                 comparisonRule,
+             const std::vector<bool> &           failed)
 {
   StudyReport r;
   r.Scans = truths.size();
@@ -277,6 +388,29 @@ ComputeStudy(const std::vector<StudyCandidate> & candidates,
   {
     r.Terminations.push_back(WindingFigures(candidates, comparisonRule, true));
   }
+  {
+    std::vector<StudyCandidate> paper = candidates;
+    for (auto & c : paper)
+    {
+      c.Score = PaperRuleScore(c.Features);
+    }
+    r.PaperFroc6 = StudyFroc(paper, truths, 6.0);
+  }
+  std::set<std::string> strata;
+  for (const auto & t : truths)
+  {
+    if (!t.Stratum.empty())
+    {
+      strata.insert(t.Stratum);
+    }
+  }
+  for (const auto & name : strata)
+  {
+    r.Strata.push_back(ComputeStratum(candidates, truths, failed, name, name, false));
+    r.PaperStrata.push_back(ComputeStratum(candidates, truths, failed, name, name, true));
+  }
+  r.Strata.push_back(ComputeStratum(candidates, truths, failed, "", "all", false));
+  r.PaperStrata.push_back(ComputeStratum(candidates, truths, failed, "", "all", true));
   return r;
 }
 
@@ -364,6 +498,44 @@ StudyReportJson(const StudyReport & r)
     rules.Append(q);
   }
   j.Set("termination_rules", rules);
+  j.Set("paper_rule_froc_6mm", Curve(r.PaperFroc6));
+  auto strata = [&](const std::vector<StratumReport> & list) {
+    JsonValue a = JsonValue::MakeArray();
+    for (const auto & t : list)
+    {
+      JsonValue q = JsonValue::MakeObject();
+      q.Set("stratum", JsonValue::MakeString(t.Name));
+      q.Set("scans", Num(static_cast<double>(t.Scans)));
+      q.Set("failed_scans", Num(static_cast<double>(t.FailedScans)));
+      q.Set("polyps_6mm", Num(static_cast<double>(t.Polyps6)));
+      q.Set("pre_detection_sensitivity_6mm", Num(t.PreDetection6));
+      JsonValue froc = JsonValue::MakeArray();
+      for (const auto & p : t.At)
+      {
+        JsonValue point = JsonValue::MakeObject();
+        point.Set("sensitivity", Num(p.Sensitivity));
+        point.Set("false_positives_per_scan", Num(p.FalsePositivesPerScan));
+        point.Set("threshold", Num(std::isfinite(p.Threshold) ? p.Threshold : 0.0));
+        froc.Append(point);
+      }
+      q.Set("froc_6mm_at_1_2_3_4", froc);
+      q.Set("flat_polyps_6mm", Num(static_cast<double>(t.FlatPolyps6)));
+      q.Set("flat_sensitivity_at_3", Num(t.FlatSensitivity3));
+      a.Append(q);
+    }
+    return a;
+  };
+  j.Set("strata", strata(r.Strata));
+  j.Set("paper_rule_strata", strata(r.PaperStrata));
+  JsonValue failures = JsonValue::MakeArray();
+  for (const auto & f : r.FailedScans)
+  {
+    JsonValue q = JsonValue::MakeObject();
+    q.Set("scan", JsonValue::MakeString(f.first));
+    q.Set("reason", JsonValue::MakeString(f.second));
+    failures.Append(q);
+  }
+  j.Set("failed_scans", failures);
   JsonValue paper = JsonValue::MakeObject();
   paper.Set("scans", Num(5));
   paper.Set("candidates", Num(331));
@@ -445,6 +617,48 @@ StudyReportTable(const StudyReport & r)
                   t.SelectedLoops,
                   t.LargestLoopGap);
     out << line;
+  }
+  for (const auto & f : r.FailedScans)
+  {
+    std::snprintf(line, sizeof(line), "failed scan %s: %s\n", f.first.c_str(), f.second.c_str());
+    out << line;
+  }
+  if (r.Strata.size() > 1 || (!r.Strata.empty() && r.Strata.front().Name != "all"))
+  {
+    out
+      << "by stratum (polyps >= 6 mm): scans, polyps, pre-detection, sensitivity at <= 1 / 2 / 3 / 4 FP/scan, flat at 3"
+         "; the paper's two-feature rule at <= 3\n";
+    double worst = 2.0;
+    for (std::size_t i = 0; i < r.Strata.size(); ++i)
+    {
+      const auto & t = r.Strata[i];
+      std::snprintf(
+        line,
+        sizeof(line),
+        "  %-14s %3zu %4zu  %5.1f %%  %5.1f / %5.1f / %5.1f / %5.1f %%  flat %5.1f %% of %zu  paper %5.1f %%%s\n",
+        t.Name.c_str(),
+        t.Scans,
+        t.Polyps6,
+        100.0 * t.PreDetection6,
+        100.0 * t.At[0].Sensitivity,
+        100.0 * t.At[1].Sensitivity,
+        100.0 * t.At[2].Sensitivity,
+        100.0 * t.At[3].Sensitivity,
+        100.0 * t.FlatSensitivity3,
+        t.FlatPolyps6,
+        100.0 * r.PaperStrata[i].At[2].Sensitivity,
+        t.FailedScans > 0 ? (" (" + std::to_string(t.FailedScans) + " failed)").c_str() : "");
+      out << line;
+      if (t.Name != "all")
+      {
+        worst = std::min(worst, t.At[2].Sensitivity);
+      }
+    }
+    if (worst <= 1.0)
+    {
+      std::snprintf(line, sizeof(line), "worst stratum: %.1f %% at <= 3 FP/scan\n", 100.0 * worst);
+      out << line;
+    }
   }
   std::snprintf(line, sizeof(line), "score ROC AUC (candidates)            %.3f\n", r.ScoreAuc);
   out << line;

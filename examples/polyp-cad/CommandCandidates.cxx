@@ -82,13 +82,7 @@ RunCandidates(const std::vector<std::string> & arguments)
   }
   catch (const itk::ExceptionObject & e)
   {
-    std::string       message = e.GetDescription();
-    const std::string prefix = "ITK ERROR: ";
-    if (message.compare(0, prefix.size(), prefix) == 0)
-    {
-      message.erase(0, prefix.size());
-    }
-    throw UsageError(message);
+    throw UsageError(OneLineMessage(e.GetDescription()));
   }
   LumenSegmentationParameters lumenParameters;
   lumenParameters.AirThreshold = cli.GetDouble("air", -2000.0, 2000.0);

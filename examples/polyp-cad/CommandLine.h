@@ -96,6 +96,11 @@ private:
   std::map<std::string, std::string> m_Values;
 };
 
+/** An exception's text as one plain line: without ITK's "ITK ERROR: " and "Class(0x...): " prefixes and with line
+ * breaks folded. */
+std::string
+OneLineMessage(std::string what);
+
 } // namespace polypcad
 
 #endif

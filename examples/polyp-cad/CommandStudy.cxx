@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 namespace polypcad {
@@ -160,61 +161,6 @@ LabelledCsv(const std::vector<StudyCandidate> & candidates,
   return out.str();
 }
 
-/** What a model trained by the study records of its training: the scans (with the generator, seed and stratum
- * their truth.json names, when it does), the tracing and feature settings, and the cross-validated figures. */
-JsonValue
-TrainingProvenance(const std::vector<CohortScan> &     scans,
-                   const DetectSettings &              settings,
-                   bool                                crossValidated,
-                   const std::vector<StudyCandidate> & candidates,
-                   const std::vector<ScanTruth> &      truths)
-{
-  JsonValue p = JsonValue::MakeObject();
-  p.Set("trained_by", JsonValue::MakeString("polyp-cad study --train-model"));
-  p.Set("termination", JsonValue::MakeString(TerminationRuleName(settings.Termination)));
-  p.Set("hyperbolic_tolerance_per_mm", JsonValue::MakeNumber(settings.Parameters.HyperbolicTolerance));
-  p.Set("sigma_mm", JsonValue::MakeNumber(settings.Parameters.Sigma));
-  p.Set("iso_hu", JsonValue::MakeNumber(settings.Parameters.IsoValue));
-  JsonValue list = JsonValue::MakeArray();
-  for (const auto & scan : scans)
-  {
-    JsonValue entry = JsonValue::MakeObject();
-    entry.Set("name", JsonValue::MakeString(scan.Name));
-    const JsonValue truth = ReadJsonFile(scan.Folder + "/truth.json");
-    for (const char * key : { "generator", "seed" })
-    {
-      if (truth.Has(key))
-      {
-        entry.Set(key, truth.Get(key, scan.Folder));
-      }
-    }
-    if (truth.Has("conditions") && truth.Get("conditions", scan.Folder).IsObject() &&
-        truth.Get("conditions", scan.Folder).Has("stratum"))
-    {
-      entry.Set("stratum", truth.Get("conditions", scan.Folder).Get("stratum", scan.Folder));
-    }
-    list.Append(entry);
-  }
-  p.Set("training_scans", list);
-  std::size_t positives = 0;
-  for (const auto & c : candidates)
-  {
-    positives += c.Polyp >= 0 ? 1 : 0;
-  }
-  p.Set("training_candidates", JsonValue::MakeNumber(static_cast<double>(candidates.size())));
-  p.Set("training_true_candidates", JsonValue::MakeNumber(static_cast<double>(positives)));
-  if (crossValidated)
-  {
-    const StudyReport report = ComputeStudy(candidates, truths);
-    JsonValue         cv = JsonValue::MakeObject();
-    cv.Set("sensitivity_6mm_at_3_fp", JsonValue::MakeNumber(report.At3PerScan6.Sensitivity));
-    cv.Set("false_positives_per_scan", JsonValue::MakeNumber(report.At3PerScan6.FalsePositivesPerScan));
-    cv.Set("score_auc", JsonValue::MakeNumber(report.ScoreAuc));
-    p.Set("cross_validated_by_scan", cv);
-  }
-  return p;
-}
-
 std::string
 FrocCsv(const std::vector<FrocPoint> & curve)
 {
@@ -229,6 +175,277 @@ FrocCsv(const std::vector<FrocPoint> & curve)
   }
   return out.str();
 }
+/** The scans of one cohort with their truth and candidates (detect run, or read from <scan>/detect). */
+struct LoadedCohort
+{
+  std::vector<CohortScan>                          Scans;
+  std::vector<ScanTruth>                           Truths;
+  std::vector<StudyCandidate>                      Candidates;
+  std::vector<StudyImage>                          Images;
+  std::vector<bool>                                Failed;
+  std::vector<std::pair<std::string, std::string>> Failures; ///< scan name, reason
+};
+
+/** Runs detect on every scan of `cohort` (or reads <scan>/detect/candidates.csv unless `rerun`).  With `outputs`, each
+ * scan's detect folder is written under it as <name> (and images are collected); a scan whose detect run fails is
+ * recorded with its reason and the others go on. */
+LoadedCohort
+LoadCohort(const std::string &  cohort,
+           bool                 rerun,
+           DetectSettings &     settings,
+           const CommandLine &  cli,
+           AtomicOutputFolder * folder,
+           const std::string &  outputs,
+           const std::string &  label)
+{
+  LoadedCohort loaded;
+  loaded.Scans = ListCohort(cohort);
+  for (std::size_t s = 0; s < loaded.Scans.size(); ++s)
+  {
+    const auto & scan = loaded.Scans[s];
+    loaded.Truths.push_back(ReadScanTruth(scan.Folder + "/truth.json"));
+    loaded.Failed.push_back(false);
+    const std::string existing = scan.Folder + "/detect/candidates.csv";
+    if (!rerun && fs::exists(existing))
+    {
+      auto read = ReadDetectCandidates(existing, s, loaded.Truths.back());
+      loaded.Candidates.insert(loaded.Candidates.end(), read.begin(), read.end());
+      if (folder != nullptr)
+      {
+        const auto shown = CollectStudyImages(scan.Folder + "/detect",
+                                              folder->File("images/" + scan.Name),
+                                              "images/" + scan.Name,
+                                              scan.Name,
+                                              loaded.Truths.back());
+        loaded.Images.insert(loaded.Images.end(), shown.begin(), shown.end());
+      }
+      continue;
+    }
+    PolypCadResult            result;
+    CTImageType::ConstPointer image;
+    try
+    {
+      CTReadOptions options;
+      options.Log = &std::cerr;
+      const auto read = ReadCTVolume(scan.Volume, options);
+      image = read.GetPointer();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      // A scan that cannot be read is a result too: its polyps count as missed, and the study says why.
+      loaded.Failed.back() = true;
+      loaded.Failures.emplace_back(scan.Name, OneLineMessage(e.GetDescription()));
+      std::cerr << "polyp-cad study: " << scan.Name << ": " << loaded.Failures.back().second << " (counted as missed)"
+                << std::endl;
+      continue;
+    }
+    CheckTruthMatchesScan(loaded.Truths.back(), image, scan.Folder + "/truth.json"); // a wrong truth stops the study
+    try
+    {
+      result =
+        RunDetectOn(image,
+                    settings,
+                    label + " " + std::to_string(s + 1) + "/" + std::to_string(loaded.Scans.size()) + " " + scan.Name);
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      // A scan the CAD cannot analyse (no colon lumen, say) likewise.
+      loaded.Failed.back() = true;
+      loaded.Failures.emplace_back(scan.Name, OneLineMessage(e.GetDescription()));
+      std::cerr << "polyp-cad study: " << scan.Name << ": " << loaded.Failures.back().second << " (counted as missed)"
+                << std::endl;
+      continue;
+    }
+    if (folder != nullptr)
+    {
+      // Each scan's detect output inside the study folder (committed with it).
+      AtomicOutputFolder scanFolder(folder->File(outputs + "/" + scan.Name),
+                                    ResultFolderOptions(cli, "detect", scan.Volume, image));
+      WriteDetectFolder(scanFolder, result, image, settings, scan.Volume);
+      scanFolder.Commit();
+      const auto shown = CollectStudyImages(
+        folder->File(outputs + "/" + scan.Name), "", outputs + "/" + scan.Name, scan.Name, loaded.Truths.back());
+      loaded.Images.insert(loaded.Images.end(), shown.begin(), shown.end());
+    }
+    for (const auto & c : result.Candidates)
+    {
+      StudyCandidate sc;
+      sc.Scan = s;
+      sc.Features = CandidateFeatureValues(c.Features);
+      if (c.HasComparison)
+      {
+        sc.ComparisonFeatures = CandidateFeatureValues(c.ComparisonFeatures);
+      }
+      sc.Score = c.Score;
+      sc.Centre = c.Candidate.Center;
+      sc.Polyp = MatchPolyp(c.Candidate.Center, loaded.Truths.back());
+      loaded.Candidates.push_back(sc);
+    }
+  }
+  return loaded;
+}
+
+/** The rows (features in `names` order), labels and scan groups of candidates. */
+struct TrainingData
+{
+  std::vector<std::vector<double>> Rows;
+  std::vector<int>                 Labels;
+  std::vector<std::size_t>         Groups;
+};
+
+TrainingData
+MakeTrainingData(const std::vector<StudyCandidate> & candidates,
+                 const std::vector<std::string> &    names,
+                 const std::vector<bool> &           use)
+{
+  TrainingData data;
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+  {
+    if (!use.empty() && !use[i])
+    {
+      continue;
+    }
+    std::vector<double> row;
+    for (const auto & name : names)
+    {
+      row.push_back(candidates[i].Features.at(name));
+    }
+    data.Rows.push_back(row);
+    data.Labels.push_back(candidates[i].Polyp >= 0 ? 1 : 0);
+    data.Groups.push_back(candidates[i].Scan);
+  }
+  return data;
+}
+
+/** The feature names of --features (comma-separated), each one the pipeline computes; default: every feature. */
+std::vector<std::string>
+ReadFeatureList(const CommandLine & cli)
+{
+  if (!cli.Has("features"))
+  {
+    return CandidateFeatureNames();
+  }
+  std::vector<std::string> names;
+  std::stringstream        list(cli.Get("features"));
+  std::string              name;
+  while (std::getline(list, name, ','))
+  {
+    const auto & known = CandidateFeatureNames();
+    if (std::find(known.begin(), known.end(), name) == known.end())
+    {
+      std::string all;
+      for (const auto & k : known)
+      {
+        all += (all.empty() ? "" : ", ") + k;
+      }
+      throw UsageError("--features: unknown feature '" + name + "' (known: " + all + ")");
+    }
+    if (std::find(names.begin(), names.end(), name) != names.end())
+    {
+      throw UsageError("--features: '" + name + "' given twice");
+    }
+    names.push_back(name);
+  }
+  if (names.empty())
+  {
+    throw UsageError("--features: give at least one feature name");
+  }
+  return names;
+}
+
+/** A model trained on `data`, with operating points calibrated on its cross-validated (by scan) FROC. */
+LogisticModel
+TrainCalibratedModel(const std::vector<std::string> &    names,
+                     const TrainingData &                data,
+                     const std::vector<StudyCandidate> & candidates,
+                     const std::vector<ScanTruth> &      truths,
+                     unsigned int                        folds,
+                     double                              lambda,
+                     double                              defaultFalsePositives,
+                     std::vector<double> *               crossValidated)
+{
+  auto                        model = LogisticModel::Train(names, data.Rows, data.Labels, lambda);
+  const auto                  cv = CrossValidatedPredictions(names, data.Rows, data.Labels, data.Groups, folds, lambda);
+  std::vector<StudyCandidate> scored = candidates;
+  for (std::size_t i = 0; i < scored.size(); ++i)
+  {
+    scored[i].Score = cv[i];
+  }
+  model.OperatingPoints = CalibrateOperatingPoints(StudyFroc(scored, truths, 6.0));
+  model.DefaultFalsePositivesPerScan = 0.0;
+  for (const auto & o : model.OperatingPoints)
+  {
+    if (o.FalsePositivesPerScan <= defaultFalsePositives + 1e-12)
+    {
+      model.DefaultFalsePositivesPerScan = defaultFalsePositives;
+    }
+  }
+  if (crossValidated != nullptr)
+  {
+    *crossValidated = cv;
+  }
+  return model;
+}
+
+/** The candidates and truths of the scans whose stratum is (`keep`) or is not (!`keep`) `stratum`, re-indexed. */
+void
+SubsetByStratum(const LoadedCohort &          cohort,
+                const std::string &           stratum,
+                bool                          keep,
+                std::vector<StudyCandidate> & candidates,
+                std::vector<ScanTruth> &      truths)
+{
+  std::vector<long> index(cohort.Truths.size(), -1);
+  for (std::size_t s = 0; s < cohort.Truths.size(); ++s)
+  {
+    if ((cohort.Truths[s].Stratum == stratum) == keep)
+    {
+      index[s] = static_cast<long>(truths.size());
+      truths.push_back(cohort.Truths[s]);
+    }
+  }
+  for (const auto & c : cohort.Candidates)
+  {
+    if (index[c.Scan] >= 0)
+    {
+      candidates.push_back(c);
+      candidates.back().Scan = static_cast<std::size_t>(index[c.Scan]);
+    }
+  }
+}
+
+/** The scans of a cohort as a model's provenance lists them: name, and seed, generator and stratum from the truth. */
+JsonValue
+ScanList(const std::vector<CohortScan> & scans)
+{
+  JsonValue list = JsonValue::MakeArray();
+  for (const auto & scan : scans)
+  {
+    JsonValue entry = JsonValue::MakeObject();
+    entry.Set("name", JsonValue::MakeString(scan.Name));
+    const JsonValue truth = ReadJsonFile(scan.Folder + "/truth.json");
+    for (const char * key : { "generator", "seed" })
+    {
+      if (truth.Has(key))
+      {
+        entry.Set(key, truth.Get(key, scan.Folder));
+      }
+    }
+    if (truth.Has("conditions") && truth.Get("conditions", scan.Folder).IsObject())
+    {
+      const auto & conditions = truth.Get("conditions", scan.Folder);
+      for (const char * key : { "stratum", "generator_version" })
+      {
+        if (conditions.Has(key))
+        {
+          entry.Set(key, conditions.Get(key, scan.Folder));
+        }
+      }
+    }
+    list.Append(entry);
+  }
+  return list;
+}
 } // namespace
 
 int
@@ -240,19 +457,30 @@ RunStudy(const std::vector<std::string> & arguments)
     "volume.nrrd) is one scan. Runs detect on each (or reads <scan>/detect/candidates.csv when present),\n"
     "labels candidates (centre within the polyp's diameter of its centre), and writes the winding-angle\n"
     "medians and IQR of true and false positives with the Wilcoxon rank-sum test (paper 6.1), ROC AUC per\n"
-    "feature and FROC curves for polyps >= 6 mm and >= 10 mm. Scans that detect runs on are measured under\n"
-    "both termination rules (--termination chooses the one that scores), and the winding figures of each are\n"
-    "reported. With --cross-validate the logistic score is\n"
-    "replaced by out-of-fold predictions (folds by scan); --train-model writes a model fitted on all scans.");
-  cli.AddOption("cohort", "DIR", "cohort folder");
+    "feature, FROC curves for polyps >= 6 mm and >= 10 mm, and the FROC per stratum of randomized phantoms\n"
+    "(with the paper's two-feature rule beside the score). Scans that detect runs on are measured under both\n"
+    "termination rules (--termination chooses the one that scores). A scan detect fails on is reported and\n"
+    "its polyps count as missed.\n"
+    "Scores: the shipped model (or --model); with --cross-validate out-of-fold predictions (folds by scan);\n"
+    "with --train-cohort a model trained on that cohort's scans (disjoint from --cohort), and with\n"
+    "--leave-one-stratum-out each stratum of --cohort scored by a model trained on the other strata of the\n"
+    "training cohort. --train-model writes the model trained on --train-cohort (else on --cohort), with its\n"
+    "operating points calibrated on its cross-validated FROC and its provenance.");
+  cli.AddOption("cohort", "DIR", "cohort folder (the scans evaluated)");
   cli.AddOption("out", "OUTDIR", "output folder (appears whole when the study succeeds; not inside the cohort)");
   AddForceOption(cli,
                  "write into an OUTDIR that holds other files (they are kept) or another study's result (it is "
                  "replaced), and replace an existing --train-model file");
   cli.AddFlag("rerun", "run detect even where a scan has a detect/ folder");
-  cli.AddFlag("cross-validate", "score candidates by cross-validated logistic regression over all features");
+  cli.AddFlag("cross-validate", "score candidates by cross-validated logistic regression");
   cli.AddOption("folds", "K", "folds of the cross-validation (by scan)", "5");
-  cli.AddOption("train-model", "MODEL.json", "fit the logistic model on all candidates and write it here");
+  cli.AddOption("train-cohort", "DIR", "train the scoring model on this cohort's scans and score --cohort with it");
+  cli.AddFlag("leave-one-stratum-out",
+              "with --train-cohort: score each stratum of --cohort by a model trained on the other strata only");
+  cli.AddOption("features", "A,B,...", "features of the models trained here (default: every feature)");
+  cli.AddOption("lambda", "L", "L2 penalty of the models trained here (standardised features)", "1");
+  cli.AddOption("calibrate-fp", "N", "the default operating point of a trained model (false marks per scan)", "3");
+  cli.AddOption("train-model", "MODEL.json", "write the model trained on --train-cohort (else on --cohort) here");
   AddDetectOptions(cli);
   AddMemoryOption(cli);
   if (!cli.Parse(arguments))
@@ -268,123 +496,200 @@ RunStudy(const std::vector<std::string> & arguments)
     throw UsageError("--train-model " + cli.Get("train-model") + " lies inside --out " + outDir +
                      " (the study folder is written whole: write the model elsewhere)");
   }
+  if (cli.Has("leave-one-stratum-out") && !cli.Has("train-cohort"))
+  {
+    throw UsageError("--leave-one-stratum-out needs --train-cohort (the strata are left out of its training)");
+  }
+  if (cli.Has("train-cohort") && cli.Has("cross-validate"))
+  {
+    throw UsageError("give --train-cohort or --cross-validate, not both");
+  }
+  if (cli.Has("train-cohort") && ComparePaths(cli.Get("train-cohort"), cohort) != PathOverlap::Apart)
+  {
+    throw UsageError("--train-cohort and --cohort must be different folders, neither inside the other");
+  }
   CheckOutputs(cli, { "train-model" }, "out");
   DetectSettings settings = ReadDetectOptions(cli);
   ApplyMemoryOption(cli);
+  const std::vector<std::string> features = ReadFeatureList(cli);
+  const double                   lambda = cli.GetDouble("lambda", 1e-6, 1e6);
+  const double                   calibrateFp = cli.GetDouble("calibrate-fp", 0.25, 10.0);
+  const auto                     folds = static_cast<unsigned int>(cli.GetInteger("folds", 2, 100));
   // Scans that detect runs on are measured under both termination rules (the §6.1 table of each).
   settings.Parameters.CompareTerminations = true;
   const std::string rule = TerminationRuleName(settings.Termination);
   const std::string comparisonRule = TerminationRuleName(
     settings.Termination == TerminationRule::Paper ? TerminationRule::Closure : TerminationRule::Paper);
-  const auto scans = ListCohort(cohort);
-  const long folds = cli.GetInteger("folds", 2, 100);
 
-  AtomicOutputFolder          folder(outDir, ResultFolderOptions(cli, "study", cohort));
-  std::vector<ScanTruth>      truths;
-  std::vector<StudyCandidate> candidates;
-  std::vector<StudyImage>     images; // candidate renderings for index.html
+  AtomicOutputFolder folder(outDir, ResultFolderOptions(cli, "study", cohort));
   fs::create_directory(folder.File("detect"));
-  for (std::size_t s = 0; s < scans.size(); ++s)
+  LoadedCohort test = LoadCohort(cohort, cli.Has("rerun"), settings, cli, &folder, "detect", "study");
+  std::string  scoring =
+    settings.Parameters.Scoring == ScoringMode::Logistic ? "logistic (" + settings.ModelSource + ")" : "paper";
+  JsonValue provenance = JsonValue::MakeObject();
+
+  // The training cohort, when there is one: its candidates train the model(s) that score the evaluated cohort.
+  LoadedCohort train;
+  if (cli.Has("train-cohort"))
   {
-    const auto & scan = scans[s];
-    truths.push_back(ReadScanTruth(scan.Folder + "/truth.json"));
-    const std::string existing = scan.Folder + "/detect/candidates.csv";
-    if (!cli.Has("rerun") && fs::exists(existing))
+    train = LoadCohort(cli.Get("train-cohort"), cli.Has("rerun"), settings, cli, nullptr, "", "training");
+    if (cli.Has("leave-one-stratum-out"))
     {
-      auto read = ReadDetectCandidates(existing, s, truths.back());
-      candidates.insert(candidates.end(), read.begin(), read.end());
-      const auto shown = CollectStudyImages(
-        scan.Folder + "/detect", folder.File("images/" + scan.Name), "images/" + scan.Name, scan.Name, truths.back());
-      images.insert(images.end(), shown.begin(), shown.end());
-      continue;
-    }
-    CTReadOptions options;
-    options.Log = &std::cerr;
-    const auto image = ReadCTVolume(scan.Volume, options);
-    CheckTruthMatchesScan(truths.back(), image, scan.Folder + "/truth.json");
-    const auto result = RunDetectOn(
-      image, settings, "study " + std::to_string(s + 1) + "/" + std::to_string(scans.size()) + " " + scan.Name);
-    {
-      // Each scan's detect output inside the study folder (committed with it).
-      AtomicOutputFolder scanFolder(folder.File("detect/" + scan.Name),
-                                    ResultFolderOptions(cli, "detect", scan.Volume, image));
-      WriteDetectFolder(scanFolder, result, image, settings, scan.Volume);
-      scanFolder.Commit();
-      const auto shown =
-        CollectStudyImages(folder.File("detect/" + scan.Name), "", "detect/" + scan.Name, scan.Name, truths.back());
-      images.insert(images.end(), shown.begin(), shown.end());
-    }
-    for (const auto & c : result.Candidates)
-    {
-      StudyCandidate sc;
-      sc.Scan = s;
-      sc.Features = CandidateFeatureValues(c.Features);
-      if (c.HasComparison)
+      std::set<std::string> strata;
+      for (const auto & t : test.Truths)
       {
-        sc.ComparisonFeatures = CandidateFeatureValues(c.ComparisonFeatures);
+        strata.insert(t.Stratum);
       }
-      sc.Score = c.Score;
-      sc.Centre = c.Candidate.Center;
-      sc.Polyp = MatchPolyp(c.Candidate.Center, truths.back());
-      candidates.push_back(sc);
+      for (const auto & stratum : strata)
+      {
+        std::vector<StudyCandidate> trainingCandidates;
+        std::vector<ScanTruth>      trainingTruths;
+        SubsetByStratum(train, stratum, false, trainingCandidates, trainingTruths);
+        const auto model = LogisticModel::Train(features,
+                                                MakeTrainingData(trainingCandidates, features, {}).Rows,
+                                                MakeTrainingData(trainingCandidates, features, {}).Labels,
+                                                lambda);
+        for (auto & c : test.Candidates)
+        {
+          if (test.Truths[c.Scan].Stratum == stratum)
+          {
+            std::vector<double> row;
+            for (const auto & name : features)
+            {
+              row.push_back(c.Features.at(name));
+            }
+            c.Score = model.Predict(row);
+          }
+        }
+      }
+      scoring = "logistic, each stratum scored by a model trained on the training cohort's other strata";
     }
+    else
+    {
+      const auto data = MakeTrainingData(train.Candidates, features, {});
+      const auto model = LogisticModel::Train(features, data.Rows, data.Labels, lambda);
+      for (auto & c : test.Candidates)
+      {
+        std::vector<double> row;
+        for (const auto & name : features)
+        {
+          row.push_back(c.Features.at(name));
+        }
+        c.Score = model.Predict(row);
+      }
+      scoring = "logistic, trained on the training cohort";
+    }
+  }
+  else if (cli.Has("cross-validate"))
+  {
+    const auto data = MakeTrainingData(test.Candidates, features, {});
+    const auto cv = CrossValidatedPredictions(features, data.Rows, data.Labels, data.Groups, folds, lambda);
+    for (std::size_t i = 0; i < test.Candidates.size(); ++i)
+    {
+      test.Candidates[i].Score = cv[i];
+    }
+    scoring = "logistic, cross-validated by scan";
   }
 
-  // Logistic regression over all features: cross-validated scores and / or the model fitted on everything.
-  std::vector<std::vector<double>> rows;
-  std::vector<int>                 labels;
-  std::vector<std::size_t>         groups;
-  for (const auto & c : candidates)
-  {
-    std::vector<double> row;
-    for (const auto & name : CandidateFeatureNames())
-    {
-      row.push_back(c.Features.at(name));
-    }
-    rows.push_back(row);
-    labels.push_back(c.Polyp >= 0 ? 1 : 0);
-    groups.push_back(c.Scan);
-  }
-  if (cli.Has("cross-validate"))
-  {
-    const auto cv =
-      CrossValidatedPredictions(CandidateFeatureNames(), rows, labels, groups, static_cast<unsigned int>(folds));
-    for (std::size_t i = 0; i < candidates.size(); ++i)
-    {
-      candidates[i].Score = cv[i];
-    }
-  }
+  StudyReport report = ComputeStudy(test.Candidates, test.Truths, rule, comparisonRule, test.Failed);
+  report.FailedScans = test.Failures;
+
   if (cli.Has("train-model"))
   {
-    auto model = LogisticModel::Train(CandidateFeatureNames(), rows, labels);
-    model.Provenance = TrainingProvenance(scans, settings, cli.Has("cross-validate"), candidates, truths);
+    const LoadedCohort & source = cli.Has("train-cohort") ? train : test;
+    std::vector<double>  cv;
+    auto                 model = TrainCalibratedModel(features,
+                                      MakeTrainingData(source.Candidates, features, {}),
+                                      source.Candidates,
+                                      source.Truths,
+                                      folds,
+                                      lambda,
+                                      calibrateFp,
+                                      &cv);
+    JsonValue            p = JsonValue::MakeObject();
+    p.Set("trained_by", JsonValue::MakeString("polyp-cad study --train-model"));
+    p.Set("termination", JsonValue::MakeString(rule));
+    p.Set("hyperbolic_tolerance_per_mm", JsonValue::MakeNumber(settings.Parameters.HyperbolicTolerance));
+    p.Set("sigma_mm", JsonValue::MakeNumber(settings.Parameters.Sigma));
+    p.Set("iso_hu", JsonValue::MakeNumber(settings.Parameters.IsoValue));
+    p.Set("lambda", JsonValue::MakeNumber(lambda));
+    p.Set("training_scans", ScanList(source.Scans));
+    std::size_t positives = 0;
+    for (const auto & c : source.Candidates)
+    {
+      positives += c.Polyp >= 0 ? 1 : 0;
+    }
+    p.Set("training_candidates", JsonValue::MakeNumber(static_cast<double>(source.Candidates.size())));
+    p.Set("training_true_candidates", JsonValue::MakeNumber(static_cast<double>(positives)));
+    {
+      std::vector<StudyCandidate> scored = source.Candidates;
+      for (std::size_t i = 0; i < scored.size(); ++i)
+      {
+        scored[i].Score = cv[i];
+      }
+      const auto froc = StudyFroc(scored, source.Truths, 6.0);
+      JsonValue  c = JsonValue::MakeObject();
+      c.Set("folds", JsonValue::MakeNumber(folds));
+      c.Set("sensitivity_6mm_at_3_fp", JsonValue::MakeNumber(SensitivityAt(froc, 3.0).Sensitivity));
+      c.Set("false_positives_per_scan", JsonValue::MakeNumber(SensitivityAt(froc, 3.0).FalsePositivesPerScan));
+      p.Set("cross_validated_by_scan", c);
+    }
+    if (cli.Has("train-cohort"))
+    {
+      // The evaluated cohort is disjoint from the training one: its figures are held-out results.
+      JsonValue e = JsonValue::MakeObject();
+      e.Set("scans", ScanList(test.Scans));
+      e.Set("scoring", JsonValue::MakeString(scoring));
+      JsonValue strata = JsonValue::MakeArray();
+      for (const auto & t : report.Strata)
+      {
+        JsonValue q = JsonValue::MakeObject();
+        q.Set("stratum", JsonValue::MakeString(t.Name));
+        q.Set("sensitivity_6mm_at_3_fp", JsonValue::MakeNumber(t.At[2].Sensitivity));
+        q.Set("false_positives_per_scan", JsonValue::MakeNumber(t.At[2].FalsePositivesPerScan));
+        strata.Append(q);
+      }
+      e.Set("strata", strata);
+      p.Set("evaluation", e);
+    }
+    model.Provenance = p;
     WriteTextFileAtomically(cli.Get("train-model"), model.ToJson().Write());
+    provenance = p;
   }
 
-  const StudyReport report = ComputeStudy(candidates, truths, rule, comparisonRule);
-  JsonValue         json = StudyReportJson(report);
-  json.Set("scoring",
-           JsonValue::MakeString(cli.Has("cross-validate") ? "logistic, cross-validated by scan"
-                                                           : ScoringModeName(settings.Parameters.Scoring)));
+  JsonValue json = StudyReportJson(report);
+  json.Set("scoring", JsonValue::MakeString(scoring));
+  json.Set("features", [&] {
+    JsonValue a = JsonValue::MakeArray();
+    for (const auto & f : features)
+    {
+      a.Append(JsonValue::MakeString(f));
+    }
+    return a;
+  }());
+  if (cli.Has("train-cohort"))
+  {
+    json.Set("training_scans", ScanList(train.Scans));
+  }
   WriteTextFileAtomically(folder.File("study.json"), json.Write());
   WriteTextFileAtomically(folder.File("table.txt"), StudyReportTable(report));
-  WriteTextFileAtomically(folder.File("candidates.csv"), LabelledCsv(candidates, scans, truths, comparisonRule));
+  WriteTextFileAtomically(folder.File("candidates.csv"),
+                          LabelledCsv(test.Candidates, test.Scans, test.Truths, comparisonRule));
   WriteTextFileAtomically(folder.File("froc_6mm.csv"), FrocCsv(report.Froc6));
   WriteTextFileAtomically(folder.File("froc_10mm.csv"), FrocCsv(report.Froc10));
   if (settings.Render != "none")
   {
     // scatter.png (Fig. 11), froc.png, roc-*.png and index.html.
     StudyFigures figures;
-    figures.Candidates = candidates;
+    figures.Candidates = test.Candidates;
     figures.Report = report;
     figures.Table = StudyReportTable(report);
-    figures.Scoring =
-      cli.Has("cross-validate") ? "logistic, cross-validated by scan" : ScoringModeName(settings.Parameters.Scoring);
+    figures.Scoring = scoring;
     figures.WindingThreshold = settings.Parameters.WindingThreshold;
     figures.MinimumMeanRadius = settings.Parameters.MinimumMeanRadius;
     figures.MaximumMeanRadius = settings.Parameters.MaximumMeanRadius;
-    figures.Images = images;
-    if (settings.Parameters.Scoring == ScoringMode::Logistic && !cli.Has("cross-validate"))
+    figures.Images = test.Images;
+    if (settings.Parameters.Scoring == ScoringMode::Logistic && !cli.Has("cross-validate") && !cli.Has("train-cohort"))
     {
       figures.Model = &settings.Parameters.Model;
       figures.ProbabilityThreshold = settings.Parameters.ProbabilityThreshold;

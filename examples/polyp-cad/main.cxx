@@ -35,34 +35,6 @@ Commands()
 } // namespace polypcad
 
 namespace {
-/** An exception's text as one plain line: without ITK's "ITK ERROR: " and "Class(0x...): " prefixes and
- * with line breaks folded. */
-std::string
-OneLine(std::string what)
-{
-  const std::string prefix = "ITK ERROR: ";
-  for (auto at = what.find(prefix); at != std::string::npos; at = what.find(prefix))
-  {
-    what.erase(at, prefix.size());
-  }
-  // "ClassName(0x55d0c3a0): " at the start.
-  const auto open = what.find("(0x");
-  const auto close = what.find("): ");
-  if (open != std::string::npos && close != std::string::npos && open < close && what.find(' ') > open)
-  {
-    what.erase(0, close + 3);
-  }
-  for (char & c : what)
-  {
-    c = (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  while (!what.empty() && what.back() == ' ')
-  {
-    what.pop_back();
-  }
-  return what;
-}
-
 void
 PrintOverview(std::ostream & out)
 {
@@ -105,12 +77,12 @@ main(int argc, char * argv[])
     }
     catch (const itk::ExceptionObject & e)
     {
-      std::cerr << "polyp-cad " << command << ": error: " << OneLine(e.GetDescription()) << std::endl;
+      std::cerr << "polyp-cad " << command << ": error: " << polypcad::OneLineMessage(e.GetDescription()) << std::endl;
       return 1;
     }
     catch (const std::exception & e)
     {
-      std::cerr << "polyp-cad " << command << ": error: " << OneLine(e.what()) << std::endl;
+      std::cerr << "polyp-cad " << command << ": error: " << polypcad::OneLineMessage(e.what()) << std::endl;
       return 1;
     }
   }
