@@ -59,6 +59,12 @@ struct PolypCandidateFeatures
    * the CAD pipeline, not by the calculator): tagged stool is far brighter than tissue. */
   double InteriorMeanHU{ 0.0 };
   double InteriorStdHU{ 0.0 };
+  /** The same, made independent of the patient's wall and the scanner's noise (set by the CAD pipeline): the interior
+   * mean less the HU of the wall around the candidate, and the interior's standard deviation over the noise's (the
+   * noise measured in the air in front of the candidate, NoiseHU). */
+  double InteriorContrastHU{ 0.0 };
+  double InteriorTexture{ 1.0 };
+  double NoiseHU{ 0.0 };
 };
 } // end namespace LinesOfCurvature
 

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -108,7 +109,9 @@ CandidateFeatureNames()
                                                   "volume_mm3",
                                                   "extent_mm",
                                                   "interior_mean_hu",
-                                                  "interior_std_hu" };
+                                                  "interior_std_hu",
+                                                  "interior_contrast_hu",
+                                                  "interior_texture" };
   return names;
 }
 
@@ -128,6 +131,8 @@ CandidateFeatureValues(const PolypCandidateFeatures & f)
            { "line_mean_k2", f.MeanK2 },
            { "interior_mean_hu", f.InteriorMeanHU },
            { "interior_std_hu", f.InteriorStdHU },
+           { "interior_contrast_hu", f.InteriorContrastHU },
+           { "interior_texture", f.InteriorTexture },
            { "mean_si", f.ShapeIndex },
            { "mean_cv", f.Curvedness },
            { "volume_mm3", f.VolumeMM3 },
@@ -203,6 +208,149 @@ InteriorIntensity(const IsoSurfaceEvaluator &   evaluator,
   f.InteriorMeanHU = sum / values.size();
   f.InteriorStdHU = std::sqrt(std::max(0.0, sum2 / values.size() - f.InteriorMeanHU * f.InteriorMeanHU));
 }
+/** The voxel value nearest to a physical point, or NaN outside the image. */
+double
+NearestVoxel(const Image<float, 3> * image, const std::array<double, 3> & p)
+{
+  Image<float, 3>::PointType point;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    point[a] = p[a];
+  }
+  Image<float, 3>::IndexType index;
+  if (!image->TransformPhysicalPointToIndex(point, index))
+  {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return image->GetPixel(index);
+}
+
+/** Mean and standard deviation of the finite values; false when fewer than `minimum`. */
+bool
+MeanStd(const std::vector<double> & values, std::size_t minimum, double & mean, double & sd)
+{
+  if (values.size() < minimum)
+  {
+    return false;
+  }
+  double sum = 0.0, sum2 = 0.0;
+  for (double v : values)
+  {
+    sum += v;
+    sum2 += v * v;
+  }
+  mean = sum / values.size();
+  sd = std::sqrt(std::max(0.0, sum2 / values.size() - mean * mean));
+  return true;
+}
+
+/** The intensity features that do not depend on the scanner's noise level or the patient's wall: the candidate's
+ * interior mean less the HU of the wall around it, and the interior's standard deviation over the noise's.  The
+ * candidate's centre (the centroid of its wall voxels) lies a little under the surface; the wall is sampled on a ring
+ * 3 mm beyond the candidate's extent at the same depths under the surface as the interior (the centre's depth plus
+ * 0.5-3 mm, median of the samples), the noise in the air 3-6 mm in front of the surface at the centre (standard
+ * deviation of the voxels there below -500 HU).  Without enough samples the contrast is 0 and the texture 1. */
+void
+TransferableIntensity(const IsoSurfaceEvaluator &           evaluator,
+                      const Image<float, 3> *               image,
+                      const PolypCandidate &                candidate,
+                      const CurvatureLineTracerParameters & tracing,
+                      PolypCandidateFeatures &              f)
+{
+  f.InteriorContrastHU = 0.0;
+  f.InteriorTexture = 1.0;
+  f.NoiseHU = 0.0;
+  const auto & c = candidate.Center;
+  auto         surface = evaluator.Project(c, tracing.IsoValue, tracing.ProjectionStep, tracing.InitialSeedSearch);
+  if (!surface.Success)
+  {
+    surface = evaluator.NearestSurfacePoint(c, tracing.IsoValue, tracing.ProjectionStep, tracing.InitialSeedSearch);
+  }
+  if (!surface.Success)
+  {
+    return;
+  }
+  const SurfaceGeometry g = evaluator.Evaluate(surface.Point);
+  if (g.Status == GeometryStatus::Outside || g.Status == GeometryStatus::Flat)
+  {
+    return;
+  }
+  const auto & s0 = surface.Point;
+  const double centreDepth =
+    std::sqrt((c[0] - s0[0]) * (c[0] - s0[0]) + (c[1] - s0[1]) * (c[1] - s0[1]) + (c[2] - s0[2]) * (c[2] - s0[2]));
+  // A frame at the surface point: the normal (into the air) and two tangents.
+  const std::array<double, 3> n{ { g.Normal[0], g.Normal[1], g.Normal[2] } };
+  const std::array<double, 3> u{ { g.E1[0], g.E1[1], g.E1[2] } };
+  const std::array<double, 3> v{ { g.E2[0], g.E2[1], g.E2[2] } };
+  auto                        at = [&](const std::array<double, 3> & o, double a, double b, double depth) {
+    return std::array<double, 3>{ { o[0] + a * u[0] + b * v[0] + depth * n[0],
+                                    o[1] + a * u[1] + b * v[1] + depth * n[1],
+                                    o[2] + a * u[2] + b * v[2] + depth * n[2] } };
+  };
+  // Noise: the air in front of the candidate.
+  std::vector<double> air;
+  for (int k = 0; k < 9; ++k)
+  {
+    const double a = k == 0 ? 0.0 : 2.0 * std::cos(k * 0.7853981633974483);
+    const double b = k == 0 ? 0.0 : 2.0 * std::sin(k * 0.7853981633974483);
+    for (double height = 3.0; height <= 6.0 + 1e-9; height += 0.5)
+    {
+      const double x = NearestVoxel(image, at(s0, a, b, height));
+      if (std::isfinite(x) && x < -500.0)
+      {
+        air.push_back(x);
+      }
+    }
+  }
+  double     airMean = 0.0, noise = 0.0;
+  const bool haveNoise = MeanStd(air, 12, airMean, noise) && noise > 0.0;
+  // The wall around the candidate: a ring beyond its extent, each point moved onto the surface, sampled at the depths
+  // of the interior.
+  std::vector<double> wall;
+  const double        ring = 0.5 * candidate.ExtentMM + 3.0;
+  for (int k = 0; k < 16; ++k)
+  {
+    const double theta = k * 0.39269908169872414;
+    const auto   projected = evaluator.Project(at(s0, ring * std::cos(theta), ring * std::sin(theta), 0.0),
+                                             tracing.IsoValue,
+                                             tracing.ProjectionStep,
+                                             tracing.InitialSeedSearch);
+    if (!projected.Success)
+    {
+      continue;
+    }
+    const SurfaceGeometry w = evaluator.Evaluate(projected.Point);
+    if (w.Status == GeometryStatus::Outside || w.Status == GeometryStatus::Flat)
+    {
+      continue;
+    }
+    for (int step = 0; step < 5; ++step)
+    {
+      const double          depth = centreDepth + 0.5 + 0.625 * step; // as InteriorIntensity samples
+      std::array<double, 3> q{};
+      for (unsigned int a = 0; a < 3; ++a)
+      {
+        q[a] = projected.Point[a] - depth * w.Normal[a];
+      }
+      const double x = NearestVoxel(image, q);
+      if (std::isfinite(x))
+      {
+        wall.push_back(x);
+      }
+    }
+  }
+  if (wall.size() >= 20)
+  {
+    std::nth_element(wall.begin(), wall.begin() + wall.size() / 2, wall.end());
+    f.InteriorContrastHU = f.InteriorMeanHU - wall[wall.size() / 2];
+  }
+  if (haveNoise)
+  {
+    f.NoiseHU = noise;
+    f.InteriorTexture = f.InteriorStdHU / noise;
+  }
+}
+
 /** The §5 features of a candidate's lines (PolypCandidateFeatureCalculator with the run's selection parameters and
  * the tracer's closure thresholds). */
 PolypCandidateFeatures
@@ -338,6 +486,7 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
 
       out.Features = CandidateFeatures(out.Candidate, out.Streamlines, parameters, local);
       InteriorIntensity(evaluator, out.Candidate.Center, out.Features);
+      TransferableIntensity(evaluator, image, out.Candidate, local, out.Features);
       if (parameters.CompareTerminations)
       {
         CurvatureLineTracerParameters other = local;
@@ -348,6 +497,9 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
         out.ComparisonFeatures = CandidateFeatures(out.Candidate, lines, parameters, other);
         out.ComparisonFeatures.InteriorMeanHU = out.Features.InteriorMeanHU;
         out.ComparisonFeatures.InteriorStdHU = out.Features.InteriorStdHU;
+        out.ComparisonFeatures.InteriorContrastHU = out.Features.InteriorContrastHU;
+        out.ComparisonFeatures.InteriorTexture = out.Features.InteriorTexture;
+        out.ComparisonFeatures.NoiseHU = out.Features.NoiseHU;
         out.HasComparison = true;
       }
 

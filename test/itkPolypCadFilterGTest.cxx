@@ -189,3 +189,33 @@ TEST(PolypCadFilter, NoColonIsAnError)
   EXPECT_THROW(cad->Update(), itk::ExceptionObject);
   EXPECT_THROW(cad->GetResult(), itk::ExceptionObject);
 }
+
+// The intensity features that transfer between scanners: the noise measured in the air in front of a candidate
+// matches the scene's noise, a bump of wall tissue has no contrast to its wall, and the interior's spread over the
+// noise does not grow with the noise.
+TEST(PolypCadFilter, IntensityFeaturesAreRelativeToTheWallAndTheNoise)
+{
+  std::vector<double> noises, textures;
+  for (const double noise : { 10.0, 40.0 })
+  {
+    TubeScene scene;
+    scene.Noise = noise;
+    scene.Bumps = { { 0.0, -10.0, 10.0 } };
+    const auto                                image = scene.Render(CentredGrid(70.0, 60.0), 3);
+    itk::LinesOfCurvature::PolypCadParameters parameters;
+    auto                                      cad = FeatureScoredCad(image, parameters);
+    cad->Update();
+    const auto * found = CandidateNear(cad->GetResult(), scene.BumpCentre(scene.Bumps[0]), 10.0);
+    ASSERT_NE(found, nullptr);
+    const auto & f = found->Features;
+    std::cout << "noise " << noise << " HU: measured " << f.NoiseHU << " HU, interior " << f.InteriorMeanHU
+              << " HU, contrast to the wall " << f.InteriorContrastHU << " HU, texture " << f.InteriorTexture
+              << std::endl;
+    EXPECT_NEAR(f.NoiseHU, noise, 0.25 * noise);
+    EXPECT_LT(std::abs(f.InteriorContrastHU), 0.1 * 1040.0); // tissue against tissue, against 1040 HU of edge
+    noises.push_back(f.NoiseHU);
+    textures.push_back(f.InteriorTexture);
+  }
+  EXPECT_GT(noises[1], 3.0 * noises[0]);
+  EXPECT_LT(textures[1], 2.0 * textures[0]); // the raw spread grows fourfold, the texture does not
+}
