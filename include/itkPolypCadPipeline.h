@@ -13,6 +13,7 @@
 #define itkPolypCadPipeline_h
 
 #include "LinesOfCurvatureExport.h"
+#include "itkCTVolumeChecks.h"
 #include "itkColonLumenSegmentation.h"
 #include "itkCurvatureLineTracer.h"
 #include "itkLogisticModel.h"
@@ -70,6 +71,11 @@ struct LinesOfCurvature_EXPORT PolypCadParameters
    * termination rule (PolypCadCandidate::ComparisonFeatures), to compare the rules in a study; the score and mark
    * come from the rule in Tracer.  Default off. */
   bool CompareTerminations{ false };
+  /** Voxels at or above this (HU) are dense material (metal, saturated data): candidates within 2 mm of one are
+   * dropped and counted (CheckCTVolume).  Default 3000 HU. */
+  double DenseCeiling{ 3000.0 };
+  /** How messages name the input (e.g. its file or folder).  Default "the volume". */
+  std::string InputName{ "the volume" };
   /** Work units for the candidates (0: ITK's default, all cores). Results do not depend on it. */
   unsigned int Threads{ 0 };
 };
@@ -137,6 +143,9 @@ struct PolypCadTimings
 
 struct PolypCadResult
 {
+  /** What the input check found (CheckCTVolume), and the candidates dropped because they touch dense voxels. */
+  CTVolumeCheckResult            Input;
+  std::size_t                    DenseCandidatesDropped{ 0 };
   LumenSegmentationResult        Lumen;
   std::vector<PolypCadCandidate> Candidates;
   PolypCadTimings                Timings;

@@ -6,6 +6,7 @@ set(LinesOfCurvature_SRCS
   itkLinesOfCurvatureIO.cxx
   itkOutputFolderPolicy.cxx
   itkMemoryBudget.cxx
+  itkCTVolumeChecks.cxx
   itkDicomFileCheck.cxx
   itkIsolatedProcess.cxx
   itkCTVolumeReader.cxx

@@ -420,6 +420,15 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
     CheckMemoryBudget(20.0 * static_cast<double>(image->GetLargestPossibleRegion().GetNumberOfPixels()), "the CAD run");
   }
 
+  // 0. The input: refused with its cause when the CAD cannot analyse it.
+  {
+    CTVolumeCheckParameters check;
+    check.Sigma = parameters.Sigma;
+    check.AirThreshold = parameters.Lumen.AirThreshold;
+    check.DenseCeiling = parameters.DenseCeiling;
+    result.Input = CheckCTVolume(image, check, parameters.InputName);
+  }
+
   // 1. Lumen.
   report("lumen", 0.0);
   auto t0 = std::chrono::steady_clock::now();
@@ -445,8 +454,13 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
     detector->SetNumberOfWorkUnits(parameters.Threads);
   }
   detector->Update();
-  const auto candidates = detector->GetCandidates();
+  auto candidates = detector->GetCandidates();
   detector = nullptr;
+  if (result.Input.DenseVoxels > 0)
+  {
+    // Dense material (metal, saturated data) is no polyp: a candidate within 2 mm of it is dropped.
+    result.DenseCandidatesDropped = DropCandidatesOnDenseMaterial(image, candidates, parameters.DenseCeiling, 2.0);
+  }
   result.Timings.Candidates = Since(t0);
 
   // 3. Lines of curvature and features per candidate, in parallel over candidates.

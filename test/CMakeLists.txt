@@ -63,6 +63,10 @@ if(TARGET polyp-cad)
   itk_add_test(NAME polypCadDetectCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/detect.sh $<TARGET_FILE:polyp-cad>
       $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-detect)
+  # Doubtful inputs (NaN, too thin, no rescale, all air, all tissue, metal) refused or warned about on one line.
+  itk_add_test(NAME polypCadInputChecksCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/input-checks.sh $<TARGET_FILE:polyp-cad>
+      $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-input-checks)
   # The output policy: no output over an input, manifests, foreign files kept, stale temporaries removed.
   itk_add_test(NAME polypCadOutputPolicyCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output-policy.sh $<TARGET_FILE:polyp-cad>

@@ -14,8 +14,20 @@
 //   itkMakeTestVolume flat OUT.nrrd     a constant 40 HU volume
 //   itkMakeTestVolume slice OUT.nrrd    a 2-D image
 //   itkMakeTestVolume vector OUT.nrrd   a 3-D image of 3-vectors
+// and the doubtful inputs of the input-check tests, made from a volume IN:
+//   itkMakeTestVolume nan IN OUT X Y Z        one voxel NaN, the one nearest to (X, Y, Z) mm
+//   itkMakeTestVolume metal IN OUT X Y Z      a 4 mm cube of 32767 HU centred on (X, Y, Z) mm
+//   itkMakeTestVolume slices IN OUT N         the first N slices only
+//   itkMakeTestVolume unrescaled IN OUT       the values + 1024 (stored values without their rescale)
+//   itkMakeTestVolume constant IN OUT HU      every voxel HU
 #include "itkAnalyticVolumes.h"
+#include "itkExtractImageFilter.h"
+#include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
 
 #include <iostream>
 #include <string>
@@ -24,15 +36,92 @@ int
 main(int argc, char * argv[])
 {
   using namespace itk::LinesOfCurvatureTest;
-  if (argc != 3)
+  const std::string kind = argc > 1 ? argv[1] : "";
+  const bool        derived =
+    kind == "nan" || kind == "metal" || kind == "slices" || kind == "unrescaled" || kind == "constant";
+  if (argc != 3 && !derived)
   {
-    std::cerr << "usage: itkMakeTestVolume torus|flat|slice|vector OUT" << std::endl;
+    std::cerr << "usage: itkMakeTestVolume torus|flat|slice|vector OUT, or nan|metal IN OUT X Y Z, slices IN OUT N, "
+                 "unrescaled IN OUT, constant IN OUT HU"
+              << std::endl;
     return 2;
   }
-  const std::string kind = argv[1];
   try
   {
-    if (kind == "torus" || kind == "flat")
+    if (derived)
+    {
+      auto                      image = itk::ReadImage<ImageType>(argv[2]);
+      const std::string         out = argv[3];
+      ImageType::PointType      p;
+      ImageType::IndexType      index;
+      const ImageType::SizeType size = image->GetLargestPossibleRegion().GetSize();
+      if ((kind == "nan" || kind == "metal") && argc == 7)
+      {
+        for (unsigned int a = 0; a < 3; ++a)
+        {
+          p[a] = std::atof(argv[4 + a]);
+        }
+        if (!image->TransformPhysicalPointToIndex(p, index))
+        {
+          std::cerr << "the point lies outside the volume" << std::endl;
+          return 1;
+        }
+        if (kind == "nan")
+        {
+          image->SetPixel(index, std::numeric_limits<float>::quiet_NaN());
+        }
+        else
+        {
+          for (long k = -4; k <= 4; ++k)
+            for (long j = -4; j <= 4; ++j)
+              for (long i = -4; i <= 4; ++i)
+              {
+                ImageType::IndexType q = index;
+                q[0] += i;
+                q[1] += j;
+                q[2] += k;
+                ImageType::PointType x;
+                image->TransformIndexToPhysicalPoint(q, x);
+                bool inside = image->GetLargestPossibleRegion().IsInside(q);
+                for (unsigned int a = 0; a < 3 && inside; ++a)
+                {
+                  inside = std::abs(x[a] - p[a]) <= 2.0;
+                }
+                if (inside)
+                {
+                  image->SetPixel(q, 32767.0f);
+                }
+              }
+        }
+        itk::WriteImage(image, out);
+      }
+      else if (kind == "slices" && argc == 5)
+      {
+        auto region = image->GetLargestPossibleRegion();
+        region.SetSize(2, std::min<itk::SizeValueType>(size[2], std::atol(argv[4])));
+        auto extract = itk::ExtractImageFilter<ImageType, ImageType>::New();
+        extract->SetInput(image);
+        extract->SetExtractionRegion(region);
+        extract->SetDirectionCollapseToIdentity();
+        extract->Update();
+        itk::WriteImage(extract->GetOutput(), out);
+      }
+      else if ((kind == "unrescaled" && argc == 4) || (kind == "constant" && argc == 5))
+      {
+        float * v = image->GetBufferPointer();
+        for (std::size_t i = 0; i < image->GetLargestPossibleRegion().GetNumberOfPixels(); ++i)
+        {
+          v[i] = kind == "constant" ? static_cast<float>(std::atof(argv[4])) : v[i] + 1024.0f;
+        }
+        itk::WriteImage(image, out);
+      }
+      else
+      {
+        std::cerr << "wrong arguments for " << kind << std::endl;
+        return 2;
+      }
+    }
+    else if (kind == "torus" || kind == "flat")
     {
       Grid g;
       g.Size = { { 64, 64, 26 } };

@@ -11,6 +11,7 @@
  *=========================================================================*/
 // polyp-cad candidates: lumen segmentation and polyp candidate pre-detection (paper §6.1).
 #include "Commands.h"
+#include "itkCTVolumeChecks.h"
 #include "itkColonLumenSegmentation.h"
 #include "itkPolypCandidateDetector.h"
 
@@ -93,9 +94,13 @@ RunCandidates(const std::vector<std::string> & arguments)
   }
 
   CheckOutputs(cli, { "out" });
-  const auto start = std::chrono::steady_clock::now();
-  const auto image = ReadVolume(cli);
-  const auto read = std::chrono::steady_clock::now();
+  const auto              start = std::chrono::steady_clock::now();
+  const auto              image = ReadVolume(cli);
+  const auto              read = std::chrono::steady_clock::now();
+  CTVolumeCheckParameters check;
+  check.Sigma = sigma;
+  check.AirThreshold = lumenParameters.AirThreshold;
+  const auto input = CheckCTVolume(image, check, cli.Has("image") ? cli.Get("image") : cli.Get("dicom"));
   auto       lumen = SegmentColonLumen(image, lumenParameters);
   if (cli.Has("verbose"))
   {
@@ -117,10 +122,16 @@ RunCandidates(const std::vector<std::string> & arguments)
   detector->SetRegionParameters(regions);
   detector->Update();
   lumen.Mask = nullptr;
-  WriteCandidatesCsv(out, detector->GetCandidates());
+  auto candidates = detector->GetCandidates();
+  if (input.DenseVoxels > 0)
+  {
+    const auto dropped = DropCandidatesOnDenseMaterial(image, candidates, check.DenseCeiling, 2.0);
+    std::cerr << DenseMaterialWarning("candidates", input, check.DenseCeiling, dropped) << std::endl;
+  }
+  WriteCandidatesCsv(out, candidates);
   const auto done = std::chrono::steady_clock::now();
   auto       seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  std::cerr << "polyp-cad candidates: " << detector->GetCandidates().size() << " candidates -> " << out << " ("
+  std::cerr << "polyp-cad candidates: " << candidates.size() << " candidates -> " << out << " ("
             << detector->GetNumberOfBandVoxels() << " wall voxels; read " << seconds(start, read) << " s, lumen "
             << seconds(read, segmented) << " s, candidates " << seconds(segmented, done) << " s)" << std::endl;
   return 0;

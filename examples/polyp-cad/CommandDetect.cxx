@@ -190,7 +190,7 @@ ReadDetectOptions(const CommandLine & cli)
 }
 
 PolypCadResult
-RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::string & task)
+RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::string & task, const std::string & source)
 {
   // The tracer's defaults follow the scan's voxel size; the integrator and the termination are chosen on the
   // command line.
@@ -204,6 +204,7 @@ RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::str
   settings.Parameters.Tracer.ClosureDistance = settings.ClosureDistance;
   settings.Parameters.Tracer.ClosureArcLength = settings.ClosureArcLength;
   settings.Parameters.Tracer.MaximumStepsPerHalf = settings.MaximumStepsPerHalf;
+  settings.Parameters.InputName = source;
   // The library's process object; its ITK progress events drive the bar.
   ProgressBar bar(task, settings.Quiet);
   auto        cad = itk::PolypCadFilter::New();
@@ -329,6 +330,14 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   counts.Set("streamlines", Number(static_cast<double>(lines)));
   counts.Set("streamline_points", Number(static_cast<double>(points)));
   summary.Set("counts", counts);
+  JsonValue input = JsonValue::MakeObject();
+  input.Set("minimum_hu", Number(result.Input.MinimumHU));
+  input.Set("maximum_hu", Number(result.Input.MaximumHU));
+  input.Set("air_fraction", Number(result.Input.AirFraction));
+  input.Set("dense_ceiling_hu", Number(parameters.DenseCeiling));
+  input.Set("dense_voxels", Number(static_cast<double>(result.Input.DenseVoxels)));
+  input.Set("candidates_dropped_on_dense_material", Number(static_cast<double>(result.DenseCandidatesDropped)));
+  summary.Set("input", input);
   JsonValue seconds = JsonValue::MakeObject();
   seconds.Set("lumen", Number(result.Timings.Lumen));
   seconds.Set("candidates", Number(result.Timings.Candidates));
@@ -370,7 +379,13 @@ RunDetect(const std::vector<std::string> & arguments)
   const std::string  input = cli.Has("image") ? cli.Get("image") : cli.Get("dicom");
   const auto         image = ReadVolume(cli);
   AtomicOutputFolder folder(outDir, ResultFolderOptions(cli, "detect", input, image));
-  const auto         result = RunDetectOn(image, settings, "detect");
+  const auto         result = RunDetectOn(image, settings, "detect", input);
+  if (result.Input.DenseVoxels > 0)
+  {
+    std::cerr << DenseMaterialWarning(
+                   "detect", result.Input, settings.Parameters.DenseCeiling, result.DenseCandidatesDropped)
+              << std::endl;
+  }
   WriteDetectFolder(folder, result, image, settings, input);
   folder.Commit();
   if (result.Candidates.empty())

@@ -245,7 +245,8 @@ LoadCohort(const std::string &  cohort,
       result =
         RunDetectOn(image,
                     settings,
-                    label + " " + std::to_string(s + 1) + "/" + std::to_string(loaded.Scans.size()) + " " + scan.Name);
+                    label + " " + std::to_string(s + 1) + "/" + std::to_string(loaded.Scans.size()) + " " + scan.Name,
+                    scan.Volume);
     }
     catch (const itk::ExceptionObject & e)
     {

@@ -13,6 +13,7 @@
 #define PolypCadCommands_h
 
 #include "CommandLine.h"
+#include "itkCTVolumeChecks.h"
 #include "itkCTVolumeReader.h"
 #include "itkCurvatureLineTracer.h"
 #include "itkOutputFolderPolicy.h"
@@ -69,6 +70,12 @@ void
 AddTerminationOption(CommandLine & cli);
 itk::LinesOfCurvature::TerminationRule
 ReadTerminationOption(const CommandLine & cli);
+/** The one-line warning of a volume with dense voxels (metal, saturated data) and the candidates dropped on them. */
+std::string
+DenseMaterialWarning(const std::string &                                command,
+                     const itk::LinesOfCurvature::CTVolumeCheckResult & input,
+                     double                                             ceiling,
+                     std::size_t                                        dropped);
 /** Reads the volume named by --image or --dicom (exactly one of them); decisions go to stderr. */
 itk::LinesOfCurvature::CTImageType::Pointer
 ReadVolume(const CommandLine & cli);

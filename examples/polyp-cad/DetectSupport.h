@@ -45,9 +45,12 @@ AddDetectOptions(CommandLine & cli);
 DetectSettings
 ReadDetectOptions(const CommandLine & cli);
 
-/** The CAD run on a volume, with a progress bar named `task`. */
+/** The CAD run on a volume read from `source` (named in messages), with a progress bar named `task`. */
 itk::LinesOfCurvature::PolypCadResult
-RunDetectOn(const itk::LinesOfCurvature::CTImageType * image, DetectSettings & settings, const std::string & task);
+RunDetectOn(const itk::LinesOfCurvature::CTImageType * image,
+            DetectSettings &                           settings,
+            const std::string &                        task,
+            const std::string &                        source);
 
 /** ",x,y,z" of a candidate centre in mm with three decimals, as every candidates.csv gives it. */
 std::string

@@ -10,6 +10,8 @@
  *
  *=========================================================================*/
 #include "Commands.h"
+
+#include <sstream>
 #include "itkMemoryBudget.h"
 
 #include <iostream>
@@ -67,6 +69,20 @@ ReadTerminationOption(const CommandLine & cli)
   return cli.GetChoice("termination", { "paper", "closure" }) == "closure"
            ? itk::LinesOfCurvature::TerminationRule::Closure
            : itk::LinesOfCurvature::TerminationRule::Paper;
+}
+
+std::string
+DenseMaterialWarning(const std::string &                                command,
+                     const itk::LinesOfCurvature::CTVolumeCheckResult & input,
+                     double                                             ceiling,
+                     std::size_t                                        dropped)
+{
+  std::ostringstream m;
+  m << "polyp-cad " << command << ": warning: " << input.DenseVoxels << " voxel" << (input.DenseVoxels == 1 ? "" : "s")
+    << " at or above " << ceiling << " HU (metal or saturated data; the first at " << input.FirstDenseVoxel[0] << ", "
+    << input.FirstDenseVoxel[1] << ", " << input.FirstDenseVoxel[2] << " mm): " << dropped << " candidate"
+    << (dropped == 1 ? "" : "s") << " touching them dropped";
+  return m.str();
 }
 
 itk::LinesOfCurvature::CTImageType::Pointer

@@ -190,7 +190,8 @@ class BadInput(unittest.TestCase):
             f.write("not DICOM")
         with self.assertRaises(RuntimeError):
             loc.read_volume(empty)
-        self.expect(RuntimeError, "lumen", loc.detect, np.full((40, 40, 40), 40.0))
+        self.expect(RuntimeError, "no air in the volume", loc.detect, np.full((40, 40, 40), 40.0))
+        self.expect(RuntimeError, "too thin to analyse", loc.detect, np.full((3, 40, 40), -1000.0))
         self.expect(RuntimeError, "too small", loc.phantom, size=(64, 64, 64), spacing=(1, 1, 1))
         with open(os.path.join(self.dir, "model.json"), "w") as f:
             f.write("{ not json")

@@ -38,9 +38,12 @@ check "DICOM and NRRD give the same number of candidates" "$([ "$(wc -l < c.csv)
 "$cad" candidates --image ph/volume.nrrd --out strict.csv --seed-si 0.97 --min-cv 0.1 2> /dev/null
 check "strict settings: fewer candidates" "$([ "$(wc -l < strict.csv)" -lt "$(wc -l < c.csv)" ]; echo $?)"
 
-# A volume without air: no lumen, a warning, a header-only file.
+# A volume without air is refused with its cause; one whose air is all outside air has no lumen: a warning and a
+# header-only file.
 "$make" flat flat.nrrd
-"$cad" candidates --image flat.nrrd --out none.csv 2> err.txt; check "no lumen: exit 0" $?
+expect_error "no air" 1 "no air in the volume" "$cad" candidates --image flat.nrrd --out none.csv
+"$make" torus torus.nrrd
+"$cad" candidates --image torus.nrrd --out none.csv 2> err.txt; check "no lumen: exit 0" $?
 check "no lumen: warning" "$(grep -q 'no colon lumen' err.txt; echo $?)"
 check "no lumen: header only" "$([ "$(wc -l < none.csv)" -eq 1 ]; echo $?)"
 

@@ -31,11 +31,12 @@ check "identical candidates.csv and marks.json for 1 and 2 threads" $?
 # Bad input.
 expect_error "unreadable series" 1 "no such file" "$cad" detect --dicom nothere --out bad1 --quiet
 check "no output folder after a failed read" "$([ ! -e bad1 ] && ! ls -a | grep -q '\.bad1\.tmp'; echo $?)"
-"$make" flat flat.nrrd
-expect_error "no colon" 1 "no colon lumen" "$cad" detect --image flat.nrrd --out bad2 --quiet
+"$make" flat flat.nrrd && "$make" torus torus.nrrd
+expect_error "no air" 1 "no air in the volume" "$cad" detect --image flat.nrrd --out bad2 --quiet
+expect_error "no colon" 1 "no colon lumen" "$cad" detect --image torus.nrrd --out bad2 --quiet
 check "no output folder when no colon is found" "$([ ! -e bad2 ]; echo $?)"
 cp -r detA1 keep && echo marker > keep/marker
-expect_error "failed rerun keeps the old folder" 1 "no colon lumen" "$cad" detect --image flat.nrrd --out keep --quiet --force
+expect_error "failed rerun keeps the old folder" 1 "no colon lumen" "$cad" detect --image torus.nrrd --out keep --quiet --force
 check "old result intact" "$([ -f keep/marker ] && [ -f keep/marks.json ]; echo $?)"
 expect_error "missing parent folder" 1 "parent folder" "$cad" detect --image scanB/volume.nrrd --out no/such/dir --quiet
 echo '{"type": "logistic", "features": ["nope"], "mean": [0], "scale": [1], "weights": [1], "bias": 0}' > model.json
