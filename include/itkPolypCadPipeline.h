@@ -71,6 +71,11 @@ struct LinesOfCurvature_EXPORT PolypCadParameters
    * termination rule (PolypCadCandidate::ComparisonFeatures), to compare the rules in a study; the score and mark
    * come from the rule in Tracer.  Default off. */
   bool CompareTerminations{ false };
+  /** With UseGivenCandidates the lumen and the pre-detection are not run: the lines, features and scores are
+   * computed for these candidates (e.g. read back from an earlier run's candidates.csv), so that line and feature
+   * settings can be compared on the same candidates quickly.  Default off. */
+  bool                        UseGivenCandidates{ false };
+  std::vector<PolypCandidate> GivenCandidates;
   /** Voxels at or above this (HU) are dense material (metal, saturated data): candidates within 2 mm of one are
    * dropped and counted (CheckCTVolume).  Default 3000 HU. */
   double DenseCeiling{ 3000.0 };

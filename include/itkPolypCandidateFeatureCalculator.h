@@ -65,6 +65,8 @@ struct PolypCandidateFeatures
   double InteriorContrastHU{ 0.0 };
   double InteriorTexture{ 1.0 };
   double NoiseHU{ 0.0 };
+  /** How far (mm) the candidate's surface stands above the wall around it (set by the CAD pipeline). */
+  double ProtrusionMM{ 0.0 };
 };
 } // end namespace LinesOfCurvature
 

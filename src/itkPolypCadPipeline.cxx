@@ -111,7 +111,8 @@ CandidateFeatureNames()
                                                   "interior_mean_hu",
                                                   "interior_std_hu",
                                                   "interior_contrast_hu",
-                                                  "interior_texture" };
+                                                  "interior_texture",
+                                                  "protrusion_mm" };
   return names;
 }
 
@@ -133,6 +134,7 @@ CandidateFeatureValues(const PolypCandidateFeatures & f)
            { "interior_std_hu", f.InteriorStdHU },
            { "interior_contrast_hu", f.InteriorContrastHU },
            { "interior_texture", f.InteriorTexture },
+           { "protrusion_mm", f.ProtrusionMM },
            { "mean_si", f.ShapeIndex },
            { "mean_cv", f.Curvedness },
            { "volume_mm3", f.VolumeMM3 },
@@ -244,22 +246,26 @@ MeanStd(const std::vector<double> & values, std::size_t minimum, double & mean, 
   return true;
 }
 
-/** The intensity features that do not depend on the scanner's noise level or the patient's wall: the candidate's
- * interior mean less the HU of the wall around it, and the interior's standard deviation over the noise's.  The
+/** The features measured against the candidate's surroundings, which do not depend on the scanner's noise level or
+ * the patient's wall: the candidate's interior mean less the HU of the wall around it, the interior's standard
+ * deviation over the noise's, and how far the candidate's surface stands above the wall around it (protrusion: the
+ * height of the surface point over the centre above the plane of the ring, through the ring points' centroid and
+ * normal to their mean normal).  The
  * candidate's centre (the centroid of its wall voxels) lies a little under the surface; the wall is sampled on a ring
  * 3 mm beyond the candidate's extent at the same depths under the surface as the interior (the centre's depth plus
  * 0.5-3 mm, median of the samples), the noise in the air 3-6 mm in front of the surface at the centre (standard
  * deviation of the voxels there below -500 HU).  Without enough samples the contrast is 0 and the texture 1. */
 void
-TransferableIntensity(const IsoSurfaceEvaluator &           evaluator,
-                      const Image<float, 3> *               image,
-                      const PolypCandidate &                candidate,
-                      const CurvatureLineTracerParameters & tracing,
-                      PolypCandidateFeatures &              f)
+SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
+                    const Image<float, 3> *               image,
+                    const PolypCandidate &                candidate,
+                    const CurvatureLineTracerParameters & tracing,
+                    PolypCandidateFeatures &              f)
 {
   f.InteriorContrastHU = 0.0;
   f.InteriorTexture = 1.0;
   f.NoiseHU = 0.0;
+  f.ProtrusionMM = 0.0;
   const auto & c = candidate.Center;
   auto         surface = evaluator.Project(c, tracing.IsoValue, tracing.ProjectionStep, tracing.InitialSeedSearch);
   if (!surface.Success)
@@ -306,8 +312,10 @@ TransferableIntensity(const IsoSurfaceEvaluator &           evaluator,
   const bool haveNoise = MeanStd(air, 12, airMean, noise) && noise > 0.0;
   // The wall around the candidate: a ring beyond its extent, each point moved onto the surface, sampled at the depths
   // of the interior.
-  std::vector<double> wall;
-  const double        ring = 0.5 * candidate.ExtentMM + 3.0;
+  std::vector<double>   wall;
+  std::array<double, 3> ringSum{ { 0.0, 0.0, 0.0 } }, normalSum{ { 0.0, 0.0, 0.0 } };
+  unsigned int          ringPoints = 0;
+  const double          ring = 0.5 * candidate.ExtentMM + 3.0;
   for (int k = 0; k < 16; ++k)
   {
     const double theta = k * 0.39269908169872414;
@@ -324,6 +332,12 @@ TransferableIntensity(const IsoSurfaceEvaluator &           evaluator,
     {
       continue;
     }
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      ringSum[a] += projected.Point[a];
+      normalSum[a] += w.Normal[a];
+    }
+    ++ringPoints;
     for (int step = 0; step < 5; ++step)
     {
       const double          depth = centreDepth + 0.5 + 0.625 * step; // as InteriorIntensity samples
@@ -348,6 +362,17 @@ TransferableIntensity(const IsoSurfaceEvaluator &           evaluator,
   {
     f.NoiseHU = noise;
     f.InteriorTexture = f.InteriorStdHU / noise;
+  }
+  const double normalLength =
+    std::sqrt(normalSum[0] * normalSum[0] + normalSum[1] * normalSum[1] + normalSum[2] * normalSum[2]);
+  if (ringPoints >= 8 && normalLength > 0.0)
+  {
+    double height = 0.0;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      height += (s0[a] - ringSum[a] / ringPoints) * normalSum[a] / normalLength;
+    }
+    f.ProtrusionMM = height;
   }
 }
 
@@ -429,43 +454,51 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
     result.Input = CheckCTVolume(image, check, parameters.InputName);
   }
 
-  // 1. Lumen.
-  report("lumen", 0.0);
-  auto t0 = std::chrono::steady_clock::now();
-  result.Lumen = SegmentColonLumen(image, parameters.Lumen);
-  result.Timings.Lumen = Since(t0);
-  if (result.Lumen.LumenVoxels == 0)
+  std::vector<PolypCandidate> candidates;
+  if (parameters.UseGivenCandidates)
   {
-    itkGenericExceptionMacro(<< "no colon lumen found (no air body of colon size inside the body): "
-                             << DescribeLumenSegmentation(result.Lumen));
+    candidates = parameters.GivenCandidates;
   }
+  else
+  {
+    // 1. Lumen.
+    report("lumen", 0.0);
+    auto t0 = std::chrono::steady_clock::now();
+    result.Lumen = SegmentColonLumen(image, parameters.Lumen);
+    result.Timings.Lumen = Since(t0);
+    if (result.Lumen.LumenVoxels == 0)
+    {
+      itkGenericExceptionMacro(<< "no colon lumen found (no air body of colon size inside the body): "
+                               << DescribeLumenSegmentation(result.Lumen));
+    }
 
-  // 2. Candidates.
-  report("candidates", 0.1);
-  t0 = std::chrono::steady_clock::now();
-  using DetectorType = PolypCandidateDetector<Image<float, 3>>;
-  auto detector = DetectorType::New();
-  detector->SetInput(image);
-  detector->SetLumenMask(result.Lumen.Mask);
-  detector->SetSigma(parameters.Sigma);
-  detector->SetIsoValue(parameters.IsoValue);
-  if (parameters.Threads > 0)
-  {
-    detector->SetNumberOfWorkUnits(parameters.Threads);
+    // 2. Candidates.
+    report("candidates", 0.1);
+    t0 = std::chrono::steady_clock::now();
+    using DetectorType = PolypCandidateDetector<Image<float, 3>>;
+    auto detector = DetectorType::New();
+    detector->SetInput(image);
+    detector->SetLumenMask(result.Lumen.Mask);
+    detector->SetSigma(parameters.Sigma);
+    detector->SetIsoValue(parameters.IsoValue);
+    if (parameters.Threads > 0)
+    {
+      detector->SetNumberOfWorkUnits(parameters.Threads);
+    }
+    detector->Update();
+    candidates = detector->GetCandidates();
+    detector = nullptr;
+    result.Timings.Candidates = Since(t0);
   }
-  detector->Update();
-  auto candidates = detector->GetCandidates();
-  detector = nullptr;
   if (result.Input.DenseVoxels > 0)
   {
     // Dense material (metal, saturated data) is no polyp: a candidate within 2 mm of it is dropped.
     result.DenseCandidatesDropped = DropCandidatesOnDenseMaterial(image, candidates, parameters.DenseCeiling, 2.0);
   }
-  result.Timings.Candidates = Since(t0);
 
   // 3. Lines of curvature and features per candidate, in parallel over candidates.
   report("streamlines", 0.3);
-  t0 = std::chrono::steady_clock::now();
+  const auto                    t0 = std::chrono::steady_clock::now();
   const VolumeGeometry          geometry = MakeVolumeGeometry(image);
   GaussianDerivativeField       field(image->GetBufferPointer(), geometry, parameters.Sigma);
   IsoSurfaceEvaluator           evaluator(field, parameters.Interpolation);
@@ -500,7 +533,7 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
 
       out.Features = CandidateFeatures(out.Candidate, out.Streamlines, parameters, local);
       InteriorIntensity(evaluator, out.Candidate.Center, out.Features);
-      TransferableIntensity(evaluator, image, out.Candidate, local, out.Features);
+      SurroundingFeatures(evaluator, image, out.Candidate, local, out.Features);
       if (parameters.CompareTerminations)
       {
         CurvatureLineTracerParameters other = local;
@@ -514,6 +547,7 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
         out.ComparisonFeatures.InteriorContrastHU = out.Features.InteriorContrastHU;
         out.ComparisonFeatures.InteriorTexture = out.Features.InteriorTexture;
         out.ComparisonFeatures.NoiseHU = out.Features.NoiseHU;
+        out.ComparisonFeatures.ProtrusionMM = out.Features.ProtrusionMM;
         out.HasComparison = true;
       }
 

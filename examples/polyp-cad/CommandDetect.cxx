@@ -83,6 +83,35 @@ CentreCsvFields(const std::array<double, 3> & centre)
   return number;
 }
 
+std::vector<PolypCandidate>
+ReadCandidateList(const std::string & file)
+{
+  const CsvTable              table = ReadCsvTable(file);
+  std::vector<PolypCandidate> out;
+  const char * columns[] = { "id", "x", "y", "z", "voxels", "volume_mm3", "extent_mm", "mean_si", "mean_cv" };
+  std::vector<std::size_t> at;
+  for (const char * name : columns)
+  {
+    at.push_back(table.Column(name, file));
+  }
+  for (std::size_t r = 0; r < table.Rows.size(); ++r)
+  {
+    const auto &      row = table.Rows[r];
+    const std::string where = file + ": row " + std::to_string(r + 2);
+    auto              number = [&](std::size_t k) { return ParseCsvNumber(row[at[k]], where); };
+    PolypCandidate    c;
+    c.Id = static_cast<unsigned int>(number(0));
+    c.Center = { { number(1), number(2), number(3) } };
+    c.Voxels = static_cast<std::size_t>(number(4));
+    c.VolumeMM3 = number(5);
+    c.ExtentMM = number(6);
+    c.MeanShapeIndex = number(7);
+    c.MeanCurvedness = number(8);
+    out.push_back(c);
+  }
+  return out;
+}
+
 void
 AddDetectOptions(CommandLine & cli)
 {
@@ -368,6 +397,10 @@ RunDetect(const std::vector<std::string> & arguments)
                  "write into an OUTDIR that holds other files (they are kept) or the result of another series "
                  "(it is replaced)");
   AddDetectOptions(cli);
+  cli.AddOption("candidates-from",
+                "CANDIDATES.csv",
+                "take the candidates of an earlier run's candidates.csv (same scan) instead of segmenting the lumen "
+                "and pre-detecting: the lines, features and scores are computed again");
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -375,7 +408,12 @@ RunDetect(const std::vector<std::string> & arguments)
   }
   const std::string outDir = cli.Require("out");
   CheckOutputs(cli, {}, "out"); // fails early: before the model and the volume are read
-  DetectSettings     settings = ReadDetectOptions(cli);
+  DetectSettings settings = ReadDetectOptions(cli);
+  if (cli.Has("candidates-from"))
+  {
+    settings.Parameters.UseGivenCandidates = true;
+    settings.Parameters.GivenCandidates = ReadCandidateList(cli.Get("candidates-from"));
+  }
   const std::string  input = cli.Has("image") ? cli.Get("image") : cli.Get("dicom");
   const auto         image = ReadVolume(cli);
   AtomicOutputFolder folder(outDir, ResultFolderOptions(cli, "detect", input, image));

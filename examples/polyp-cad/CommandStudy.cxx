@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -477,7 +478,8 @@ RunStudy(const std::vector<std::string> & arguments)
   cli.AddOption("folds", "K", "folds of the cross-validation (by scan)", "5");
   cli.AddOption("train-cohort", "DIR", "train the scoring model on this cohort's scans and score --cohort with it");
   cli.AddFlag("leave-one-stratum-out",
-              "with --train-cohort: score each stratum of --cohort by a model trained on the other strata only");
+              "score each stratum by a model trained without it: on the other strata of --train-cohort, or (with "
+              "--cross-validate) of --cohort itself");
   cli.AddOption("features", "A,B,...", "features of the models trained here (default: every feature)");
   cli.AddOption("lambda", "L", "L2 penalty of the models trained here (standardised features)", "1");
   cli.AddOption("calibrate-fp", "N", "the default operating point of a trained model (false marks per scan)", "3");
@@ -497,9 +499,10 @@ RunStudy(const std::vector<std::string> & arguments)
     throw UsageError("--train-model " + cli.Get("train-model") + " lies inside --out " + outDir +
                      " (the study folder is written whole: write the model elsewhere)");
   }
-  if (cli.Has("leave-one-stratum-out") && !cli.Has("train-cohort"))
+  if (cli.Has("leave-one-stratum-out") && !cli.Has("train-cohort") && !cli.Has("cross-validate"))
   {
-    throw UsageError("--leave-one-stratum-out needs --train-cohort (the strata are left out of its training)");
+    throw UsageError("--leave-one-stratum-out needs --train-cohort or --cross-validate (the strata left out of the "
+                     "training)");
   }
   if (cli.Has("train-cohort") && cli.Has("cross-validate"))
   {
@@ -583,13 +586,33 @@ RunStudy(const std::vector<std::string> & arguments)
   }
   else if (cli.Has("cross-validate"))
   {
-    const auto data = MakeTrainingData(test.Candidates, features, {});
-    const auto cv = CrossValidatedPredictions(features, data.Rows, data.Labels, data.Groups, folds, lambda);
+    auto data = MakeTrainingData(test.Candidates, features, {});
+    auto k = folds;
+    if (cli.Has("leave-one-stratum-out"))
+    {
+      // One fold a stratum: each stratum is scored by a model that never saw it.
+      std::map<std::string, std::size_t> strata;
+      for (const auto & t : test.Truths)
+      {
+        strata.emplace(t.Stratum, strata.size());
+      }
+      for (std::size_t i = 0; i < test.Candidates.size(); ++i)
+      {
+        data.Groups[i] = strata.at(test.Truths[test.Candidates[i].Scan].Stratum);
+      }
+      k = static_cast<unsigned int>(strata.size());
+      if (k < 2)
+      {
+        throw UsageError("--leave-one-stratum-out: the cohort holds one stratum only");
+      }
+    }
+    const auto cv = CrossValidatedPredictions(features, data.Rows, data.Labels, data.Groups, k, lambda);
     for (std::size_t i = 0; i < test.Candidates.size(); ++i)
     {
       test.Candidates[i].Score = cv[i];
     }
-    scoring = "logistic, cross-validated by scan";
+    scoring = cli.Has("leave-one-stratum-out") ? "logistic, cross-validated by stratum (each left out)"
+                                               : "logistic, cross-validated by scan";
   }
 
   StudyReport report = ComputeStudy(test.Candidates, test.Truths, rule, comparisonRule, test.Failed);

@@ -45,6 +45,11 @@ AddDetectOptions(CommandLine & cli);
 DetectSettings
 ReadDetectOptions(const CommandLine & cli);
 
+/** The candidates of an earlier run's candidates.csv (id, centre, voxels, volume, extent, mean shape index and
+ * curvedness), for detect --candidates-from. */
+std::vector<itk::LinesOfCurvature::PolypCandidate>
+ReadCandidateList(const std::string & file);
+
 /** The CAD run on a volume read from `source` (named in messages), with a progress bar named `task`. */
 itk::LinesOfCurvature::PolypCadResult
 RunDetectOn(const itk::LinesOfCurvature::CTImageType * image,

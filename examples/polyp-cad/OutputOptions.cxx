@@ -29,9 +29,8 @@ namespace {
 using namespace itk::LinesOfCurvature;
 
 /** The options naming what a run reads. */
-const char * const InputOptions[] = {
-  "image", "dicom", "cohort", "train-cohort", "points", "centers", "truth", "model"
-};
+const char * const InputOptions[] = { "image",  "dicom",   "cohort", "train-cohort", "candidates-from",
+                                      "points", "centers", "truth",  "model" };
 
 std::string
 Prefix(const CommandLine & cli)
