@@ -38,6 +38,7 @@ struct CsvTable
 {
   std::vector<std::string>              Columns;
   std::vector<std::vector<std::string>> Rows;
+  std::vector<std::size_t>              Lines; ///< the line number (from 1) of each row in its source
   /** Index of a column; throws "<source>: no column 'name'" when absent. */
   std::size_t
   Column(const std::string & name, const std::string & source) const;
@@ -46,6 +47,9 @@ struct CsvTable
 /** Reads a CSV table; throws with file and line on a row whose field count differs from the header's. */
 LinesOfCurvature_EXPORT CsvTable
 ReadCsvTable(const std::string & fileName);
+/** The same, from text already in memory (`sourceName` names it in messages). */
+LinesOfCurvature_EXPORT CsvTable
+ParseCsvTable(const std::string & text, const std::string & sourceName);
 
 /** A finite number from a CSV field; throws with the context on anything else. */
 LinesOfCurvature_EXPORT double

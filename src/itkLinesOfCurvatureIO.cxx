@@ -195,16 +195,12 @@ CsvTable::Column(const std::string & name, const std::string & source) const
 }
 
 CsvTable
-ReadCsvTable(const std::string & fileName)
+ParseCsvTable(const std::string & text, const std::string & sourceName)
 {
-  std::ifstream in(fileName, std::ios::binary);
-  if (!in)
-  {
-    itkGenericExceptionMacro(<< fileName << ": cannot open (" << std::strerror(errno) << ")");
-  }
-  CsvTable    table;
-  std::string line;
-  std::size_t lineNumber = 0;
+  std::istringstream in(text);
+  CsvTable           table;
+  std::string        line;
+  std::size_t        lineNumber = 0;
   while (std::getline(in, line))
   {
     ++lineNumber;
@@ -224,16 +220,30 @@ ReadCsvTable(const std::string & fileName)
     }
     if (fields.size() != table.Columns.size())
     {
-      itkGenericExceptionMacro(<< fileName << ":" << lineNumber << ": " << fields.size() << " fields, the header has "
+      itkGenericExceptionMacro(<< sourceName << ":" << lineNumber << ": " << fields.size() << " fields, the header has "
                                << table.Columns.size());
     }
     table.Rows.push_back(std::move(fields));
+    table.Lines.push_back(lineNumber);
   }
   if (table.Columns.empty())
   {
-    itkGenericExceptionMacro(<< fileName << ": empty file (expected a header line)");
+    itkGenericExceptionMacro(<< sourceName << ": empty file (expected a header line)");
   }
   return table;
+}
+
+CsvTable
+ReadCsvTable(const std::string & fileName)
+{
+  std::ifstream in(fileName, std::ios::binary);
+  if (!in)
+  {
+    itkGenericExceptionMacro(<< fileName << ": cannot open (" << std::strerror(errno) << ")");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseCsvTable(text.str(), fileName);
 }
 
 double
