@@ -24,6 +24,7 @@ set(LinesOfCurvature_SRCS
   itkPolypCadPipeline.cxx
   itkPolypCadFilter.cxx
   itkPolypStudy.cxx
+  itkStudyAnnotations.cxx
   itkLineSelfApproach.cxx
   itkCurvatureLineTracer.cxx
   itkStreamlineWriters.cxx

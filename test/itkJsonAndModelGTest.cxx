@@ -9,14 +9,21 @@
  *         http://www.apache.org/licenses/LICENSE-2.0.txt
  *
  *=========================================================================*/
-// The JSON reader/writer and the logistic scoring model.
+// The JSON reader/writer, the logistic scoring model and the study's annotation files.
+#include "itkLinesOfCurvatureIO.h"
 #include "itkLinesOfCurvatureJson.h"
 #include "itkLogisticModel.h"
+#include "itkStudyAnnotations.h"
 #include "itkAnalyticVolumes.h"
 
 #include "gtest/gtest.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <unistd.h>
 
 using namespace itk::LinesOfCurvature;
 
@@ -128,4 +135,298 @@ TEST(LogisticModel, RejectsBadInput)
                                                  "m"),
                                        "m"),
                itk::ExceptionObject);
+}
+
+namespace {
+/** A 40 x 30 x 20 scan at 0.8 x 0.8 x 2 mm, origin (10, 120, -300) mm, identity direction: voxels span x 9.6..41.6,
+ * y 119.6..143.6, z -301..-261 mm.  Soft tissue (40 HU), with air (-1000 HU) where x < 26 mm. */
+itk::Image<float, 3>::Pointer
+AnnotationScan()
+{
+  auto                             image = itk::Image<float, 3>::New();
+  itk::Image<float, 3>::RegionType region;
+  region.SetSize({ { 40, 30, 20 } });
+  image->SetRegions(region);
+  const double spacing[3] = { 0.8, 0.8, 2.0 }, origin[3] = { 10.0, 120.0, -300.0 };
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  image->Allocate();
+  for (itk::IndexValueType k = 0; k < 20; ++k)
+    for (itk::IndexValueType j = 0; j < 30; ++j)
+      for (itk::IndexValueType i = 0; i < 40; ++i)
+        image->SetPixel({ { i, j, k } }, 10.0 + 0.8 * static_cast<double>(i) < 26.0 ? -1000.0f : 40.0f);
+  return image;
+}
+
+/** The one-line message of what `f` throws ("(no exception)" when it does not). */
+std::string
+Failure(const std::function<void()> & f)
+{
+  try
+  {
+    f();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    return e.GetDescription();
+  }
+  return "(no exception)";
+}
+
+#define EXPECT_ONE_LINE_WITH(message, fragment)                                                                        \
+  do                                                                                                                   \
+  {                                                                                                                    \
+    const std::string m_ = (message);                                                                                  \
+    EXPECT_NE(m_.find(fragment), std::string::npos) << m_;                                                             \
+    EXPECT_EQ(m_.find('\n'), std::string::npos) << m_;                                                                 \
+  } while (false)
+} // namespace
+
+TEST(StudyAnnotations, ReadsCsvInLps)
+{
+  const auto image = AnnotationScan();
+  // A byte order mark, CRLF line ends, a comment, columns in another order, an extra column, blank lines.
+  const std::string  text = "\xEF\xBB\xBF# frame: LPS\r\n# reader 2, 2024\r\nshape,diameter_mm,z,y,x,id,segment\r\n"
+                            "sessile,8.5,-280,130,24,7,sigmoid\r\n\r\npedunculated,12,-270.5,125,20,3,descending\r\n";
+  std::ostringstream log;
+  const ScanTruth    truth = ParseAnnotationsCsv(text, "a.csv", image, &log);
+  ASSERT_EQ(truth.Polyps.size(), 2u);
+  EXPECT_FALSE(truth.HasGrid);
+  EXPECT_EQ(truth.Polyps[0].Id, 7);
+  EXPECT_EQ(truth.Polyps[0].Shape, "sessile");
+  EXPECT_DOUBLE_EQ(truth.Polyps[0].Diameter, 8.5);
+  EXPECT_DOUBLE_EQ(truth.Polyps[0].Centre[0], 24.0);
+  EXPECT_DOUBLE_EQ(truth.Polyps[0].Centre[1], 130.0);
+  EXPECT_DOUBLE_EQ(truth.Polyps[0].Centre[2], -280.0);
+  EXPECT_EQ(truth.Polyps[1].Id, 3);
+  EXPECT_DOUBLE_EQ(truth.Polyps[1].Centre[2], -270.5);
+  EXPECT_EQ(log.str(), ""); // both next to air
+  // Without an id column the ids are the rows' ranks; without shape, none; a header alone is a negative scan.
+  const ScanTruth plain =
+    ParseAnnotationsCsv("# frame: lps\nx,y,z,diameter_mm\n24,130,-280,6\n20,125,-270,7\n", "b.csv", image);
+  ASSERT_EQ(plain.Polyps.size(), 2u);
+  EXPECT_EQ(plain.Polyps[0].Id, 1);
+  EXPECT_EQ(plain.Polyps[1].Id, 2);
+  EXPECT_EQ(plain.Polyps[1].Shape, "");
+  EXPECT_TRUE(ParseAnnotationsCsv("# frame: LPS\nid,x,y,z,diameter_mm\n", "none.csv", image).Polyps.empty());
+  // Without the image only the file is checked.
+  EXPECT_EQ(ParseAnnotationsCsv("# frame: LPS\nx,y,z,diameter_mm\n500,0,0,6\n", "far.csv").Polyps.size(), 1u);
+}
+
+TEST(StudyAnnotations, ReadsJsonInLps)
+{
+  const auto        image = AnnotationScan();
+  const std::string text = R"({"frame": "LPS", "patient": "CTC-0001",
+    "polyps": [{"id": 1, "centre": [24, 130, -280], "diameter_mm": 8.5, "shape": "sessile", "segment": "sigmoid"},
+               {"centre": [20, 125, -270], "diameter_mm": 6}]})";
+  const ScanTruth   truth = ParseAnnotationsJson(ParseJson(text, "a.json"), "a.json", image);
+  ASSERT_EQ(truth.Polyps.size(), 2u);
+  EXPECT_EQ(truth.Polyps[0].Id, 1);
+  EXPECT_EQ(truth.Polyps[0].Shape, "sessile");
+  EXPECT_DOUBLE_EQ(truth.Polyps[0].Diameter, 8.5);
+  EXPECT_EQ(truth.Polyps[1].Id, 2);
+  EXPECT_DOUBLE_EQ(truth.Polyps[1].Centre[1], 125.0);
+  EXPECT_TRUE(
+    ParseAnnotationsJson(ParseJson(R"({"frame": "LPS", "polyps": []})", "n.json"), "n.json", image).Polyps.empty());
+}
+
+TEST(StudyAnnotations, ConvertsDeclaredRas)
+{
+  const auto      image = AnnotationScan();
+  const ScanTruth csv = ParseAnnotationsCsv("# frame: RAS\nid,x,y,z,diameter_mm\n1,-24,-130,-280,8\n", "r.csv", image);
+  ASSERT_EQ(csv.Polyps.size(), 1u);
+  EXPECT_DOUBLE_EQ(csv.Polyps[0].Centre[0], 24.0);
+  EXPECT_DOUBLE_EQ(csv.Polyps[0].Centre[1], 130.0);
+  EXPECT_DOUBLE_EQ(csv.Polyps[0].Centre[2], -280.0);
+  const ScanTruth json = ParseAnnotationsJson(
+    ParseJson(R"({"frame": "RAS", "polyps": [{"centre": [-24, -130, -280], "diameter_mm": 8}]})", "r.json"),
+    "r.json",
+    image);
+  ASSERT_EQ(json.Polyps.size(), 1u);
+  EXPECT_DOUBLE_EQ(json.Polyps[0].Centre[0], 24.0);
+  EXPECT_DOUBLE_EQ(json.Polyps[0].Centre[1], 130.0);
+}
+
+TEST(StudyAnnotations, BadFilesGiveOneLineNamingTheRow)
+{
+  const auto image = AnnotationScan();
+  auto       csv = [&](const std::string & body) {
+    return Failure([&] { ParseAnnotationsCsv("# frame: LPS\n" + body, "a.csv", image); });
+  };
+  auto json = [&](const std::string & text) {
+    return Failure([&] { ParseAnnotationsJson(ParseJson(text, "a.json"), "a.json", image); });
+  };
+  const std::string header = "id,x,y,z,diameter_mm\n", good = "1,24,130,-280,8\n";
+  // A centre outside the volume: the file, the line, the polyp, and the scan's extent.
+  EXPECT_ONE_LINE_WITH(csv(header + good + "2,24,130,-200,8\n"),
+                       "a.csv: line 4 (polyp 2): centre (24, 130, -200) mm lies outside the scan (LPS x 9.6..41.6, "
+                       "y 119.6..143.6, z -301.0..-261.0 mm)");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"id": 4, "centre": [0, 0, 0], "diameter_mm": 8}]})"),
+                       "a.json: polyps[0] (polyp 4): centre (0, 0, 0) mm lies outside the scan");
+  // RAS coordinates in an LPS file, and LPS ones in a RAS file.
+  EXPECT_ONE_LINE_WITH(csv(header + "1,-24,-130,-280,8\n"),
+                       "a.csv: line 3 (polyp 1): centre (-24, -130, -280) mm lies outside the scan; negated x and y "
+                       "(RAS) it would lie inside: annotations must be LPS");
+  EXPECT_ONE_LINE_WITH(Failure([&] { ParseAnnotationsCsv("# frame: RAS\n" + header + good, "r.csv", image); }),
+                       "r.csv: line 3 (polyp 1): centre (24, 130, -280) mm RAS, (-24, -130, -280) mm LPS, lies outside "
+                       "the scan; as written (LPS) it would lie inside");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"centre": [-24, -130, -280], "diameter_mm": 8}]})"),
+                       "a.json: polyps[0] (polyp 1): centre (-24, -130, -280) mm lies outside the scan; negated x and "
+                       "y (RAS) it would lie inside: annotations must be LPS");
+  // Sizes: missing, not positive, absurd, in another unit.
+  EXPECT_ONE_LINE_WITH(csv(header + "1,24,130,-280,\n"), "a.csv: line 3 (polyp 1): diameter_mm is missing");
+  EXPECT_ONE_LINE_WITH(csv("id,x,y,z\n" + good.substr(0, 13) + "\n"),
+                       "a.csv:2: the header must name the columns x, y, z and diameter_mm (it names id,x,y,z)");
+  EXPECT_ONE_LINE_WITH(csv(header + "1,24,130,-280,0\n"), "a.csv: line 3 (polyp 1): diameter_mm 0 is not a size");
+  EXPECT_ONE_LINE_WITH(csv(header + "1,24,130,-280,-3\n"), "a.csv: line 3 (polyp 1): diameter_mm -3 is not a size");
+  EXPECT_ONE_LINE_WITH(csv(header + "1,24,130,-280,150\n"),
+                       "a.csv: line 3 (polyp 1): diameter_mm 150 is above 100 mm: not a polyp's size in mm");
+  EXPECT_ONE_LINE_WITH(csv(header + "1,24,130,-280,0.8\n"),
+                       "a.csv: line 3 (polyp 1): diameter_mm 0.8 is below 1 mm: sizes are in mm");
+  EXPECT_ONE_LINE_WITH(csv(header + "1,24,130,-280,8mm\n"),
+                       "a.csv: line 3 (polyp 1): diameter_mm: \"8mm\" is not a finite number");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"centre": [24, 130, -280]}]})"),
+                       "a.json: polyps[0] (polyp 1): diameter_mm is missing");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"centre": [24, 130, -280], "diameter_mm": 120}]})"),
+                       "a.json: polyps[0] (polyp 1): diameter_mm 120 is above 100 mm");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"centre": [24, 130, -280], "diameter_mm": "8"}]})"),
+                       "a.json: polyps[0] (polyp 1): diameter_mm: expected a number, found a string");
+  // Coordinates.
+  EXPECT_ONE_LINE_WITH(csv(header + good + "2,24,,-280,8\n"), "a.csv: line 4 (polyp 2): coordinate y is missing");
+  EXPECT_ONE_LINE_WITH(csv(header + "1,24,130\n"), "a.csv:3: 3 fields, the header has 5");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"centre": [24, 130], "diameter_mm": 8}]})"),
+                       "a.json: polyps[0] (polyp 1): centre holds 2 numbers, expected 3 (x, y, z)");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"center": [24, 130, -280], "diameter_mm": 8}]})"),
+                       "a.json: polyps[0] (polyp 1): centre is missing");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"centre": [24, null, -280], "diameter_mm": 8}]})"),
+                       "a.json: polyps[0] (polyp 1): centre y: expected a number, found null");
+  // Ids.
+  EXPECT_ONE_LINE_WITH(csv(header + good + "1,20,125,-270,8\n"),
+                       "a.csv: line 4 (polyp 1): id 1 is given twice (first at line 3)");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"id": 2, "centre": [24, 130, -280], "diameter_mm": 8},
+                                {"id": 2, "centre": [20, 125, -270], "diameter_mm": 8}]})"),
+                       "a.json: polyps[1] (polyp 2): id 2 is given twice (first at polyps[0])");
+  EXPECT_ONE_LINE_WITH(csv(header + "1.5,24,130,-280,8\n"), "a.csv: line 3: id 1.5 is not a positive whole number");
+  EXPECT_ONE_LINE_WITH(csv(header + ",24,130,-280,8\n"), "a.csv: line 3: id is missing");
+  // Frames: undeclared, unknown, declared twice or late, or as a column.
+  const std::string noFrame = Failure([&] { ParseAnnotationsCsv(header + good, "a.csv", image); });
+  EXPECT_ONE_LINE_WITH(noFrame, "a.csv: no frame declared: the first line must be '# frame: LPS'");
+  EXPECT_ONE_LINE_WITH(json(R"({"polyps": []})"), "a.json: no frame declared");
+  EXPECT_ONE_LINE_WITH(Failure([&] { ParseAnnotationsCsv("# frame: RAI\n" + header, "a.csv", image); }),
+                       "a.csv:1: unknown frame 'RAI' (LPS: DICOM patient coordinates in mm; RAS: converted");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "voxel", "polyps": []})"), "a.json: frame: unknown frame 'voxel'");
+  EXPECT_ONE_LINE_WITH(csv("# frame: LPS\n" + header), "a.csv:2: the frame is declared twice (first on line 1)");
+  EXPECT_ONE_LINE_WITH(csv(header + "# frame: RAS\n" + good), "a.csv:3: the frame is declared after the header");
+  EXPECT_ONE_LINE_WITH(csv("x,y,z,diameter_mm,frame\n"), "a.csv:2: a 'frame' column is not read");
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS"})"), "a.json: no \"polyps\" list");
+  EXPECT_ONE_LINE_WITH(json(R"([])"), "a.json: expected an object");
+  // Shapes go into CSV files.
+  EXPECT_ONE_LINE_WITH(json(R"({"frame": "LPS", "polyps": [{"centre": [24, 130, -280], "diameter_mm": 8,
+                                "shape": "sessile, 2 lobes"}]})"),
+                       "a.json: polyps[0] (polyp 1): shape \"sessile, 2 lobes\" holds a comma");
+}
+
+TEST(StudyAnnotations, BoundsFollowTheDirectionCosines)
+{
+  // Turned 90 degrees about z: index i runs along +y, j along -x; voxels span x -29.5..0.5, y -0.5..39.5 mm.
+  auto                             image = itk::Image<float, 3>::New();
+  itk::Image<float, 3>::RegionType region;
+  region.SetSize({ { 40, 30, 20 } });
+  image->SetRegions(region);
+  itk::Image<float, 3>::DirectionType direction;
+  direction.Fill(0.0);
+  direction(0, 1) = -1.0;
+  direction(1, 0) = 1.0;
+  direction(2, 2) = 1.0;
+  image->SetDirection(direction);
+  image->Allocate();
+  image->FillBuffer(-1000.0f);
+  EXPECT_TRUE(PointLiesInScan({ { -20.0, 35.0, 5.0 } }, image));
+  EXPECT_FALSE(PointLiesInScan({ { 20.0, 20.0, 5.0 } }, image)); // inside the unturned box
+  EXPECT_TRUE(PointLiesInScan({ { 0.5, -0.5, -0.5 } }, image));  // a corner of the voxels' extent
+  EXPECT_FALSE(PointLiesInScan({ { 0.51, 0.0, 0.0 } }, image));
+  EXPECT_EQ(ParseAnnotationsCsv("# frame: LPS\nx,y,z,diameter_mm\n-20,35,5,8\n", "t.csv", image).Polyps.size(), 1u);
+  EXPECT_ONE_LINE_WITH(
+    Failure([&] { ParseAnnotationsCsv("# frame: LPS\nx,y,z,diameter_mm\n20,20,5,8\n", "t.csv", image); }),
+    "t.csv: line 3 (polyp 1): centre (20, 20, 5) mm lies outside the scan (LPS x -29.5..0.5, y -0.5..39.5, "
+    "z -0.5..19.5 mm)");
+}
+
+TEST(StudyAnnotations, NotesACentreFarFromAir)
+{
+  const auto         image = AnnotationScan();
+  std::ostringstream log;
+  // x = 40 mm: the nearest air is 14.8 mm away, beyond 4 + 5 mm.
+  ParseAnnotationsCsv("# frame: LPS\nid,x,y,z,diameter_mm\n1,24,130,-280,8\n2,40,130,-280,8\n", "a.csv", image, &log);
+  EXPECT_EQ(log.str().find("a.csv: line 3"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("a.csv: line 4 (polyp 2): note: no air (below -700 HU) within 9 mm of the centre"),
+            std::string::npos)
+    << log.str();
+}
+
+TEST(StudyAnnotations, CohortFoldersAndTheirTruth)
+{
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("loc-annotations-" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  auto write = [](const fs::path & file, const std::string & text) {
+    fs::create_directories(file.parent_path());
+    std::ofstream(file) << text;
+  };
+  write(root / "c" / "b-csv" / "volume.nrrd", "");
+  write(root / "c" / "b-csv" / "annotations.csv", "# frame: RAS\nid,x,y,z,diameter_mm\n5,-24,-130,-280,8\n");
+  write(root / "c" / "a-json" / "dicom" / "1.dcm", "");
+  write(root / "c" / "a-json" / "annotations.json", R"({"frame": "LPS", "polyps": []})");
+  write(root / "c" / "c-truth" / "volume.mha", "");
+  write(root / "c" / "c-truth" / "truth.json", R"({"generator": "g", "seed": 7, "polyps": []})");
+  write(root / "c" / ".hidden" / "volume.nrrd", "");
+  write(root / "c" / "notes" / "readme.txt", "");
+  const auto scans = ListStudyCohort((root / "c").string());
+  ASSERT_EQ(scans.size(), 3u);
+  EXPECT_EQ(scans[0].Name, "a-json");
+  EXPECT_EQ(scans[0].Source, ScanTruthSource::AnnotationsJson);
+  EXPECT_EQ(fs::path(scans[0].Volume).filename(), "dicom");
+  EXPECT_EQ(scans[1].Source, ScanTruthSource::AnnotationsCsv);
+  EXPECT_EQ(fs::path(scans[1].TruthFile).filename(), "annotations.csv");
+  EXPECT_EQ(scans[2].Source, ScanTruthSource::TruthJson);
+  // The truth of each, in LPS, checked against a scan when given one.
+  const auto image = AnnotationScan();
+  const auto lps = LoadScanTruth(scans[1], image);
+  ASSERT_EQ(lps.Polyps.size(), 1u);
+  EXPECT_EQ(lps.Polyps[0].Id, 5);
+  EXPECT_DOUBLE_EQ(lps.Polyps[0].Centre[0], 24.0);
+  EXPECT_TRUE(LoadScanTruth(scans[0], image).Polyps.empty());
+  EXPECT_TRUE(LoadScanTruth(scans[2]).Polyps.empty());
+  // What a model trained on them records.
+  EXPECT_EQ(StudyScanProvenance(scans[1]).Write(false), R"({"name":"b-csv","annotations":"annotations.csv"})");
+  EXPECT_EQ(StudyScanProvenance(scans[2]).Write(false), R"({"name":"c-truth","generator":"g","seed":7})");
+  // Folders that are not one scan each.
+  write(root / "c" / "d-both" / "volume.nrrd", "");
+  write(root / "c" / "d-both" / "truth.json", "{}");
+  write(root / "c" / "d-both" / "annotations.csv", "");
+  EXPECT_ONE_LINE_WITH(Failure([&] { ListStudyCohort((root / "c").string()); }),
+                       "d-both: holds both truth.json and annotations.csv: keep one truth file per scan");
+  fs::remove_all(root / "c" / "d-both");
+  write(root / "c" / "e-none" / "dicom" / "1.dcm", "");
+  EXPECT_ONE_LINE_WITH(Failure([&] { ListStudyCohort((root / "c").string()); }),
+                       "e-none: has dicom but no truth.json, annotations.csv or annotations.json");
+  fs::remove_all(root / "c" / "e-none");
+  write(root / "c" / "f-novolume" / "annotations.json", "{}");
+  EXPECT_ONE_LINE_WITH(Failure([&] { ListStudyCohort((root / "c").string()); }),
+                       "f-novolume: has annotations.json but no dicom/ folder or volume.nrrd");
+  fs::create_directories(root / "empty");
+  EXPECT_ONE_LINE_WITH(Failure([&] { ListStudyCohort((root / "empty").string()); }), "no scan folders");
+  EXPECT_ONE_LINE_WITH(Failure([&] { ListStudyCohort((root / "nothere").string()); }), "no such cohort folder");
+  EXPECT_ONE_LINE_WITH(Failure([&] { ReadAnnotations((root / "x.txt").string()); }), "not an annotations file");
+  EXPECT_ONE_LINE_WITH(Failure([&] { ReadAnnotations((root / "missing.csv").string()); }), "cannot open");
+  fs::remove_all(root);
+}
+
+TEST(CsvTable, RowsKeepTheirLineNumbers)
+{
+  const CsvTable t = ParseCsvTable("a,b\n\n1,2\n\n\n3,\n", "t.csv");
+  ASSERT_EQ(t.Rows.size(), 2u);
+  EXPECT_EQ(t.Lines[0], 3u);
+  EXPECT_EQ(t.Lines[1], 6u);
+  EXPECT_EQ(t.Rows[1][1], "");
 }
