@@ -67,6 +67,10 @@ if(TARGET polyp-cad)
   itk_add_test(NAME polypCadOutputPolicyCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output-policy.sh $<TARGET_FILE:polyp-cad>
       ${CMAKE_CURRENT_BINARY_DIR}/cli-output-policy)
+  # Training on annotated cases: annotations.csv / annotations.json in place of truth.json; bad annotation files.
+  itk_add_test(NAME polypCadAnnotationsCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/annotations.sh $<TARGET_FILE:polyp-cad>
+      ${CMAKE_CURRENT_BINARY_DIR}/cli-annotations)
 endif()
 
 # The mesh path (paper 4.1): triangle mesh, NVV curvature, mesh-constrained lines; the VTK bridge

@@ -16,6 +16,7 @@
 #include "itkLinesOfCurvatureJson.h"
 #include "itkLogisticModel.h"
 #include "itkPolypStudy.h"
+#include "itkStudyAnnotations.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -29,52 +30,14 @@ namespace {
 using namespace itk::LinesOfCurvature;
 namespace fs = std::filesystem;
 
-/** A scan of the cohort: a sub-folder with truth.json and the volume (dicom/ or volume.nrrd / .nii.gz / .mha). */
-struct CohortScan
-{
-  std::string Name;
-  std::string Folder;
-  std::string Volume;
-};
+/** A scan of the cohort: a sub-folder with a volume (dicom/ or volume.nrrd / .nii.gz / .mha) and truth.json,
+ * annotations.csv or annotations.json (itkStudyAnnotations.h). */
+using CohortScan = StudyCohortScan;
 
 std::vector<CohortScan>
 ListCohort(const std::string & cohort)
 {
-  std::error_code error;
-  if (!fs::is_directory(cohort, error))
-  {
-    throw std::runtime_error(cohort + ": no such cohort folder");
-  }
-  std::vector<CohortScan> scans;
-  for (const auto & entry : fs::directory_iterator(cohort, error))
-  {
-    if (!entry.is_directory() || !fs::exists(entry.path() / "truth.json"))
-    {
-      continue;
-    }
-    CohortScan scan;
-    scan.Name = entry.path().filename().string();
-    scan.Folder = entry.path().string();
-    for (const char * candidate : { "dicom", "volume.nrrd", "volume.nii.gz", "volume.mha" })
-    {
-      if (fs::exists(entry.path() / candidate))
-      {
-        scan.Volume = (entry.path() / candidate).string();
-        break;
-      }
-    }
-    if (scan.Volume.empty())
-    {
-      throw std::runtime_error(scan.Folder + ": has truth.json but no dicom/ folder or volume.nrrd");
-    }
-    scans.push_back(scan);
-  }
-  std::sort(scans.begin(), scans.end(), [](const CohortScan & a, const CohortScan & b) { return a.Name < b.Name; });
-  if (scans.empty())
-  {
-    throw std::runtime_error(cohort + ": no scan folders with a truth.json");
-  }
-  return scans;
+  return ListStudyCohort(cohort);
 }
 
 /** Candidates of a detect folder's candidates.csv, with the features the study needs. */
@@ -178,22 +141,7 @@ TrainingProvenance(const std::vector<CohortScan> &     scans,
   JsonValue list = JsonValue::MakeArray();
   for (const auto & scan : scans)
   {
-    JsonValue entry = JsonValue::MakeObject();
-    entry.Set("name", JsonValue::MakeString(scan.Name));
-    const JsonValue truth = ReadJsonFile(scan.Folder + "/truth.json");
-    for (const char * key : { "generator", "seed" })
-    {
-      if (truth.Has(key))
-      {
-        entry.Set(key, truth.Get(key, scan.Folder));
-      }
-    }
-    if (truth.Has("conditions") && truth.Get("conditions", scan.Folder).IsObject() &&
-        truth.Get("conditions", scan.Folder).Has("stratum"))
-    {
-      entry.Set("stratum", truth.Get("conditions", scan.Folder).Get("stratum", scan.Folder));
-    }
-    list.Append(entry);
+    list.Append(StudyScanProvenance(scan));
   }
   p.Set("training_scans", list);
   std::size_t positives = 0;
@@ -236,8 +184,10 @@ RunStudy(const std::vector<std::string> & arguments)
 {
   CommandLine cli(
     "study",
-    "Evaluates the CAD on a cohort: every sub-folder of --cohort holding truth.json and a volume (dicom/ or\n"
-    "volume.nrrd) is one scan. Runs detect on each (or reads <scan>/detect/candidates.csv when present),\n"
+    "Evaluates the CAD on a cohort: every sub-folder of --cohort holding a volume (dicom/ or volume.nrrd) and\n"
+    "truth.json, annotations.csv or annotations.json (# frame: LPS, then id,x,y,z,diameter_mm,shape; README:\n"
+    "Training on your own cases) is one scan. Runs detect on each (or reads <scan>/detect/candidates.csv when "
+    "present),\n"
     "labels candidates (centre within the polyp's diameter of its centre), and writes the winding-angle\n"
     "medians and IQR of true and false positives with the Wilcoxon rank-sum test (paper 6.1), ROC AUC per\n"
     "feature and FROC curves for polyps >= 6 mm and >= 10 mm. Scans that detect runs on are measured under\n"
@@ -278,6 +228,10 @@ RunStudy(const std::vector<std::string> & arguments)
     settings.Termination == TerminationRule::Paper ? TerminationRule::Closure : TerminationRule::Paper);
   const auto scans = ListCohort(cohort);
   const long folds = cli.GetInteger("folds", 2, 100);
+  for (const auto & scan : scans)
+  {
+    LoadScanTruth(scan); // every truth file read before any scan runs (checked against its scan once read)
+  }
 
   AtomicOutputFolder          folder(outDir, ResultFolderOptions(cli, "study", cohort));
   std::vector<ScanTruth>      truths;
@@ -287,10 +241,16 @@ RunStudy(const std::vector<std::string> & arguments)
   for (std::size_t s = 0; s < scans.size(); ++s)
   {
     const auto & scan = scans[s];
-    truths.push_back(ReadScanTruth(scan.Folder + "/truth.json"));
+    truths.push_back(LoadScanTruth(scan));
     const std::string existing = scan.Folder + "/detect/candidates.csv";
+    CTReadOptions     options;
+    options.Log = &std::cerr;
     if (!cli.Has("rerun") && fs::exists(existing))
     {
+      if (scan.Source != ScanTruthSource::TruthJson) // annotations are always checked against their scan
+      {
+        truths.back() = LoadScanTruth(scan, ReadCTVolume(scan.Volume, options), &std::cerr);
+      }
       auto read = ReadDetectCandidates(existing, s, truths.back());
       candidates.insert(candidates.end(), read.begin(), read.end());
       const auto shown = CollectStudyImages(
@@ -298,10 +258,8 @@ RunStudy(const std::vector<std::string> & arguments)
       images.insert(images.end(), shown.begin(), shown.end());
       continue;
     }
-    CTReadOptions options;
-    options.Log = &std::cerr;
     const auto image = ReadCTVolume(scan.Volume, options);
-    CheckTruthMatchesScan(truths.back(), image, scan.Folder + "/truth.json");
+    truths.back() = LoadScanTruth(scan, image, &std::cerr);
     const auto result = RunDetectOn(
       image, settings, "study " + std::to_string(s + 1) + "/" + std::to_string(scans.size()) + " " + scan.Name);
     {
