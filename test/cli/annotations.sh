@@ -83,7 +83,7 @@ if labels("study-read/candidates.csv") != labels("study/candidates.csv"):
     sys.exit("labels differ")
 PY
 check "the same labels from the detect folders" $?
-"$cad" detect --dicom annotated/scan1/dicom --out det --model model.json --quiet > /dev/null
+"$cad" detect --dicom annotated/scan1/dicom --out det --model model.json --quiet --render none > /dev/null
 check "detect --model the site's model" $?
 
 # Bad annotation files: one line naming the file and the row, exit 1, no study folder.
