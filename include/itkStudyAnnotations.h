@@ -131,7 +131,8 @@ LinesOfCurvature_EXPORT JsonValue
 StudyScanProvenance(const StudyCohortScan & scan);
 
 /** Whether the LPS point `centre` (mm) lies within the volume: its continuous index, through the image's origin,
- * spacing and direction cosines, within [-0.5, size - 0.5] along every axis (the voxels' extent). */
+ * spacing and direction cosines, within [first - 0.5, first + size - 0.5] along every axis of the largest possible
+ * region (the voxels' extent). */
 LinesOfCurvature_EXPORT bool
 PointLiesInScan(const std::array<double, 3> & centre, const Image<float, 3> * image);
 

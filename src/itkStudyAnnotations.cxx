@@ -148,7 +148,7 @@ PointText(const std::array<double, 3> & p)
 std::string
 BoundsText(const Image<float, 3> * image)
 {
-  const auto            size = image->GetLargestPossibleRegion().GetSize();
+  const auto            region = image->GetLargestPossibleRegion();
   std::array<double, 3> low{
     { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
   };
@@ -158,7 +158,8 @@ BoundsText(const Image<float, 3> * image)
     ContinuousIndex<double, 3> index;
     for (unsigned int a = 0; a < 3; ++a)
     {
-      index[a] = ((corner >> a) & 1u) ? static_cast<double>(size[a]) - 0.5 : -0.5;
+      index[a] = static_cast<double>(region.GetIndex(a)) +
+                 (((corner >> a) & 1u) ? static_cast<double>(region.GetSize(a)) - 0.5 : -0.5);
     }
     Image<float, 3>::PointType point;
     image->TransformContinuousIndexToPhysicalPoint(index, point);
@@ -188,7 +189,7 @@ AirWithin(const std::array<double, 3> & centre, double radius, const Image<float
   ContinuousIndex<double, 3> middle;
   image->TransformPhysicalPointToContinuousIndex(point, middle);
   // The direction cosines are orthonormal: the ball is, in index space, an ellipsoid of half-axes radius / spacing.
-  const auto                 region = image->GetLargestPossibleRegion();
+  const auto                 region = image->GetBufferedRegion();
   Image<float, 3>::IndexType low, high;
   for (unsigned int a = 0; a < 3; ++a)
   {
@@ -309,10 +310,11 @@ PointLiesInScan(const std::array<double, 3> & centre, const Image<float, 3> * im
   // index = D^-1 (p - origin) / spacing, D the direction cosines (ITK's transform, whatever the orientation).
   ContinuousIndex<double, 3> index;
   image->TransformPhysicalPointToContinuousIndex(point, index);
-  const auto size = image->GetLargestPossibleRegion().GetSize();
+  const auto region = image->GetLargestPossibleRegion();
   for (unsigned int a = 0; a < 3; ++a)
   {
-    if (!(index[a] >= -0.5 && index[a] <= static_cast<double>(size[a]) - 0.5))
+    const double first = static_cast<double>(region.GetIndex(a));
+    if (!(index[a] >= first - 0.5 && index[a] <= first + static_cast<double>(region.GetSize(a)) - 0.5))
     {
       return false;
     }

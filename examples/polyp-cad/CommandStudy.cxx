@@ -184,10 +184,10 @@ RunStudy(const std::vector<std::string> & arguments)
 {
   CommandLine cli(
     "study",
-    "Evaluates the CAD on a cohort: every sub-folder of --cohort holding a volume (dicom/ or volume.nrrd) and\n"
-    "truth.json, annotations.csv or annotations.json (# frame: LPS, then id,x,y,z,diameter_mm,shape; README:\n"
-    "Training on your own cases) is one scan. Runs detect on each (or reads <scan>/detect/candidates.csv when "
-    "present),\n"
+    "Evaluates the CAD on a cohort: every sub-folder of --cohort holding truth.json (or a site's\n"
+    "annotations.csv / annotations.json: '# frame: LPS' then id,x,y,z,diameter_mm,shape; README, Training on\n"
+    "your own cases) and a volume (dicom/ or\n"
+    "volume.nrrd) is one scan. Runs detect on each (or reads <scan>/detect/candidates.csv when present),\n"
     "labels candidates (centre within the polyp's diameter of its centre), and writes the winding-angle\n"
     "medians and IQR of true and false positives with the Wilcoxon rank-sum test (paper 6.1), ROC AUC per\n"
     "feature and FROC curves for polyps >= 6 mm and >= 10 mm. Scans that detect runs on are measured under\n"
