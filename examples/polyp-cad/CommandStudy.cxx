@@ -16,6 +16,7 @@
 #include "itkLinesOfCurvatureJson.h"
 #include "itkLogisticModel.h"
 #include "itkPolypStudy.h"
+#include "itkStudyAnnotations.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -31,52 +32,14 @@ namespace {
 using namespace itk::LinesOfCurvature;
 namespace fs = std::filesystem;
 
-/** A scan of the cohort: a sub-folder with truth.json and the volume (dicom/ or volume.nrrd / .nii.gz / .mha). */
-struct CohortScan
-{
-  std::string Name;
-  std::string Folder;
-  std::string Volume;
-};
+/** A scan of the cohort: a sub-folder with a volume (dicom/ or volume.nrrd / .nii.gz / .mha) and truth.json,
+ * annotations.csv or annotations.json (itkStudyAnnotations.h). */
+using CohortScan = StudyCohortScan;
 
 std::vector<CohortScan>
 ListCohort(const std::string & cohort)
 {
-  std::error_code error;
-  if (!fs::is_directory(cohort, error))
-  {
-    throw std::runtime_error(cohort + ": no such cohort folder");
-  }
-  std::vector<CohortScan> scans;
-  for (const auto & entry : fs::directory_iterator(cohort, error))
-  {
-    if (!entry.is_directory() || !fs::exists(entry.path() / "truth.json"))
-    {
-      continue;
-    }
-    CohortScan scan;
-    scan.Name = entry.path().filename().string();
-    scan.Folder = entry.path().string();
-    for (const char * candidate : { "dicom", "volume.nrrd", "volume.nii.gz", "volume.mha" })
-    {
-      if (fs::exists(entry.path() / candidate))
-      {
-        scan.Volume = (entry.path() / candidate).string();
-        break;
-      }
-    }
-    if (scan.Volume.empty())
-    {
-      throw std::runtime_error(scan.Folder + ": has truth.json but no dicom/ folder or volume.nrrd");
-    }
-    scans.push_back(scan);
-  }
-  std::sort(scans.begin(), scans.end(), [](const CohortScan & a, const CohortScan & b) { return a.Name < b.Name; });
-  if (scans.empty())
-  {
-    throw std::runtime_error(cohort + ": no scan folders with a truth.json");
-  }
-  return scans;
+  return ListStudyCohort(cohort);
 }
 
 /** Candidates of a detect folder's candidates.csv, with the features the study needs. */
@@ -201,14 +164,24 @@ LoadCohort(const std::string &  cohort,
 {
   LoadedCohort loaded;
   loaded.Scans = ListCohort(cohort);
+  for (const auto & scan : loaded.Scans)
+  {
+    LoadScanTruth(scan); // every truth file read before any scan runs (checked against its scan once read)
+  }
   for (std::size_t s = 0; s < loaded.Scans.size(); ++s)
   {
     const auto & scan = loaded.Scans[s];
-    loaded.Truths.push_back(ReadScanTruth(scan.Folder + "/truth.json"));
+    loaded.Truths.push_back(LoadScanTruth(scan));
     loaded.Failed.push_back(false);
     const std::string existing = scan.Folder + "/detect/candidates.csv";
     if (!rerun && fs::exists(existing))
     {
+      if (scan.Source != ScanTruthSource::TruthJson) // annotations are always checked against their scan
+      {
+        CTReadOptions options;
+        options.Log = &std::cerr;
+        loaded.Truths.back() = LoadScanTruth(scan, ReadCTVolume(scan.Volume, options), &std::cerr);
+      }
       auto read = ReadDetectCandidates(existing, s, loaded.Truths.back());
       loaded.Candidates.insert(loaded.Candidates.end(), read.begin(), read.end());
       if (folder != nullptr)
@@ -240,7 +213,7 @@ LoadCohort(const std::string &  cohort,
                 << std::endl;
       continue;
     }
-    CheckTruthMatchesScan(loaded.Truths.back(), image, scan.Folder + "/truth.json"); // a wrong truth stops the study
+    loaded.Truths.back() = LoadScanTruth(scan, image, &std::cerr); // a wrong truth stops the study
     try
     {
       result =
@@ -423,28 +396,7 @@ ScanList(const std::vector<CohortScan> & scans)
   JsonValue list = JsonValue::MakeArray();
   for (const auto & scan : scans)
   {
-    JsonValue entry = JsonValue::MakeObject();
-    entry.Set("name", JsonValue::MakeString(scan.Name));
-    const JsonValue truth = ReadJsonFile(scan.Folder + "/truth.json");
-    for (const char * key : { "generator", "seed" })
-    {
-      if (truth.Has(key))
-      {
-        entry.Set(key, truth.Get(key, scan.Folder));
-      }
-    }
-    if (truth.Has("conditions") && truth.Get("conditions", scan.Folder).IsObject())
-    {
-      const auto & conditions = truth.Get("conditions", scan.Folder);
-      for (const char * key : { "stratum", "generator_version" })
-      {
-        if (conditions.Has(key))
-        {
-          entry.Set(key, conditions.Get(key, scan.Folder));
-        }
-      }
-    }
-    list.Append(entry);
+    list.Append(StudyScanProvenance(scan));
   }
   return list;
 }
@@ -455,8 +407,10 @@ RunStudy(const std::vector<std::string> & arguments)
 {
   CommandLine cli(
     "study",
-    "Evaluates the CAD on a cohort: every sub-folder of --cohort holding truth.json and a volume (dicom/ or\n"
-    "volume.nrrd) is one scan. Runs detect on each (or reads <scan>/detect/candidates.csv when present),\n"
+    "Evaluates the CAD on a cohort: every sub-folder of --cohort holding truth.json (or a site's\n"
+    "annotations.csv / annotations.json: '# frame: LPS' then id,x,y,z,diameter_mm,shape; README, Training on\n"
+    "your own cases) and a volume (dicom/ or volume.nrrd) is one scan. Runs detect on each (or reads "
+    "<scan>/detect/candidates.csv when present),\n"
     "labels candidates (centre within the polyp's diameter of its centre), and writes the winding-angle\n"
     "medians and IQR of true and false positives with the Wilcoxon rank-sum test (paper 6.1), ROC AUC per\n"
     "feature, FROC curves for polyps >= 6 mm and >= 10 mm, and the FROC per stratum of randomized phantoms\n"
