@@ -125,8 +125,8 @@ LinesOfCurvature_EXPORT std::vector<StudyCohortScan>
 LinesOfCurvature_EXPORT ScanTruth
 LoadScanTruth(const StudyCohortScan & scan, const Image<float, 3> * image = nullptr, std::ostream * log = nullptr);
 
-/** What a model trained on the scan records of it: {"name"}, with the generator, seed and stratum of a
- * truth.json that names them, or the annotations file's name ("annotations": "annotations.csv"). */
+/** What a model trained on the scan records of it: {"name"}, with the generator, seed, stratum and generator
+ * version of a truth.json that names them, or the annotations file's name ("annotations": "annotations.csv"). */
 LinesOfCurvature_EXPORT JsonValue
 StudyScanProvenance(const StudyCohortScan & scan);
 

@@ -636,10 +636,17 @@ StudyScanProvenance(const StudyCohortScan & scan)
       entry.Set(key, truth.Get(key, scan.Folder));
     }
   }
-  if (truth.Has("conditions") && truth.Get("conditions", scan.Folder).IsObject() &&
-      truth.Get("conditions", scan.Folder).Has("stratum"))
+  if (truth.Has("conditions") && truth.Get("conditions", scan.Folder).IsObject())
   {
-    entry.Set("stratum", truth.Get("conditions", scan.Folder).Get("stratum", scan.Folder));
+    // A randomized phantom's stratum and the version of the family that drew it.
+    const auto & conditions = truth.Get("conditions", scan.Folder);
+    for (const char * key : { "stratum", "generator_version" })
+    {
+      if (conditions.Has(key))
+      {
+        entry.Set(key, conditions.Get(key, scan.Folder));
+      }
+    }
   }
   return entry;
 }

@@ -75,6 +75,9 @@ if(TARGET polyp-cad)
   itk_add_test(NAME polypCadAnnotationsCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/annotations.sh $<TARGET_FILE:polyp-cad>
       ${CMAKE_CURRENT_BINARY_DIR}/cli-annotations)
+  # Out-of-distribution evaluation: held-out strata, the trained model's provenance and operating points.
+  itk_add_test(NAME polypCadOutOfDistributionCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ood.sh $<TARGET_FILE:polyp-cad> ${CMAKE_CURRENT_BINARY_DIR}/cli-ood)
 endif()
 
 # The mesh path (paper 4.1): triangle mesh, NVV curvature, mesh-constrained lines; the VTK bridge

@@ -186,7 +186,13 @@ ReadDetectOptions(const CommandLine & cli)
     }
     catch (const itk::ExceptionObject & e)
     {
-      throw UsageError("--" + std::string(e.GetDescription()));
+      std::string       message = OneLineMessage(e.GetDescription());
+      const std::string subject = "operating point: ";
+      if (message.compare(0, subject.size(), subject) == 0)
+      {
+        message.erase(0, subject.size());
+      }
+      throw UsageError("--operating-point: " + message);
     }
   }
   if (point.Type == OperatingPoint::Kind::FalsePositives && parameters.Scoring != ScoringMode::Logistic)
