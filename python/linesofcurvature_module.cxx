@@ -902,6 +902,15 @@ Detect(const ImageType *   image,
   out["marks"] = marks;
   out["candidates"] = candidates;
   out["lumen_voxels"] = result.Lumen.LumenVoxels;
+  py::list cuts;
+  for (const auto & cut : result.Lumen.Cuts)
+  {
+    py::dict c;
+    c["centre_mm"] = std::vector<double>(cut.Centre.begin(), cut.Centre.end());
+    c["area_mm2"] = cut.AreaMM2;
+    cuts.append(c);
+  }
+  out["lumen_channel_cuts"] = cuts;
   py::dict timings;
   timings["lumen"] = result.Timings.Lumen;
   timings["candidates"] = result.Timings.Candidates;

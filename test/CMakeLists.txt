@@ -67,6 +67,9 @@ if(TARGET polyp-cad)
   itk_add_test(NAME polypCadInputChecksCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/input-checks.sh $<TARGET_FILE:polyp-cad>
       $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-input-checks)
+  # The lumen on a coronal scan whose rectal catheter's channel joins the colon to the outside air.
+  itk_add_test(NAME polypCadLumenCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/lumen.sh $<TARGET_FILE:polyp-cad> ${CMAKE_CURRENT_BINARY_DIR}/cli-lumen)
   # The output policy: no output over an input, manifests, foreign files kept, stale temporaries removed.
   itk_add_test(NAME polypCadOutputPolicyCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/output-policy.sh $<TARGET_FILE:polyp-cad>

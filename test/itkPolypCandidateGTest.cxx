@@ -11,14 +11,19 @@
  *=========================================================================*/
 // Lumen segmentation and polyp candidate pre-detection on analytic colon scenes made at test time: an air
 // tube in tissue with hemispherical bumps of known centre and diameter, thin ring folds, outside air, a
-// lung-sized air body, gas bubbles and tagged fluid.
+// lung-sized air body, gas bubbles and tagged fluid; and on small randomized phantoms with a rectal
+// catheter whose channel is open or closed, on axial, coronal and sagittal grids.
 #include "itkColonLumenSegmentation.h"
+#include "itkColonPhantomConditions.h"
+#include "itkColonPhantomImageSource.h"
 #include "itkPolypCandidateDetector.h"
 #include "itkPolypCandidateRegions.h"
 #include "itkColonTestScenes.h"
 
 #include "gtest/gtest.h"
+#include "itkImageRegionIteratorWithIndex.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -216,6 +221,18 @@ TEST(LinesOfCurvatureCandidates, LumenBadInputs)
   p.IncludeTaggedFluid = true;
   p.TaggedFluidThreshold = -900.0; // below the air threshold
   EXPECT_THROW(loc::SegmentColonLumen(image, p), itk::ExceptionObject);
+  p = {};
+  p.BodyThreshold = -900.0; // below the air threshold
+  EXPECT_THROW(loc::SegmentColonLumen(image, p), itk::ExceptionObject);
+  p = {};
+  p.CutDepth = 0.0;
+  EXPECT_THROW(loc::SegmentColonLumen(image, p), itk::ExceptionObject);
+  p = {};
+  p.BodyGapRadius = std::nan("");
+  EXPECT_THROW(loc::SegmentColonLumen(image, p), itk::ExceptionObject);
+  p = {};
+  p.MinimumCutRadius = -1.0;
+  EXPECT_THROW(loc::SegmentColonLumen(image, p), itk::ExceptionObject);
 
   // No air at all: an empty mask, not an error.
   auto solid = ImageType::New();
@@ -225,6 +242,367 @@ TEST(LinesOfCurvatureCandidates, LumenBadInputs)
   const auto none = loc::SegmentColonLumen(solid);
   EXPECT_EQ(none.LumenVoxels, 0u);
   EXPECT_TRUE(none.Components.empty());
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Outside air by the body's outline: any face, any orientation, a catheter's open channel
+// ---------------------------------------------------------------------------------------------------
+
+namespace {
+/** The same scan on a permuted (and flipped) grid: new image axis a is old axis perm[a], reversed where
+ * flip[a]; the direction cosines and the origin follow, so every voxel keeps its physical position (an exact
+ * coronal or sagittal reslice of an axial scan). */
+template <typename TImage>
+typename TImage::Pointer
+Reslice(const TImage * in, const std::array<unsigned int, 3> & perm, const std::array<bool, 3> & flip)
+{
+  const auto                     size = in->GetLargestPossibleRegion().GetSize();
+  typename TImage::SizeType      newSize;
+  typename TImage::SpacingType   spacing;
+  typename TImage::DirectionType direction;
+  typename TImage::IndexType     first;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    newSize[a] = size[perm[a]];
+    spacing[a] = in->GetSpacing()[perm[a]];
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      direction(r, a) = in->GetDirection()(r, perm[a]) * (flip[a] ? -1.0 : 1.0);
+    }
+    first[perm[a]] = flip[a] ? static_cast<long>(size[perm[a]]) - 1 : 0;
+  }
+  typename TImage::PointType origin;
+  in->TransformIndexToPhysicalPoint(first, origin);
+  auto out = TImage::New();
+  out->SetRegions(typename TImage::RegionType(newSize));
+  out->SetSpacing(spacing);
+  out->SetDirection(direction);
+  out->SetOrigin(origin);
+  out->Allocate();
+  for (itk::ImageRegionIteratorWithIndex<TImage> it(out, out->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    typename TImage::IndexType from;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      from[perm[a]] = flip[a] ? static_cast<long>(size[perm[a]]) - 1 - it.GetIndex()[a] : it.GetIndex()[a];
+    }
+    it.Set(in->GetPixel(from));
+  }
+  return out;
+}
+
+/** Coronal (rows left to right, columns head to feet, slices front to back) and sagittal (rows front to
+ * back, columns head to feet, slices right to left) reslices of an axial LPS scan. */
+const std::array<unsigned int, 3> CoronalAxes{ { 0, 2, 1 } }, SagittalAxes{ { 1, 2, 0 } };
+const std::array<bool, 3>         HeadToFeet{ { false, true, false } };
+
+unsigned int
+CountKept(const loc::LumenSegmentationResult & r, loc::LumenComponentDecision d = loc::LumenComponentDecision::Kept)
+{
+  return static_cast<unsigned int>(std::count_if(
+    r.Components.begin(), r.Components.end(), [d](const loc::LumenComponent & c) { return c.Decision == d; }));
+}
+
+/** Lumen voxels of `mask` at the physical points of the lumen voxels of `reference` (a resliced grid of the
+ * same scan): equal to reference's count when the two masks are the same in physical space. */
+unsigned long
+SamePhysicalVoxels(const loc::LumenMaskImageType * reference, const loc::LumenMaskImageType * mask)
+{
+  unsigned long same = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<loc::LumenMaskImageType> it(reference,
+                                                                          reference->GetLargestPossibleRegion());
+       !it.IsAtEnd();
+       ++it)
+  {
+    if (it.Get() == 0)
+    {
+      continue;
+    }
+    loc::LumenMaskImageType::PointType p;
+    reference->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+    loc::LumenMaskImageType::IndexType index;
+    if (mask->TransformPhysicalPointToIndex(p, index) && mask->GetPixel(index) != 0)
+    {
+      ++same;
+    }
+  }
+  return same;
+}
+
+/** A scene of signed distances (positive in air): a colon segment along z through (-40, 0) of radius 20 mm,
+ * cut by the first slice and ending in a rounded cap at z = 30 mm; a lung (a ball of 60 mm) at the top,
+ * cut by the last slice; a cylindrical body of radius 100 mm with outside air around it. */
+double
+LungsAndCutColon(const Point3 & p)
+{
+  const double colon = 20.0 - std::hypot(p[0] + 40.0, p[1], std::max(0.0, p[2] - 30.0));
+  const double lung = 60.0 - std::hypot(p[0] - 35.0, p[1], p[2] - 85.0);
+  const double outside = std::hypot(p[0], p[1]) - 100.0;
+  return std::max({ colon, lung, outside });
+}
+
+/** The field of view cuts the body on three sides: tissue everywhere but the colon (radius 18 mm along z
+ * through (0, 8)) and outside air in front of the body (y < -40 mm), which meets one in-plane face. */
+double
+OutsideAirOnOneSide(const Point3 & p)
+{
+  return std::max(18.0 - std::hypot(p[0], p[1] - 8.0), -40.0 - p[1]);
+}
+
+ImageType::Pointer
+RenderScene(double (*phi)(const Point3 &), const Grid & grid, std::uint64_t seed)
+{
+  Shape s;
+  s.Phi = phi;
+  s.TruthAt = [](const Point3 &) { return Truth{}; };
+  return Render(s, grid, 0.8, -1000.0, 40.0, 20.0, seed);
+}
+} // namespace
+
+TEST(LinesOfCurvatureCandidates, LumenKeepsAColonCutByTheFirstSliceAndDropsLungsAtTheTopInAnyOrientation)
+{
+  Grid       grid = CentredGrid(240.0, 200.0, { { 1.5, 1.5, 2.0 } });
+  const auto axial = RenderScene(LungsAndCutColon, grid, 3);
+  const auto reference = loc::SegmentColonLumen(axial);
+  std::cout << loc::DescribeLumenSegmentation(reference);
+  EXPECT_EQ(CountKept(reference), 1u);
+  EXPECT_EQ(CountKept(reference, loc::LumenComponentDecision::TooThick), 1u) << "the lung";
+  EXPECT_EQ(CountKept(reference, loc::LumenComponentDecision::OutsideAir), 1u);
+  EXPECT_TRUE(reference.Cuts.empty());
+  EXPECT_EQ(MaskAt(reference.Mask, { { -40.0, 0.0, -99.0 } }), 1) << "the colon at the first slice";
+  EXPECT_EQ(MaskAt(reference.Mask, { { -40.0, 0.0, 40.0 } }), 1) << "the colon's cap";
+  EXPECT_EQ(MaskAt(reference.Mask, { { 35.0, 0.0, 99.0 } }), 0) << "the lung at the last slice";
+  EXPECT_EQ(MaskAt(reference.Mask, { { 115.0, 115.0, 0.0 } }), 0) << "outside air";
+  // The colon's air: a cylinder of 130 mm (from the first slice at z = -100) plus a half ball, to the -800 HU
+  // level of the erf edge.
+  const double r = 20.0 - 0.6145 * std::sqrt(2.0) * 0.8;
+  const double expected = (M_PI * r * r * 130.0 + 2.0 / 3.0 * M_PI * r * r * r) / (1.5 * 1.5 * 2.0);
+  EXPECT_NEAR(static_cast<double>(reference.LumenVoxels), expected, 0.03 * expected);
+
+  // The same scan as exact coronal and sagittal reslices: the same mask in physical space.
+  for (const auto & axes : { CoronalAxes, SagittalAxes })
+  {
+    const auto resliced = loc::SegmentColonLumen(Reslice<ImageType>(axial, axes, HeadToFeet));
+    EXPECT_EQ(resliced.LumenVoxels, reference.LumenVoxels);
+    EXPECT_EQ(SamePhysicalVoxels(reference.Mask, resliced.Mask), reference.LumenVoxels);
+    EXPECT_EQ(CountKept(resliced, loc::LumenComponentDecision::TooThick), 1u);
+  }
+  // Tilted by 15 degrees about the left-right axis (an oblique acquisition): the same decisions, the colon
+  // within a few per cent.
+  const double c = std::cos(M_PI / 12.0), s = std::sin(M_PI / 12.0);
+  grid.Direction = { { 1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c } };
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    grid.Origin[a] = 0.0;
+    for (unsigned int b = 0; b < 3; ++b)
+    {
+      grid.Origin[a] -= grid.Direction[3 * a + b] * 0.5 * (grid.Size[b] - 1) * grid.Spacing[b];
+    }
+  }
+  const auto tilted = loc::SegmentColonLumen(RenderScene(LungsAndCutColon, grid, 3));
+  EXPECT_EQ(CountKept(tilted), 1u);
+  EXPECT_EQ(CountKept(tilted, loc::LumenComponentDecision::TooThick), 1u);
+  EXPECT_EQ(MaskAt(tilted.Mask, { { -40.0, 0.0, 0.0 } }), 1);
+  EXPECT_EQ(MaskAt(tilted.Mask, { { 35.0, 0.0, 85.0 } }), 0);
+}
+
+TEST(LinesOfCurvatureCandidates, LumenDropsOutsideAirThatMeetsOneFaceOnly)
+{
+  const Grid grid = CentredGrid(150.0, 80.0, { { 1.2, 1.2, 2.0 } });
+  const auto axial = RenderScene(OutsideAirOnOneSide, grid, 4);
+  const auto reference = loc::SegmentColonLumen(axial);
+  std::cout << loc::DescribeLumenSegmentation(reference);
+  EXPECT_EQ(CountKept(reference), 1u);
+  EXPECT_EQ(CountKept(reference, loc::LumenComponentDecision::OutsideAir), 1u);
+  EXPECT_EQ(MaskAt(reference.Mask, { { 0.0, 8.0, 0.0 } }), 1) << "the colon";
+  EXPECT_EQ(MaskAt(reference.Mask, { { 0.0, -60.0, 0.0 } }), 0) << "outside air in front";
+  const auto coronal = loc::SegmentColonLumen(Reslice<ImageType>(axial, CoronalAxes, HeadToFeet));
+  EXPECT_EQ(coronal.LumenVoxels, reference.LumenVoxels);
+  EXPECT_EQ(SamePhysicalVoxels(reference.Mask, coronal.Mask), reference.LumenVoxels);
+}
+
+namespace {
+/** A small randomized scan (axial, supine, head first; 0.9 x 0.9 x 2.5 mm voxels, the smallest body, a
+ * field of view that holds it, a short segment) with a rectal catheter whose channel is open or closed. */
+loc::ColonPhantomConditions
+SmallScanWithCatheter(std::uint64_t seed, bool open)
+{
+  auto c = loc::DrawPhantomConditions(seed, "standard");
+  c.Plane = loc::PhantomPlane::Axial;
+  c.Prone = false;
+  c.FeetFirst = false;
+  c.Spacing = { { 0.9, 0.9, 2.5 } };
+  c.SliceThickness = 2.5;
+  c.SegmentLength = 80.0;
+  c.BodySemiAxisX = 125.0;
+  c.BodySemiAxisY = 100.0;
+  c.FieldOfView = { { 137.0, 112.0 } };
+  const double halfZ = 0.5 * c.SegmentLength + c.LumenRadius + c.LumenRadiusAmplitude + c.WallThickness + 22.0;
+  c.Size = { { static_cast<unsigned>(std::ceil(2.0 * 137.0 / 0.9)),
+               static_cast<unsigned>(std::ceil(2.0 * 112.0 / 0.9)),
+               static_cast<unsigned>(std::ceil(2.0 * halfZ / 2.5)) } };
+  c.RectalTube = true;
+  c.RectalTubeOpen = open;
+  return c;
+}
+
+struct PhantomScan
+{
+  ImageType::Pointer                 Image;
+  std::vector<loc::PhantomPolyp>     Polyps;
+  std::vector<std::array<double, 3>> TubePath;
+  double                             TubeDiameter{ 0.0 };
+};
+
+PhantomScan
+MakeScan(const loc::ColonPhantomConditions & c)
+{
+  auto source = itk::ColonPhantomImageSource<ImageType>::New();
+  source->SetConditions(c);
+  source->Update();
+  PhantomScan scan;
+  scan.Image = source->GetOutput();
+  scan.Polyps = source->GetModel().GetPolyps();
+  for (const auto & m : source->GetModel().GetMimics())
+  {
+    if (m.Kind == loc::MimicKind::RectalTube)
+    {
+      scan.TubePath = m.Path;
+      scan.TubeDiameter = m.Diameter;
+    }
+  }
+  return scan;
+}
+
+/** For each polyp of at least 6 mm, the index of the nearest candidate within its diameter of its centre
+ * (-1: missed). */
+std::vector<int>
+MatchPolyps(const std::vector<loc::PhantomPolyp> & polyps, const std::vector<loc::PolypCandidate> & candidates)
+{
+  std::vector<int> match;
+  for (const auto & polyp : polyps)
+  {
+    if (polyp.Diameter < 6.0)
+    {
+      continue;
+    }
+    int best = -1;
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+    {
+      const double d = Distance(candidates[c].Center, { { polyp.Centre[0], polyp.Centre[1], polyp.Centre[2] } });
+      if (d <= polyp.Diameter && (best < 0 || d < Distance(candidates[best].Center,
+                                                           { { polyp.Centre[0], polyp.Centre[1], polyp.Centre[2] } })))
+      {
+        best = static_cast<int>(c);
+      }
+    }
+    match.push_back(best);
+  }
+  return match;
+}
+
+double
+DistanceToPath(const std::array<double, 3> & p, const std::vector<std::array<double, 3>> & path)
+{
+  double best = 1e300;
+  for (std::size_t n = 0; n + 1 < path.size(); ++n)
+  {
+    double ab[3], ap[3], t = 0.0, l2 = 0.0;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      ab[a] = path[n + 1][a] - path[n][a];
+      ap[a] = p[a] - path[n][a];
+      t += ab[a] * ap[a];
+      l2 += ab[a] * ab[a];
+    }
+    t = l2 > 0.0 ? std::clamp(t / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(ap[0] - t * ab[0], ap[1] - t * ab[1], ap[2] - t * ab[2]));
+  }
+  return best;
+}
+
+/** Each polyp found in `reference` is found in `other`, by a candidate within 1 mm of the reference's. */
+void
+ExpectSamePolypsFound(const std::vector<loc::PolypCandidate> & reference,
+                      const std::vector<int> &                 referenceMatch,
+                      const std::vector<loc::PolypCandidate> & other,
+                      const std::vector<int> &                 otherMatch,
+                      const char *                             what)
+{
+  ASSERT_EQ(referenceMatch.size(), otherMatch.size());
+  for (std::size_t n = 0; n < referenceMatch.size(); ++n)
+  {
+    EXPECT_EQ(referenceMatch[n] >= 0, otherMatch[n] >= 0) << what << ": polyp " << n;
+    if (referenceMatch[n] >= 0 && otherMatch[n] >= 0)
+    {
+      const auto & a = reference[referenceMatch[n]].Center;
+      const auto & b = other[otherMatch[n]].Center;
+      EXPECT_LE(Distance(a, { { b[0], b[1], b[2] } }), 1.0) << what << ": polyp " << n;
+    }
+  }
+}
+} // namespace
+
+TEST(LinesOfCurvatureCandidates, CathetersOpenChannelIsCutAndTheSamePolypsAreFoundInAnyOrientation)
+{
+  const std::uint64_t seed = 22; // a catheter whose channel leaves the body into the outside air
+  const PhantomScan   open = MakeScan(SmallScanWithCatheter(seed, true));
+  const PhantomScan   closed = MakeScan(SmallScanWithCatheter(seed, false));
+  ASSERT_EQ(open.Polyps.size(), closed.Polyps.size());
+  for (std::size_t n = 0; n < open.Polyps.size(); ++n)
+  {
+    ASSERT_EQ(open.Polyps[n].Centre, closed.Polyps[n].Centre) << "the same scan but for the channel";
+  }
+
+  const auto openLumen = loc::SegmentColonLumen(open.Image);
+  const auto closedLumen = loc::SegmentColonLumen(closed.Image);
+  std::cout << "open channel:\n" << loc::DescribeLumenSegmentation(openLumen);
+  std::cout << "closed channel:\n" << loc::DescribeLumenSegmentation(closedLumen);
+  EXPECT_TRUE(closedLumen.Cuts.empty());
+  ASSERT_EQ(openLumen.Cuts.size(), 1u) << "the channel to the outside air is cut";
+  const loc::LumenCut & cut = openLumen.Cuts.front();
+  EXPECT_GT(cut.AreaMM2, 0.0);
+  EXPECT_LT(cut.AreaMM2, M_PI * std::pow(0.5 * open.TubeDiameter, 2)) << "a cross-section of the channel";
+  EXPECT_LE(DistanceToPath(cut.Centre, open.TubePath), 0.5 * open.TubeDiameter) << "on the catheter's axis";
+  // Under the skin (the body is the ellipse of 125 x 100 mm): inside it, within 20 mm of the outline.
+  const double e = std::hypot(cut.Centre[0] / 125.0, cut.Centre[1] / 100.0);
+  EXPECT_LT(e, 1.0);
+  EXPECT_GT(e, 1.0 - 20.0 / 100.0);
+  EXPECT_EQ(openLumen.Components[cut.Component - 1].Decision, loc::LumenComponentDecision::Kept);
+  EXPECT_EQ(openLumen.Components[cut.Component - 1].CutFrom, cut.CutFrom);
+  EXPECT_NE(loc::DescribeLumenSegmentation(openLumen).find("cut: component"), std::string::npos);
+  // The lumen is the same but for the channel: within 2 %.
+  EXPECT_NEAR(static_cast<double>(openLumen.LumenVoxels),
+              static_cast<double>(closedLumen.LumenVoxels),
+              0.02 * static_cast<double>(closedLumen.LumenVoxels));
+
+  const auto detect = [](const ImageType * image, const loc::LumenSegmentationResult & lumen) {
+    auto detector = DetectorType::New();
+    detector->SetInput(image);
+    detector->SetLumenMask(lumen.Mask);
+    detector->Update();
+    return detector->GetCandidates();
+  };
+  const auto openCandidates = detect(open.Image, openLumen);
+  const auto closedCandidates = detect(closed.Image, closedLumen);
+  const auto openMatch = MatchPolyps(open.Polyps, openCandidates);
+  const auto closedMatch = MatchPolyps(closed.Polyps, closedCandidates);
+  EXPECT_GE(std::count_if(closedMatch.begin(), closedMatch.end(), [](int m) { return m >= 0; }), 3);
+  ExpectSamePolypsFound(closedCandidates, closedMatch, openCandidates, openMatch, "open channel");
+
+  // The open scan as exact coronal and sagittal reslices: the same lumen, cut and polyps.
+  for (const auto & axes : { CoronalAxes, SagittalAxes })
+  {
+    const auto image = Reslice<ImageType>(open.Image, axes, HeadToFeet);
+    const auto lumen = loc::SegmentColonLumen(image);
+    EXPECT_EQ(lumen.LumenVoxels, openLumen.LumenVoxels);
+    EXPECT_EQ(SamePhysicalVoxels(openLumen.Mask, lumen.Mask), openLumen.LumenVoxels);
+    ASSERT_EQ(lumen.Cuts.size(), 1u);
+    EXPECT_LE(Distance(lumen.Cuts.front().Centre, { { cut.Centre[0], cut.Centre[1], cut.Centre[2] } }), 1e-6);
+    EXPECT_NEAR(lumen.Cuts.front().AreaMM2, cut.AreaMM2, 1e-9);
+    const auto candidates = detect(image, lumen);
+    ExpectSamePolypsFound(openCandidates, openMatch, candidates, MatchPolyps(open.Polyps, candidates), "resliced");
+  }
 }
 
 // ---------------------------------------------------------------------------------------------------

@@ -373,6 +373,23 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   input.Set("dense_voxels", Number(static_cast<double>(result.Input.DenseVoxels)));
   input.Set("candidates_dropped_on_dense_material", Number(static_cast<double>(result.DenseCandidatesDropped)));
   summary.Set("input", input);
+  // Where the lumen was cut from air that reaches outside the body (a rectal catheter's open channel).
+  JsonValue lumen = JsonValue::MakeObject();
+  JsonValue cuts = JsonValue::MakeArray();
+  for (const auto & cut : result.Lumen.Cuts)
+  {
+    JsonValue c = JsonValue::MakeObject();
+    JsonValue centre = JsonValue::MakeArray();
+    for (const double x : cut.Centre)
+    {
+      centre.Append(Number(x));
+    }
+    c.Set("centre_mm", centre);
+    c.Set("area_mm2", Number(cut.AreaMM2));
+    cuts.Append(c);
+  }
+  lumen.Set("channel_cuts", cuts);
+  summary.Set("lumen", lumen);
   JsonValue seconds = JsonValue::MakeObject();
   seconds.Set("lumen", Number(result.Timings.Lumen));
   seconds.Set("candidates", Number(result.Timings.Candidates));

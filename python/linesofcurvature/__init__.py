@@ -409,7 +409,9 @@ def detect(
 
     Returns a dict: ``marks`` (list of ``id``, ``position`` (x, y, z) mm, ``diameter_mm``, ``score``),
     ``candidates`` (``id``, ``position``, ``voxels``, ``volume_mm3``, ``extent_mm``, ``features`` dict,
-    ``score``, ``mark``, and with ``streamlines=True`` their lines), ``lumen_voxels``, ``seconds`` per stage,
+    ``score``, ``mark``, and with ``streamlines=True`` their lines), ``lumen_voxels``, ``lumen_channel_cuts``
+    (where the lumen was cut from air reaching outside the body, a rectal catheter's open channel: ``centre_mm``
+    (x, y, z), ``area_mm2``), ``seconds`` per stage,
     the DICOM ``patient_id``, ``study_instance_uid``, ``series_instance_uid``, ``scoring``, ``source``."""
     t = float("nan") if threshold is None else float(threshold)
     model_text = ""

@@ -88,6 +88,7 @@ class PhantomAndDetect(unittest.TestCase):
         with open(os.path.join(cli_out, "marks.json")) as f:
             cli = json.load(f)
         self.assertGreater(len(result["marks"]), 0)
+        self.assertEqual(result["lumen_channel_cuts"], [])  # no catheter channel in the fixed phantom
         self.assertEqual(len(result["marks"]), len(cli["marks"]))
         for mine, theirs in zip(result["marks"], cli["marks"]):
             self.assertEqual(mine["id"], theirs["id"])

@@ -20,6 +20,8 @@ json detA1/marks.json "all(len(m['position']) == 3 and m['diameter_mm'] > 0 and 
 check "marks: position, diameter, score" $?
 json detA1/summary.json "d['counts']['candidates'] > 0 and d['seconds']['total'] > 0 and d['parameters']['sigma_mm'] == 2"
 check "summary.json: counts, seconds, parameters" $?
+json detA1/summary.json "d['lumen']['channel_cuts'] == []"
+check "summary.json: no channel cut in the fixed phantom" $?
 head -1 detA1/candidates.csv | grep -q '^id,x,y,z,voxels,winding_angle,'; check "candidates.csv header" $?
 grep -q 'Name="candidate"' detA1/streamlines.vtp && grep -q 'Name="selected"' detA1/streamlines.vtp
 check "streamlines.vtp carries candidate and selection arrays" $?
