@@ -146,6 +146,9 @@ TEST(LinesOfCurvatureCandidates, LumenKeepsTheColonAndDropsOutsideAirLungsAndBub
         EXPECT_NEAR(
           c.VolumeMM3, 4.0 / 3.0 * M_PI * std::pow(5.0 + level, 3), 0.3 * 4.0 / 3.0 * M_PI * std::pow(5.0 + level, 3));
         break;
+      case loc::LumenComponentDecision::TooThin:
+        ADD_FAILURE() << "no air reaches outside the body in this scene, so nothing is cut";
+        break;
     }
   }
   EXPECT_EQ(kept, 1u);
