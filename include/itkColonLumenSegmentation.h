@@ -104,6 +104,8 @@ struct LumenComponent
   /** 0 for an air component as found; otherwise this is a part cut from the air component of that index
    * (1-based), which reached outside the body: its air deeper than CutDepth under the outline. */
   unsigned int CutFrom{ 0 };
+  /** Some of its air lies outside the body's outline (for an air component as found; false for a part). */
+  bool ReachesOutside{ false };
 };
 
 /** Where a kept part was cut from air that reaches outside the body: the cross-section between the part
@@ -170,6 +172,17 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
  * air that reaches the outside says so, and each cut has a line with its place and area. */
 LinesOfCurvature_EXPORT std::string
                         DescribeLumenSegmentation(const LumenSegmentationResult & result);
+
+/** Why no lumen was kept, on one line without a final full stop, for error messages.  It names the largest
+ * air component that lies inside the body's outline at least in part, and its fate: "the largest air
+ * component inside the body (1500.0 mm3) was dropped as too small (below 2000.0 mm3)"; for one that also
+ * reaches outside the outline, the fate of its largest part cut deeper than CutDepth ("... its largest part
+ * more than 8.0 mm inside (7324.0 mm3) was dropped as too thin (inscribed radius 7.5 mm, below 8.0 mm)").
+ * When every component lies outside the body, or there is no air at all, it says so.  `parameters` are
+ * those of the segmentation (their values are quoted).  For a result with a lumen it counts the components
+ * kept. */
+LinesOfCurvature_EXPORT std::string
+DescribeMissingLumen(const LumenSegmentationResult & result, const LumenSegmentationParameters & parameters = {});
 
 } // end namespace LinesOfCurvature
 } // end namespace itk

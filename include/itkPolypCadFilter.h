@@ -76,6 +76,15 @@ public:
     return m_CurrentStage;
   }
 
+  /** The lumen segmentation's decisions in the last update, one line each (DescribeLumenSegmentation): also
+   * after an update that failed for want of a lumen.  Empty before the lumen is segmented, and when the
+   * parameters give the candidates. */
+  const std::string &
+  GetLumenDecisions() const
+  {
+    return m_LumenDecisions;
+  }
+
   const ResultType &
   GetResult() const;
   ResultObjectType *
@@ -96,6 +105,7 @@ protected:
 private:
   ParametersType m_Parameters;
   std::string    m_CurrentStage;
+  std::string    m_LumenDecisions;
 };
 
 } // end namespace itk

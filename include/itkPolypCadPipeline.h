@@ -171,14 +171,21 @@ MarkDiameter(const PolypCadCandidate & candidate);
  * between stages and from worker threads (serialised) while candidates are processed. */
 using PolypCadProgress = std::function<void(const std::string & stage, double fraction)>;
 
+/** The lumen segmentation's result, handed over as soon as it is known: also when no lumen was found and the
+ * run is about to fail, so that a caller can log every decision (DescribeLumenSegmentation). */
+using PolypCadLumenReport = std::function<void(const LumenSegmentationResult & lumen)>;
+
 /** The whole CAD run on a CT volume (HU, LPS mm): lumen segmentation, candidate pre-detection by shape
  * index and curvedness, lines of curvature of both families on each candidate's patch (§4.2), features
  * (§5), score and mark.  Candidates are processed in parallel and results are identical whatever the
- * number of threads.  Throws itk::ExceptionObject with a one-line message when no colon lumen is found. */
+ * number of threads.  Throws itk::ExceptionObject with a one-line message when no colon lumen is found:
+ * "no colon lumen: " and its cause (DescribeMissingLumen); `lumenReport`, when given, has been called with
+ * the decisions before. */
 LinesOfCurvature_EXPORT PolypCadResult
-RunPolypCad(const Image<float, 3> *    image,
-            const PolypCadParameters & parameters,
-            const PolypCadProgress &   progress = {});
+RunPolypCad(const Image<float, 3> *     image,
+            const PolypCadParameters &  parameters,
+            const PolypCadProgress &    progress = {},
+            const PolypCadLumenReport & lumenReport = {});
 
 } // end namespace LinesOfCurvature
 } // end namespace itk

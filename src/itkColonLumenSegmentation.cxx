@@ -722,6 +722,7 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
     if (reach[c] & OutsideBody)
     {
       comp.Decision = LumenComponentDecision::OutsideAir;
+      comp.ReachesOutside = true;
       if ((reach[c] & DeepInside) && static_cast<double>(deepVoxels[c]) * voxelVolume >= p.MinimumComponentVolume)
       {
         reachesOut.push_back(c);
@@ -965,6 +966,104 @@ DescribeLumenSegmentation(const LumenSegmentationResult & result)
   return out.str();
 }
 
+namespace {
+/** The fate of one component as a clause: "dropped as too thick (inscribed radius 61.0 mm, above 50.0 mm:
+ * lungs or stomach)". */
+std::string
+DecisionClause(const LumenComponent & comp, const LumenSegmentationParameters & p)
+{
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  switch (comp.Decision)
+  {
+    case LumenComponentDecision::Kept:
+      out << "kept";
+      break;
+    case LumenComponentDecision::OutsideAir:
+      out << (comp.ReachesOutside ? "dropped as outside air (it reaches outside the body's outline)"
+                                  : "dropped as outside air (it touches the first or last transverse slice)");
+      break;
+    case LumenComponentDecision::TooSmall:
+      out << "dropped as too small (below " << p.MinimumComponentVolume << " mm3)";
+      break;
+    case LumenComponentDecision::TooThick:
+      out << "dropped as too thick (inscribed radius " << comp.InscribedRadiusMM << " mm, above "
+          << p.MaximumLumenRadius << " mm: lungs or stomach)";
+      break;
+    case LumenComponentDecision::TooThin:
+      out << "dropped as too thin (inscribed radius " << comp.InscribedRadiusMM << " mm, below " << p.MinimumCutRadius
+          << " mm)";
+      break;
+  }
+  return out.str();
+}
+} // namespace
+
+std::string
+DescribeMissingLumen(const LumenSegmentationResult & result, const LumenSegmentationParameters & p)
+{
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(1);
+  const auto & all = result.Components;
+  if (all.empty())
+  {
+    out << "no voxel lies below the air threshold (" << p.AirThreshold << " HU)";
+    return out.str();
+  }
+  const auto kept = std::count_if(
+    all.begin(), all.end(), [](const LumenComponent & c) { return c.Decision == LumenComponentDecision::Kept; });
+  if (kept > 0)
+  {
+    out << kept << " of " << all.size() << " air components kept, " << result.LumenVoxels << " lumen voxels";
+    return out.str();
+  }
+  // The components as found come first, largest first; the parts cut from them follow, by component and size.
+  const auto found = static_cast<std::size_t>(
+    std::count_if(all.begin(), all.end(), [](const LumenComponent & c) { return c.CutFrom == 0; }));
+  const auto largestPart = [&all](std::size_t c) {
+    return std::find_if(all.begin(), all.end(), [c](const LumenComponent & part) { return part.CutFrom == c + 1; });
+  };
+  // The largest component that lies inside the body, at least in part: air outside the body's outline with
+  // nothing of colon size deep inside says nothing about the colon.
+  std::size_t c = 0;
+  while (c < found && all[c].ReachesOutside && largestPart(c) == all.end())
+  {
+    ++c;
+  }
+  if (c == found)
+  {
+    if (found == 1)
+    {
+      out << "the only air component reaches outside the body's outline, with no part of colon size more than ";
+    }
+    else
+    {
+      out << "all " << found << " air components reach outside the body's outline, none with a part of colon size "
+          << "more than ";
+    }
+    out << p.CutDepth << " mm inside it";
+    return out.str();
+  }
+  const auto part = largestPart(c);
+  if (part != all.end())
+  {
+    out << "the largest air component reaching into the body (" << all[c].VolumeMM3
+        << " mm3) also reaches outside its outline; its largest part more than " << p.CutDepth << " mm inside ("
+        << part->VolumeMM3 << " mm3) was " << DecisionClause(*part, p);
+  }
+  else
+  {
+    out << "the largest air component inside the body (" << all[c].VolumeMM3 << " mm3) was "
+        << DecisionClause(all[c], p);
+  }
+  if (found > 1)
+  {
+    out << " (of " << found << " air components, none kept)";
+  }
+  return out.str();
+}
 
 } // end namespace LinesOfCurvature
 } // end namespace itk

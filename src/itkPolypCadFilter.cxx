@@ -72,12 +72,18 @@ void
 PolypCadFilter::GenerateData()
 {
   std::mutex progressMutex;
-  auto       result = LinesOfCurvature::RunPolypCad(
-    this->GetInput(), m_Parameters, [this, &progressMutex](const std::string & stage, double fraction) {
+  m_LumenDecisions.clear();
+  auto result = LinesOfCurvature::RunPolypCad(
+    this->GetInput(),
+    m_Parameters,
+    [this, &progressMutex](const std::string & stage, double fraction) {
       // Called from worker threads too: ITK's observers run one at a time.
       std::lock_guard<std::mutex> lock(progressMutex);
       m_CurrentStage = stage;
       this->UpdateProgress(static_cast<float>(fraction));
+    },
+    [this](const LinesOfCurvature::LumenSegmentationResult & lumen) {
+      m_LumenDecisions = LinesOfCurvature::DescribeLumenSegmentation(lumen);
     });
   this->GetResultOutput()->Set(std::make_shared<const ResultType>(std::move(result)));
 }

@@ -425,7 +425,10 @@ MarkDiameter(const PolypCadCandidate & c)
 }
 
 PolypCadResult
-RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters, const PolypCadProgress & progress)
+RunPolypCad(const Image<float, 3> *     image,
+            const PolypCadParameters &  parameters,
+            const PolypCadProgress &    progress,
+            const PolypCadLumenReport & lumenReport)
 {
   const auto     start = std::chrono::steady_clock::now();
   PolypCadResult result;
@@ -466,10 +469,13 @@ RunPolypCad(const Image<float, 3> * image, const PolypCadParameters & parameters
     auto t0 = std::chrono::steady_clock::now();
     result.Lumen = SegmentColonLumen(image, parameters.Lumen);
     result.Timings.Lumen = Since(t0);
+    if (lumenReport)
+    {
+      lumenReport(result.Lumen);
+    }
     if (result.Lumen.LumenVoxels == 0)
     {
-      itkGenericExceptionMacro(<< "no colon lumen found (no air body of colon size inside the body): "
-                               << DescribeLumenSegmentation(result.Lumen));
+      itkGenericExceptionMacro(<< "no colon lumen: " << DescribeMissingLumen(result.Lumen, parameters.Lumen));
     }
 
     // 2. Candidates.

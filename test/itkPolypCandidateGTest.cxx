@@ -209,6 +209,50 @@ TEST(LinesOfCurvatureCandidates, LumenIncludesTaggedFluidOnlyOnRequest)
   EXPECT_LT(static_cast<double>(fluid.FluidVoxels), 1.35 * poolVoxels);
 }
 
+TEST(LinesOfCurvatureCandidates, LumenNotFoundIsExplainedOnOneLine)
+{
+  TubeScene scene;
+  scene.TubeAxis = { { -70.0, 0.0, 0.0 } };
+  scene.TubeRadius = 20.0;
+  scene.BodyRadius = 120.0;
+  scene.AirBodies = { { { { 45.0, 0.0, 0.0 } }, 60.0 } }; // a lung
+  const auto image = scene.Render(CentredGrid(256.0, 160.0, { { 2.0, 2.0, 2.0 } }));
+  const auto oneLine = [](const std::string & s) { return !s.empty() && s.find('\n') == std::string::npos; };
+
+  loc::LumenSegmentationParameters p;
+  const auto                       found = loc::SegmentColonLumen(image, p);
+  ASSERT_GT(found.LumenVoxels, 0u);
+  EXPECT_NE(loc::DescribeMissingLumen(found, p).find("1 of 3 air components kept"), std::string::npos)
+    << loc::DescribeMissingLumen(found, p);
+
+  // Everything too small: the lung, the largest air inside the body, is named (the outside air is not).
+  p.MinimumComponentVolume = 1.0e7;
+  const auto small = loc::SegmentColonLumen(image, p);
+  ASSERT_EQ(small.LumenVoxels, 0u);
+  const std::string tooSmall = loc::DescribeMissingLumen(small, p);
+  std::cout << tooSmall << std::endl;
+  EXPECT_TRUE(oneLine(tooSmall));
+  EXPECT_EQ(tooSmall.find("the largest air component inside the body ("), 0u) << tooSmall;
+  EXPECT_NE(tooSmall.find("was dropped as too small (below 10000000.0 mm3) (of 3 air components, none kept)"),
+            std::string::npos)
+    << tooSmall;
+
+  // Everything too thick: the lung's inscribed radius and the limit are quoted.
+  p = {};
+  p.MaximumLumenRadius = 10.0;
+  const auto thick = loc::SegmentColonLumen(image, p);
+  ASSERT_EQ(thick.LumenVoxels, 0u);
+  const std::string tooThick = loc::DescribeMissingLumen(thick, p);
+  std::cout << tooThick << std::endl;
+  EXPECT_TRUE(oneLine(tooThick));
+  EXPECT_NE(tooThick.find("was dropped as too thick (inscribed radius "), std::string::npos) << tooThick;
+  EXPECT_NE(tooThick.find("mm, above 10.0 mm: lungs or stomach)"), std::string::npos) << tooThick;
+
+  // No air at all.
+  const std::string noAir = loc::DescribeMissingLumen(loc::LumenSegmentationResult{}, p);
+  EXPECT_EQ(noAir, "no voxel lies below the air threshold (-800.0 HU)");
+}
+
 TEST(LinesOfCurvatureCandidates, LumenBadInputs)
 {
   EXPECT_THROW(loc::SegmentColonLumen(nullptr), itk::ExceptionObject);
@@ -574,6 +618,19 @@ TEST(LinesOfCurvatureCandidates, CathetersOpenChannelIsCutAndTheSamePolypsAreFou
   EXPECT_EQ(openLumen.Components[cut.Component - 1].Decision, loc::LumenComponentDecision::Kept);
   EXPECT_EQ(openLumen.Components[cut.Component - 1].CutFrom, cut.CutFrom);
   EXPECT_NE(loc::DescribeLumenSegmentation(openLumen).find("cut: component"), std::string::npos);
+  // A colon part required to be wider than the colon is: the cause names the cut part and its radius.
+  loc::LumenSegmentationParameters wide;
+  wide.MinimumCutRadius = 30.0;
+  const auto        lost = loc::SegmentColonLumen(open.Image, wide);
+  const std::string why = loc::DescribeMissingLumen(lost, wide);
+  std::cout << why << std::endl;
+  EXPECT_EQ(lost.LumenVoxels, 0u);
+  EXPECT_TRUE(lost.Cuts.empty());
+  EXPECT_EQ(why.find('\n'), std::string::npos);
+  EXPECT_NE(why.find("also reaches outside its outline; its largest part more than 8.0 mm inside ("), std::string::npos)
+    << why;
+  EXPECT_NE(why.find("was dropped as too thin (inscribed radius "), std::string::npos) << why;
+  EXPECT_NE(why.find(" mm, below 30.0 mm)"), std::string::npos) << why;
   // The lumen is the same but for the channel: within 2 %.
   EXPECT_NEAR(static_cast<double>(openLumen.LumenVoxels),
               static_cast<double>(closedLumen.LumenVoxels),
