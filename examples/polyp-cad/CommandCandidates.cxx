@@ -108,9 +108,8 @@ RunCandidates(const std::vector<std::string> & arguments)
   }
   if (lumen.LumenVoxels == 0)
   {
-    std::cerr << "polyp-cad candidates: warning: no colon lumen found (no air body inside the image that is not "
-                 "outside air, too small or too thick); no candidates"
-              << std::endl;
+    std::cerr << "polyp-cad candidates: warning: no colon lumen: " << DescribeMissingLumen(lumen, lumenParameters)
+              << "; no candidates" << std::endl;
   }
   const auto segmented = std::chrono::steady_clock::now();
 

@@ -252,9 +252,26 @@ RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::str
   });
   observer->SetClientData(&bar);
   cad->AddObserver(itk::ProgressEvent(), observer);
-  cad->Update();
+  try
+  {
+    cad->Update();
+  }
+  catch (const itk::ExceptionObject &)
+  {
+    // The error itself is one line; the decisions that led to it (no lumen, say) follow on request.
+    bar.Finish();
+    if (settings.Verbose)
+    {
+      std::cerr << cad->GetLumenDecisions();
+    }
+    throw;
+  }
   PolypCadResult result = cad->GetResult();
   bar.Finish();
+  if (settings.Verbose)
+  {
+    std::cerr << cad->GetLumenDecisions();
+  }
   return result;
 }
 
@@ -424,6 +441,7 @@ RunDetect(const std::vector<std::string> & arguments)
                 "CANDIDATES.csv",
                 "take the candidates of an earlier run's candidates.csv (same scan) instead of segmenting the lumen "
                 "and pre-detecting: the lines, features and scores are computed again");
+  cli.AddFlag("verbose", "report the lumen segmentation's decisions on standard error (also when no lumen is found)");
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -432,6 +450,7 @@ RunDetect(const std::vector<std::string> & arguments)
   const std::string outDir = cli.Require("out");
   CheckOutputs(cli, {}, "out"); // fails early: before the model and the volume are read
   DetectSettings settings = ReadDetectOptions(cli);
+  settings.Verbose = cli.Has("verbose");
   if (cli.Has("candidates-from"))
   {
     settings.Parameters.UseGivenCandidates = true;

@@ -35,6 +35,7 @@ struct DetectSettings
   std::string                            ModelSource;
   std::string                            OperatingPoint; ///< as applied: "fp=N" or "threshold=T"
   bool                                   Quiet{ false };
+  bool                                   Verbose{ false };  ///< the lumen's decisions on standard error
   std::string                            Render{ "marks" }; ///< --render: none, marks or all
 };
 

@@ -44,7 +44,8 @@ check "strict settings: fewer candidates" "$([ "$(wc -l < strict.csv)" -lt "$(wc
 expect_error "no air" 1 "no air in the volume" "$cad" candidates --image flat.nrrd --out none.csv
 "$make" torus torus.nrrd
 "$cad" candidates --image torus.nrrd --out none.csv 2> err.txt; check "no lumen: exit 0" $?
-check "no lumen: warning" "$(grep -q 'no colon lumen' err.txt; echo $?)"
+check "no lumen: a one-line warning naming the cause" \
+  "$([ "$(grep -c 'no colon lumen: .* was dropped as .*; no candidates$' err.txt)" -eq 1 ]; echo $?)"
 check "no lumen: header only" "$([ "$(wc -l < none.csv)" -eq 1 ]; echo $?)"
 
 expect_error "no --out" 2 "missing required option --out" "$cad" candidates --image ph/volume.nrrd

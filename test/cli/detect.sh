@@ -35,7 +35,12 @@ expect_error "unreadable series" 1 "no such file" "$cad" detect --dicom nothere 
 check "no output folder after a failed read" "$([ ! -e bad1 ] && ! ls -a | grep -q '\.bad1\.tmp'; echo $?)"
 "$make" flat flat.nrrd && "$make" torus torus.nrrd
 expect_error "no air" 1 "no air in the volume" "$cad" detect --image flat.nrrd --out bad2 --quiet
-expect_error "no colon" 1 "no colon lumen" "$cad" detect --image torus.nrrd --out bad2 --quiet
+expect_error "no colon: one line naming the cause" 1 "no colon lumen: .* was dropped as " "$cad" detect \
+  --image torus.nrrd --out bad2 --quiet
+"$cad" detect --image torus.nrrd --out bad2 --quiet --verbose 2> err.txt
+check "no colon, --verbose: the lumen's decisions, then the one-line error" \
+  "$(grep -q '^air component 1: ' err.txt && grep -q '^lumen: 0 voxels' err.txt && \
+     [ "$(grep -c 'error' err.txt)" -eq 1 ] && tail -1 err.txt | grep -q 'error: no colon lumen: '; echo $?)"
 check "no output folder when no colon is found" "$([ ! -e bad2 ]; echo $?)"
 cp -r detA1 keep && echo marker > keep/marker
 expect_error "failed rerun keeps the old folder" 1 "no colon lumen" "$cad" detect --image torus.nrrd --out keep --quiet --force
