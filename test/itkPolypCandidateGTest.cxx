@@ -22,6 +22,7 @@
 
 #include "gtest/gtest.h"
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkMultiThreaderBase.h"
 
 #include <algorithm>
 #include <cmath>
@@ -649,6 +650,20 @@ TEST(LinesOfCurvatureCandidates, CathetersOpenChannelIsCutAndTheSamePolypsAreFou
   const auto closedMatch = MatchPolyps(closed.Polyps, closedCandidates);
   EXPECT_GE(std::count_if(closedMatch.begin(), closedMatch.end(), [](int m) { return m >= 0; }), 3);
   ExpectSamePolypsFound(closedCandidates, closedMatch, openCandidates, openMatch, "open channel");
+
+  // The same mask, decisions and cut for any number of ITK threads.
+  const auto threads = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  for (const unsigned int n : { 1u, 5u })
+  {
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(n);
+    const auto again = loc::SegmentColonLumen(open.Image);
+    EXPECT_EQ(loc::DescribeLumenSegmentation(again), loc::DescribeLumenSegmentation(openLumen)) << n << " threads";
+    EXPECT_TRUE(std::equal(again.Mask->GetBufferPointer(),
+                           again.Mask->GetBufferPointer() + again.Mask->GetBufferedRegion().GetNumberOfPixels(),
+                           openLumen.Mask->GetBufferPointer()))
+      << n << " threads";
+  }
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
 
   // The open scan as exact coronal and sagittal reslices: the same lumen, cut and polyps.
   for (const auto & axes : { CoronalAxes, SagittalAxes })
