@@ -193,6 +193,11 @@ class BadInput(unittest.TestCase):
             loc.read_volume(empty)
         self.expect(RuntimeError, "no air in the volume", loc.detect, np.full((40, 40, 40), 40.0))
         self.expect(RuntimeError, "too thin to analyse", loc.detect, np.full((3, 40, 40), -1000.0))
+        # Tissue with one gas bubble of about 0.5 mL: no lumen, and the cause on one line.
+        z, y, x = np.mgrid[:48, :48, :48]
+        bubble = np.where((x - 24) ** 2 + (y - 24) ** 2 + (z - 24) ** 2 <= 25, -1000.0, 40.0)
+        self.expect(RuntimeError, "no colon lumen: the largest air component inside the body (", loc.detect, bubble)
+        self.expect(RuntimeError, "mm3) was dropped as too small (below 2000.0 mm3)", loc.detect, bubble)
         self.expect(RuntimeError, "too small", loc.phantom, size=(64, 64, 64), spacing=(1, 1, 1))
         with open(os.path.join(self.dir, "model.json"), "w") as f:
             f.write("{ not json")
