@@ -760,8 +760,8 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
       roi.SetIndex(a, lo[a]);
       roi.SetSize(a, static_cast<SizeValueType>(hi[a] - lo[a] + 1));
     }
-    // The part mask, its labels and their relabelled copy.
-    CheckMemoryBudget(static_cast<double>(roi.GetNumberOfPixels()) * (1.0 + 4.0 + 4.0),
+    // The part mask and its labels (relabelled in place).
+    CheckMemoryBudget(static_cast<double>(roi.GetNumberOfPixels()) * (1.0 + 4.0),
                       "lumen segmentation (cutting air that reaches outside the body)");
     auto deep = LumenMaskImageType::New();
     deep->SetRegions(roi);
@@ -788,6 +788,7 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
     auto relabel = RelabelType::New();
     relabel->SetInput(components->GetOutput());
     relabel->SetSortByObjectSize(true);
+    relabel->InPlaceOn();
     relabel->Update();
     const auto &         partSizes = relabel->GetSizeOfObjectsInPixels();
     const unsigned int * q = relabel->GetOutput()->GetBufferPointer();
