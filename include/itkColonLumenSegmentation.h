@@ -109,12 +109,13 @@ struct LumenComponent
 };
 
 /** Where a kept part was cut from air that reaches outside the body: the cross-section between the part
- * and the rest of its air component (about CutDepth under the body's outline).  A rectal catheter's open
- * channel gives one of 5-40 mm^2. */
+ * and the rest of its air component (about CutDepth under the body's outline).  The area is that of the
+ * voxel faces between the two, so a channel running obliquely through the grid gives more than its
+ * cross-section: a rectal catheter's open channel gives 2-70 mm^2. */
 struct LumenCut
 {
   std::array<double, 3> Centre{ { 0.0, 0.0, 0.0 } }; ///< centroid of the cross-section, physical (LPS) mm
-  double                AreaMM2{ 0.0 };              ///< area of the cross-section, mm^2
+  double                AreaMM2{ 0.0 };              ///< area of the faces on the cut, mm^2
   unsigned int          Component{ 0 };              ///< the kept part (1-based index into Components)
   unsigned int          CutFrom{ 0 };                ///< the air component it was cut from (1-based)
 };
