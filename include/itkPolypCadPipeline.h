@@ -122,6 +122,17 @@ LinesOfCurvature_EXPORT std::map<std::string, double>
 LinesOfCurvature_EXPORT const std::vector<std::string> &
                               CandidateFeatureNames();
 
+/** Whether `term` is a term a scoring model may use: a feature CandidateFeatureValues names, or the square of one
+ * written "NAME^2".  A square lets a linear score fall off on both sides of a feature's typical polyp value (the
+ * interior contrast of a polyp lies between that of untagged and of tagged stool). */
+LinesOfCurvature_EXPORT bool
+IsModelTerm(const std::string & term);
+
+/** The value of a model term (IsModelTerm) for the named features `values`; throws itk::ExceptionObject (one line)
+ * for an unknown term or a feature missing from `values`. */
+LinesOfCurvature_EXPORT double
+ModelTermValue(const std::map<std::string, double> & values, const std::string & term);
+
 /** One scored candidate. */
 struct PolypCadCandidate
 {

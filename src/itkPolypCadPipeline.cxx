@@ -116,6 +116,44 @@ CandidateFeatureNames()
   return names;
 }
 
+namespace {
+/** "NAME" for "NAME^2", else empty. */
+std::string
+SquaredFeature(const std::string & term)
+{
+  const std::string suffix = "^2";
+  if (term.size() > suffix.size() && term.compare(term.size() - suffix.size(), suffix.size(), suffix) == 0)
+  {
+    return term.substr(0, term.size() - suffix.size());
+  }
+  return {};
+}
+} // namespace
+
+bool
+IsModelTerm(const std::string & term)
+{
+  const auto &      names = CandidateFeatureNames();
+  const std::string base = SquaredFeature(term);
+  return std::find(names.begin(), names.end(), base.empty() ? term : base) != names.end();
+}
+
+double
+ModelTermValue(const std::map<std::string, double> & values, const std::string & term)
+{
+  if (!IsModelTerm(term))
+  {
+    itkGenericExceptionMacro(<< "the scoring model uses an unknown feature '" << term << "'");
+  }
+  const std::string base = SquaredFeature(term);
+  const auto        v = values.find(base.empty() ? term : base);
+  if (v == values.end())
+  {
+    itkGenericExceptionMacro(<< "no value of the feature '" << (base.empty() ? term : base) << "'");
+  }
+  return base.empty() ? v->second : v->second * v->second;
+}
+
 std::map<std::string, double>
 CandidateFeatureValues(const PolypCandidateFeatures & f)
 {
@@ -156,12 +194,7 @@ ModelRow(const LogisticModel & model, const PolypCandidateFeatures & features)
   std::vector<double> row;
   for (const auto & name : model.Features)
   {
-    const auto v = values.find(name);
-    if (v == values.end())
-    {
-      itkGenericExceptionMacro(<< "the scoring model uses an unknown feature '" << name << "'");
-    }
-    row.push_back(v->second);
+    row.push_back(ModelTermValue(values, name));
   }
   return row;
 }

@@ -13,6 +13,7 @@
 #include "itkLinesOfCurvatureIO.h"
 #include "itkLinesOfCurvatureJson.h"
 #include "itkLogisticModel.h"
+#include "itkPolypCadPipeline.h"
 #include "itkStudyAnnotations.h"
 #include "itkAnalyticVolumes.h"
 
@@ -123,6 +124,49 @@ TEST(LogisticModel, RecoversGeneratingWeights)
   for (std::size_t i = 0; i < x.size(); ++i)
     agree += (cv[i] > 0.5) == (model.Predict(x[i]) > 0.5) ? 1 : 0;
   EXPECT_GT(agree / x.size(), 0.97);
+}
+
+TEST(LogisticModel, SquaredTermsScoreAWindow)
+{
+  // Model terms: a feature or its square ("NAME^2"); unknown names are refused.
+  const std::map<std::string, double> values{ { "interior_contrast_hu", -3.0 }, { "mean_cv", 0.25 } };
+  EXPECT_TRUE(IsModelTerm("interior_contrast_hu"));
+  EXPECT_TRUE(IsModelTerm("interior_contrast_hu^2"));
+  EXPECT_FALSE(IsModelTerm("interior_contrast_hu^3"));
+  EXPECT_FALSE(IsModelTerm("no_such_feature^2"));
+  EXPECT_FALSE(IsModelTerm("^2"));
+  EXPECT_DOUBLE_EQ(ModelTermValue(values, "interior_contrast_hu"), -3.0);
+  EXPECT_DOUBLE_EQ(ModelTermValue(values, "interior_contrast_hu^2"), 9.0);
+  EXPECT_THROW(ModelTermValue(values, "no_such_feature"), itk::ExceptionObject);
+  EXPECT_THROW(ModelTermValue(values, "winding_angle^2"), itk::ExceptionObject); // a known feature with no value
+
+  // Positives inside a window of x (|x| < 1), negatives on both sides: x alone cannot rank them, x with x^2 can.
+  std::vector<std::vector<double>> linear, quadratic;
+  std::vector<int>                 y;
+  for (int i = 0; i < 400; ++i)
+  {
+    const double x = -3.0 + 6.0 * (i + 0.5) / 400.0;
+    linear.push_back({ x });
+    quadratic.push_back({ x, x * x });
+    y.push_back(std::abs(x) < 1.0 ? 1 : 0);
+  }
+  const auto auc = [&](const LogisticModel & m, const std::vector<std::vector<double>> & rows) {
+    double pairs = 0, wins = 0;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      for (std::size_t j = 0; j < rows.size(); ++j)
+        if (y[i] == 1 && y[j] == 0)
+        {
+          const double a = m.Predict(rows[i]), b = m.Predict(rows[j]);
+          pairs += 1;
+          wins += a > b ? 1.0 : a == b ? 0.5 : 0.0;
+        }
+    return wins / pairs;
+  };
+  const auto lin = LogisticModel::Train({ "interior_contrast_hu" }, linear, y, 1.0);
+  const auto quad = LogisticModel::Train({ "interior_contrast_hu", "interior_contrast_hu^2" }, quadratic, y, 1.0);
+  EXPECT_LT(auc(lin, linear), 0.6);
+  EXPECT_GT(auc(quad, quadratic), 0.99);
+  EXPECT_LT(quad.Weights[1], 0.0); // the score falls off with the square
 }
 
 TEST(LogisticModel, RejectsBadInput)

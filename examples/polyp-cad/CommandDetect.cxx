@@ -211,6 +211,13 @@ ReadDetectOptions(const CommandLine & cli)
     {
       settings.ModelSource = cli.Get("model");
       parameters.Model = LogisticModel::FromJson(ReadJsonFile(settings.ModelSource), settings.ModelSource);
+      for (const auto & term : parameters.Model.Features)
+      {
+        if (!IsModelTerm(term))
+        {
+          throw std::runtime_error(settings.ModelSource + ": the model uses an unknown feature '" + term + "'");
+        }
+      }
     }
     else
     {
