@@ -283,7 +283,7 @@ MakeTrainingData(const std::vector<StudyCandidate> & candidates,
     std::vector<double> row;
     for (const auto & name : names)
     {
-      row.push_back(candidates[i].Features.at(name));
+      row.push_back(ModelTermValue(candidates[i].Features, name));
     }
     data.Rows.push_back(row);
     data.Labels.push_back(candidates[i].Polyp >= 0 ? 1 : 0);
@@ -306,14 +306,15 @@ ReadFeatureList(const CommandLine & cli)
   while (std::getline(list, name, ','))
   {
     const auto & known = CandidateFeatureNames();
-    if (std::find(known.begin(), known.end(), name) == known.end())
+    if (!IsModelTerm(name))
     {
       std::string all;
       for (const auto & k : known)
       {
         all += (all.empty() ? "" : ", ") + k;
       }
-      throw UsageError("--features: unknown feature '" + name + "' (known: " + all + ")");
+      throw UsageError("--features: unknown feature '" + name + "' (known: " + all +
+                       "; and NAME^2 for the square of one)");
     }
     if (std::find(names.begin(), names.end(), name) != names.end())
     {
@@ -434,7 +435,9 @@ RunStudy(const std::vector<std::string> & arguments)
   cli.AddFlag("leave-one-stratum-out",
               "score each stratum by a model trained without it: on the other strata of --train-cohort, or (with "
               "--cross-validate) of --cohort itself");
-  cli.AddOption("features", "A,B,...", "features of the models trained here (default: every feature)");
+  cli.AddOption("features",
+                "A,B,...",
+                "features of the models trained here, NAME^2 for the square of one (default: every feature)");
   cli.AddOption("lambda", "L", "L2 penalty of the models trained here (standardised features)", "1");
   cli.AddOption("calibrate-fp", "N", "the default operating point of a trained model (false marks per scan)", "3");
   cli.AddOption("train-model", "MODEL.json", "write the model trained on --train-cohort (else on --cohort) here");
@@ -514,7 +517,7 @@ RunStudy(const std::vector<std::string> & arguments)
             std::vector<double> row;
             for (const auto & name : features)
             {
-              row.push_back(c.Features.at(name));
+              row.push_back(ModelTermValue(c.Features, name));
             }
             c.Score = model.Predict(row);
           }
@@ -531,7 +534,7 @@ RunStudy(const std::vector<std::string> & arguments)
         std::vector<double> row;
         for (const auto & name : features)
         {
-          row.push_back(c.Features.at(name));
+          row.push_back(ModelTermValue(c.Features, name));
         }
         c.Score = model.Predict(row);
       }
@@ -567,6 +570,29 @@ RunStudy(const std::vector<std::string> & arguments)
     }
     scoring = cli.Has("leave-one-stratum-out") ? "logistic, cross-validated by stratum (each left out)"
                                                : "logistic, cross-validated by scan";
+  }
+
+  else
+  {
+    // Scored by the chosen model (or the paper's rule) from the features, also for candidates read from an earlier
+    // detect folder, whose score column is that of whatever model ran there.
+    for (auto & c : test.Candidates)
+    {
+      if (settings.Parameters.Scoring == ScoringMode::Logistic)
+      {
+        std::vector<double> row;
+        for (const auto & name : settings.Parameters.Model.Features)
+        {
+          row.push_back(ModelTermValue(c.Features, name));
+        }
+        c.Score = settings.Parameters.Model.Predict(row);
+      }
+      else
+      {
+        c.Score =
+          PaperRuleScore(c.Features, settings.Parameters.MinimumMeanRadius, settings.Parameters.MaximumMeanRadius);
+      }
+    }
   }
 
   StudyReport report = ComputeStudy(test.Candidates, test.Truths, rule, comparisonRule, test.Failed);
