@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
@@ -1385,6 +1386,7 @@ TEST(ColonPhantomFamily, CoronalSagittalAndProneDicomKeepPhysicalPositions)
       it.Set(image->GetPixel(index));
     }
     const std::string  folder = std::string(LOC_TEST_OUTPUT_DIR) + "/phantom-family-dicom/" + stratum;
+    std::filesystem::remove_all(folder); // this test's own folder, left by an earlier (interrupted) run
     DicomSeriesOptions options;
     options.SliceThickness = c.SliceThickness;
     options.PatientPosition = std::string(c.FeetFirst ? "FF" : "HF") + (c.Prone ? "P" : "S");
