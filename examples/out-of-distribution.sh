@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The out-of-distribution protocol behind the README's headline figures, end to end:
+#   1. a training cohort of randomized phantoms (seeds 10000 + 100 i + k, NRRD) and a disjoint test cohort
+#      (seeds 20000 + 100 i + k, written as DICOM series), every stratum of the family;
+#   2. polyp-cad study on the test cohort with --train-cohort --leave-one-stratum-out: each test stratum is
+#      scored by a model trained on the other strata of the training cohort only; FROC per stratum, the worst
+#      stratum, and the paper's two-feature rule beside it;
+#   3. --train-model writes the model trained on the whole training cohort, with operating points calibrated on
+#      its cross-validated FROC and the seeds, strata and generator version it was trained on.
+# The feature set (FEATURES) was chosen by leave-one-stratum-out cross-validation on the training cohort alone
+# (README, "Detection on scans the model never saw").
+# usage: out-of-distribution.sh POLYP_CAD WORKDIR [TRAIN_PER_STRATUM [TEST_PER_STRATUM]]
+set -euo pipefail
+cad=${1:?usage: out-of-distribution.sh POLYP_CAD WORKDIR [TRAIN_PER_STRATUM [TEST_PER_STRATUM]]}
+work=${2:?usage: out-of-distribution.sh POLYP_CAD WORKDIR [TRAIN_PER_STRATUM [TEST_PER_STRATUM]]}
+train_n=${3:-6}
+test_n=${4:-4}
+features=${FEATURES:-winding_angle,mean_radius_mm,hyperbolic_percentage,closed,extent_mm,mean_cv,interior_contrast_hu,interior_texture,protrusion_mm,mean_si,line_mean_k1,line_mean_k2,interior_contrast_hu^2,interior_texture^2}
+mkdir -p "$work"
+i=0
+for s in $("$cad" phantom --list-strata | awk '$1 != "any" { print $1 }'); do
+  for ((k = 0; k < train_n; ++k)); do
+    d=$work/train/$s-$((10000 + 100 * i + k))
+    [ -f "$d/truth.json" ] || "$cad" phantom --randomize --stratum "$s" --seed $((10000 + 100 * i + k)) \
+      --format nrrd --out "$d" > /dev/null
+  done
+  for ((k = 0; k < test_n; ++k)); do
+    d=$work/test/$s-$((20000 + 100 * i + k))
+    [ -f "$d/truth.json" ] || "$cad" phantom --randomize --stratum "$s" --seed $((20000 + 100 * i + k)) \
+      --format dicom --out "$d" > /dev/null
+  done
+  i=$((i + 1))
+done
+"$cad" study --cohort "$work/test" --train-cohort "$work/train" --leave-one-stratum-out --features "$features" \
+  --train-model "$work/model.json" --out "$work/study" --render none
+echo "held-out figures: $work/study/table.txt and study.json; the model trained on every stratum: $work/model.json"
