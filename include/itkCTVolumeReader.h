@@ -17,6 +17,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -32,6 +33,25 @@ struct CTReadOptions
   /** Where decisions taken while reading are reported (one line each); may be null. */
   std::ostream * Log{ nullptr };
 };
+
+/** Keys of the two entries ReadCTVolume adds to the metadata dictionary of a volume read from a DICOM series
+ * folder: the SOP Class UIDs and the SOP Instance UIDs of the slice files the volume was made of, in slice order
+ * (along the slice normal), separated by backslashes.  The rest of the dictionary is the first slice's attributes
+ * as GDCM reads them ("0020|000d", ...). */
+constexpr const char * SliceSOPClassUIDsKey = "LinesOfCurvature|SliceSOPClassUIDs";
+constexpr const char * SliceSOPInstanceUIDsKey = "LinesOfCurvature|SliceSOPInstanceUIDs";
+
+/** One DICOM instance a volume was read from. */
+struct CTSliceReference
+{
+  std::string SOPClassUID;
+  std::string SOPInstanceUID;
+};
+
+/** The instances a volume was read from, in slice order: the lists of SliceSOPInstanceUIDsKey, or for a volume
+ * read from a single DICOM file (multi-frame) its own SOP Class and Instance UIDs; empty for other files. */
+LinesOfCurvature_EXPORT std::vector<CTSliceReference>
+                        VolumeSliceReferences(const MetaDataDictionary & dictionary);
 
 /** Reads a 3-D scalar volume from a file ITK reads (.nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, ...) or
  * from a folder holding a DICOM series.  Throws itk::ExceptionObject with a one-line message for a
@@ -58,6 +78,8 @@ struct CTReadOptions
  *   outside the scanned field -1024 HU).
  * - Values are HU through each file's RescaleSlope / RescaleIntercept.  Origin = position of the first
  *   slice, direction = (row, column, normal), spacing = (PixelSpacing column, row, slice spacing).
+ * - The metadata dictionary holds the first slice's attributes and the SOP Class and Instance UIDs of the slices
+ *   used, in slice order (SliceSOPInstanceUIDsKey, VolumeSliceReferences).
  * - A single multi-frame file is read as a volume as it is.  Fewer than two usable slices is an error.
  * - Every file is walked by DicomElementLengthsFit before GDCM sees it; GDCM's header scan and its pixel
  *   decoding then run in a child process (RunIsolated), so a file GDCM 3.0 aborts on (Debian builds it with

@@ -193,6 +193,7 @@ struct SliceFile
   std::array<double, 6>    Orientation{};
   unsigned                 Rows{ 0 }, Columns{ 0 };
   long                     Instance{ 0 };
+  std::string              SOPClassUID, SOPInstanceUID;
   double                   Along{ 0 }; // position along the slice normal
   Image<float, 2>::Pointer Pixels;
 };
@@ -295,9 +296,9 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   const gdcm::Tag tSeries(0x0020, 0x000e), tModality(0x0008, 0x0060), tPosition(0x0020, 0x0032),
     tOrientation(0x0020, 0x0037), tRows(0x0028, 0x0010), tColumns(0x0028, 0x0011), tInstance(0x0020, 0x0013),
     tTilt(0x0018, 0x1120), tDescription(0x0008, 0x103e), tFrames(0x0028, 0x0008), tPixels(0x7fe0, 0x0010),
-    tSamples(0x0028, 0x0002);
-  const std::vector<gdcm::Tag> tags{ tSeries,   tModality, tPosition,    tOrientation, tRows,   tColumns,
-                                     tInstance, tTilt,     tDescription, tFrames,      tSamples };
+    tSamples(0x0028, 0x0002), tSOPClass(0x0008, 0x0016), tSOPInstance(0x0008, 0x0018);
+  const std::vector<gdcm::Tag> tags{ tSeries, tModality,    tPosition, tOrientation, tRows,     tColumns,    tInstance,
+                                     tTilt,   tDescription, tFrames,   tSamples,     tSOPClass, tSOPInstance };
   gdcm::Scanner                scanner;
   for (const auto & t : tags)
   {
@@ -480,6 +481,8 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     {
       s.Instance = static_cast<long>(instance);
     }
+    s.SOPClassUID = Trimmed(scanner.GetValue(f.c_str(), tSOPClass));
+    s.SOPInstanceUID = Trimmed(scanner.GetValue(f.c_str(), tSOPInstance));
     double tilt = 0;
     if (ParseNumbers(scanner.GetValue(f.c_str(), tTilt), &tilt, 1) && std::abs(tilt) > std::abs(tiltTag))
     {
@@ -767,6 +770,17 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   // The first slice's DICOM attributes (patient, study and series identifiers, ...) travel with the volume
   // (taken now: the slices' pixels are released as the volume is filled).
   image->SetMetaDataDictionary(first.Pixels->GetMetaDataDictionary());
+  // Which instances the volume was made of, in slice order (the references a structured report needs).
+  {
+    std::string classes, instances;
+    for (std::size_t n = 0; n < slices.size(); ++n)
+    {
+      classes += (n ? "\\" : "") + slices[n].SOPClassUID;
+      instances += (n ? "\\" : "") + slices[n].SOPInstanceUID;
+    }
+    EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), SliceSOPClassUIDsKey, classes);
+    EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), SliceSOPInstanceUIDsKey, instances);
+  }
   const std::size_t plane = static_cast<std::size_t>(first.Columns) * first.Rows;
   float *           out = image->GetBufferPointer();
   auto              sample = [&](std::size_t n, double x, double y) -> double {
@@ -841,6 +855,48 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   return image;
 }
 } // namespace
+
+std::vector<CTSliceReference>
+VolumeSliceReferences(const MetaDataDictionary & dictionary)
+{
+  auto text = [&dictionary](const char * key) {
+    std::string value;
+    ExposeMetaData<std::string>(dictionary, key, value);
+    return value;
+  };
+  auto split = [](const std::string & list) {
+    std::vector<std::string> parts;
+    std::size_t              start = 0;
+    while (true)
+    {
+      const std::size_t end = list.find('\\', start);
+      parts.push_back(Trimmed(list.substr(start, end == std::string::npos ? std::string::npos : end - start).c_str()));
+      if (end == std::string::npos)
+      {
+        return parts;
+      }
+      start = end + 1;
+    }
+  };
+  std::vector<CTSliceReference> references;
+  const std::string             instances = text(SliceSOPInstanceUIDsKey);
+  if (!instances.empty())
+  {
+    const auto uids = split(instances);
+    const auto classes = split(text(SliceSOPClassUIDsKey));
+    for (std::size_t n = 0; n < uids.size(); ++n)
+    {
+      references.push_back({ n < classes.size() ? classes[n] : std::string(), uids[n] });
+    }
+    return references;
+  }
+  const std::string single = Trimmed(text("0008|0018").c_str());
+  if (!single.empty())
+  {
+    references.push_back({ Trimmed(text("0008|0016").c_str()), single });
+  }
+  return references;
+}
 
 CTImageType::Pointer
 ReadCTVolume(const std::string & path, const CTReadOptions & options)
