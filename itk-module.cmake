@@ -19,6 +19,7 @@ itk_module(LinesOfCurvature
   PRIVATE_DEPENDS
     ITKEigen3
     ITKGDCM
+    ITKDCMTK
     ITKZLIB
   COMPILE_DEPENDS
     ITKImageGradient

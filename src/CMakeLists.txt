@@ -14,6 +14,7 @@ set(LinesOfCurvature_SRCS
   itkColonPhantomNoise.cxx
   itkColonPhantomScene.cxx
   itkDicomSeriesWriter.cxx
+  itkCadStructuredReport.cxx
   itkColonLumenSegmentation.cxx
   itkPolypCandidateRegions.cxx
   itkStreamlineFeatures.cxx
@@ -39,3 +40,8 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/itkDefaultPolypModel.json LOC_DEFAULT_MODE
 configure_file(itkDefaultPolypModel.h.in ${CMAKE_CURRENT_BINARY_DIR}/itkDefaultPolypModel.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/itkDefaultPolypModel.json)
 target_include_directories(LinesOfCurvature PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+
+# DICOM structured reports (itkCadStructuredReport.cxx) are written and read with DCMTK's dcmsr and dcmdata, the
+# system DCMTK that ITK's ITKDCMTK module (itk-module.cmake) is built against.
+find_package(DCMTK REQUIRED NO_MODULE)
+target_link_libraries(LinesOfCurvature PRIVATE DCMTK::dcmsr DCMTK::dcmdata)
