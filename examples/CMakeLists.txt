@@ -29,8 +29,11 @@ add_executable(polyp-cad
   polyp-cad/CommandStudy.cxx
   polyp-cad/CommandCompare.cxx
   polyp-cad/CommandRender.cxx
+  polyp-cad/CommandSrRead.cxx
   )
 target_link_libraries(polyp-cad PRIVATE PolypCadCli LinesOfCurvature)
+# The version written into the structured reports of detect --sr (Software Versions, Algorithm Version).
+target_compile_definitions(polyp-cad PRIVATE POLYP_CAD_VERSION="${LinesOfCurvature_VERSION}")
 target_link_libraries(polyp-cad PRIVATE PolypCadMesh)
 
 # Renderings (render, detect --render, study figures): VTK through X (Debian's VTK 9.1 has no OSMesa or EGL).

@@ -16,10 +16,13 @@
 #include "RenderReport.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkLinesOfCurvatureJson.h"
+#include "itkCadStructuredReport.h"
 #include "itkCommand.h"
 #include "itkPolypCadFilter.h"
 #include "itkPolypCadPipeline.h"
 #include "itkStreamlineWriters.h"
+
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -237,6 +240,7 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   marks.Set("patient_id", JsonValue::MakeString(DicomTag(dictionary, "0010|0020")));
   marks.Set("study_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000d")));
   marks.Set("series_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000e")));
+  marks.Set("frame_of_reference_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|0052")));
   marks.Set("source", JsonValue::MakeString(source));
   marks.Set("scoring", JsonValue::MakeString(ScoringModeName(parameters.Scoring)));
   JsonValue list = JsonValue::MakeArray();
@@ -345,20 +349,28 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
 int
 RunDetect(const std::vector<std::string> & arguments)
 {
-  CommandLine cli("detect",
-                  "Computer-aided detection on one CT colonography scan: lumen, candidates (shape index and\n"
-                  "curvedness), lines of curvature on each candidate's 16 mm patch, features (paper 5), score, marks.\n"
-                  "Writes OUTDIR/candidates.csv, marks.json, streamlines.vtp and summary.json; the folder appears\n"
-                  "only when the run succeeds.  With --render marks (default) or all: candidate-<id>.png (the patch\n"
-                  "rendered) and candidate-<id>-surface.vtp per mark or candidate.  OUTDIR gets a manifest\n"
-                  "(.polyp-cad-manifest.json); an existing OUTDIR is written only when it holds nothing but an\n"
-                  "earlier result on the same series, and only the files that result lists are replaced.");
+  CommandLine cli(
+    "detect",
+    "Computer-aided detection on one CT colonography scan: lumen, candidates (shape index and\n"
+    "curvedness), lines of curvature on each candidate's 16 mm patch, features (paper 5), score, marks.\n"
+    "Writes OUTDIR/candidates.csv, marks.json, streamlines.vtp and summary.json (with --sr also two\n"
+    "DICOM structured reports of the CT series: colon-cad-sr.dcm, measurement-report.dcm); the folder appears\n"
+    "only when the run succeeds.  With --render marks (default) or all: candidate-<id>.png (the patch\n"
+    "rendered) and candidate-<id>-surface.vtp per mark or candidate.  OUTDIR gets a manifest\n"
+    "(.polyp-cad-manifest.json); an existing OUTDIR is written only when it holds nothing but an\n"
+    "earlier result on the same series, and only the files that result lists are replaced.");
   AddVolumeOptions(cli);
   cli.AddOption("out", "OUTDIR", "output folder (not the input, nor a folder above or inside it)");
   AddForceOption(cli,
                  "write into an OUTDIR that holds other files (they are kept) or the result of another series "
                  "(it is replaced)");
   AddDetectOptions(cli);
+  cli.AddFlag("sr",
+              "also write the marks as DICOM structured reports of the CT series: colon-cad-sr.dcm (Colon CAD SR) and "
+              "measurement-report.dcm (TID 1500 imaging measurement report); needs a DICOM CT series with a frame "
+              "of reference (--dicom) and the logistic scoring");
+  cli.AddOption(
+    "device-serial", "SERIAL", "Device Serial Number written into the reports (default: this machine's host name)");
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -366,12 +378,50 @@ RunDetect(const std::vector<std::string> & arguments)
   }
   const std::string outDir = cli.Require("out");
   CheckOutputs(cli, {}, "out"); // fails early: before the model and the volume are read
-  DetectSettings     settings = ReadDetectOptions(cli);
-  const std::string  input = cli.Has("image") ? cli.Get("image") : cli.Get("dicom");
-  const auto         image = ReadVolume(cli);
+  DetectSettings settings = ReadDetectOptions(cli);
+  const bool     reports = cli.Has("sr");
+  if (reports && settings.Parameters.Scoring != ScoringMode::Logistic)
+  {
+    throw UsageError("--sr needs --scoring logistic: a report's Certainty of Finding is the model's probability");
+  }
+  if (!reports && cli.Has("device-serial"))
+  {
+    throw UsageError("--device-serial is for the reports of --sr");
+  }
+  const std::string input = cli.Has("image") ? cli.Get("image") : cli.Get("dicom");
+  const auto        image = ReadVolume(cli);
+  if (reports)
+  {
+    CheckCadReportSource(image, input); // before the run: a scan the reports cannot refer to is refused now
+  }
   AtomicOutputFolder folder(outDir, ResultFolderOptions(cli, "detect", input, image));
   const auto         result = RunDetectOn(image, settings, "detect");
   WriteDetectFolder(folder, result, image, settings, input);
+  if (reports)
+  {
+    CadStructuredReportOptions options;
+    options.SoftwareVersions = POLYP_CAD_VERSION;
+    options.AlgorithmVersion = POLYP_CAD_VERSION;
+    options.AlgorithmParameters = "scoring " + std::string(ScoringModeName(settings.Parameters.Scoring)) +
+                                  ", operating point " + settings.OperatingPoint + ", model " + settings.ModelSource;
+    if (cli.Has("device-serial"))
+    {
+      options.DeviceSerialNumber = cli.Get("device-serial");
+    }
+    else
+    {
+      char host[256] = {};
+      if (gethostname(host, sizeof(host) - 1) == 0 && host[0] != 0)
+      {
+        options.DeviceSerialNumber = std::string(host).substr(0, 64);
+      }
+    }
+    WriteCadStructuredReports(image,
+                              CadReportFindings(result),
+                              folder.File("colon-cad-sr.dcm"),
+                              folder.File("measurement-report.dcm"),
+                              options);
+  }
   folder.Commit();
   if (result.Candidates.empty())
   {

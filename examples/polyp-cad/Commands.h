@@ -53,6 +53,8 @@ int
 RunRender(const std::vector<std::string> & arguments);
 int
 RunCompare(const std::vector<std::string> & arguments);
+int
+RunSrRead(const std::vector<std::string> & arguments);
 
 /** Declares --image IMG, --dicom DIR and --series UID on a command. */
 void

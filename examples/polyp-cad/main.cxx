@@ -29,6 +29,7 @@ Commands()
     { "study", RunStudy, "the paper's 6.1 evaluation and FROC over a cohort of scans with ground truth" },
     { "render", RunRender, "an off-screen rendering of a patch: shaded wall, lines of curvature as tubes (PNG)" },
     { "compare", RunCompare, "paper Table 1: lines of curvature per patch, triangle mesh (NVV) vs iso-surface" },
+    { "sr-read", RunSrRead, "the findings of a DICOM structured report (Colon CAD SR, TID 1500) as JSON" },
   };
   return table;
 }
