@@ -50,6 +50,8 @@ target_link_libraries(itkStreamlineBenchmark ${LinesOfCurvature-Test_LIBRARIES})
 # Command-line tests: small volumes written at test time, the program run as a user would.
 add_executable(itkMakeTestVolume itkMakeTestVolume.cxx)
 target_link_libraries(itkMakeTestVolume ${LinesOfCurvature-Test_LIBRARIES})
+add_executable(itkMakeObliqueSeries itkMakeObliqueSeries.cxx)
+target_link_libraries(itkMakeObliqueSeries ${LinesOfCurvature-Test_LIBRARIES})
 if(TARGET polyp-cad)
   itk_add_test(NAME polypCadCurvatureCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/curvature.sh $<TARGET_FILE:polyp-cad>
