@@ -53,6 +53,21 @@ target_link_libraries(itkMakeTestVolume ${LinesOfCurvature-Test_LIBRARIES})
 add_executable(itkMakeObliqueSeries itkMakeObliqueSeries.cxx)
 target_link_libraries(itkMakeObliqueSeries ${LinesOfCurvature-Test_LIBRARIES})
 if(TARGET polyp-cad)
+  # detect --sr, sr-read and the reports' validation (dsrdump, dciodvfy, pydicom).
+  itk_add_test(NAME polypCadStructuredReportCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sr.sh $<TARGET_FILE:polyp-cad>
+      $<TARGET_FILE:itkMakeObliqueSeries> ${CMAKE_CURRENT_BINARY_DIR}/cli-sr)
+  # The PACS loop with a real Orthanc (examples/orthanc/), when Orthanc and DCMTK's storescu are installed.
+  find_program(LOC_ORTHANC Orthanc PATHS /usr/sbin)
+  find_program(LOC_STORESCU storescu)
+  if(LOC_ORTHANC AND LOC_STORESCU)
+    itk_add_test(NAME polypCadOrthancCli
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/orthanc.sh $<TARGET_FILE:polyp-cad>
+        $<TARGET_FILE:itkMakeObliqueSeries> ${CMAKE_CURRENT_BINARY_DIR}/cli-orthanc)
+    set_tests_properties(polypCadOrthancCli PROPERTIES TIMEOUT 120)
+  endif()
+endif()
+if(TARGET polyp-cad)
   itk_add_test(NAME polypCadCurvatureCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/curvature.sh $<TARGET_FILE:polyp-cad>
       $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-curvature)

@@ -389,10 +389,13 @@ RunDetect(const std::vector<std::string> & arguments)
     throw UsageError("--device-serial is for the reports of --sr");
   }
   const std::string input = cli.Has("image") ? cli.Get("image") : cli.Get("dicom");
-  const auto        image = ReadVolume(cli);
+  // With --sr the reader's notes wait until the series is known to suit the reports: a refusal is one line.
+  std::ostringstream notes;
+  const auto         image = ReadVolume(cli, reports ? &notes : &std::cerr);
   if (reports)
   {
     CheckCadReportSource(image, input); // before the run: a scan the reports cannot refer to is refused now
+    std::cerr << notes.str() << std::flush;
   }
   AtomicOutputFolder folder(outDir, ResultFolderOptions(cli, "detect", input, image));
   const auto         result = RunDetectOn(image, settings, "detect");

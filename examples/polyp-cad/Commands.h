@@ -17,6 +17,7 @@
 #include "itkCurvatureLineTracer.h"
 #include "itkOutputFolderPolicy.h"
 
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -71,9 +72,10 @@ void
 AddTerminationOption(CommandLine & cli);
 itk::LinesOfCurvature::TerminationRule
 ReadTerminationOption(const CommandLine & cli);
-/** Reads the volume named by --image or --dicom (exactly one of them); decisions go to stderr. */
+/** Reads the volume named by --image or --dicom (exactly one of them); the reader's decisions go to `log`
+ * (standard error by default). */
 itk::LinesOfCurvature::CTImageType::Pointer
-ReadVolume(const CommandLine & cli);
+ReadVolume(const CommandLine & cli, std::ostream * log = &std::cerr);
 
 /** Declares --force on a command that writes (the output policy, itkOutputFolderPolicy.h). */
 void

@@ -70,7 +70,7 @@ ReadTerminationOption(const CommandLine & cli)
 }
 
 itk::LinesOfCurvature::CTImageType::Pointer
-ReadVolume(const CommandLine & cli)
+ReadVolume(const CommandLine & cli, std::ostream * log)
 {
   if (cli.Has("image") == cli.Has("dicom"))
   {
@@ -79,7 +79,7 @@ ReadVolume(const CommandLine & cli)
   ApplyMemoryOption(cli);
   itk::LinesOfCurvature::CTReadOptions options;
   options.SeriesUID = cli.Get("series");
-  options.Log = &std::cerr;
+  options.Log = log;
   return itk::LinesOfCurvature::ReadCTVolume(cli.Has("image") ? cli.Get("image") : cli.Get("dicom"), options);
 }
 
