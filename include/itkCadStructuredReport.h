@@ -48,6 +48,7 @@ struct CadStructuredReportOptions
   std::string Manufacturer{ "LinesOfCurvature" };
   std::string ManufacturerModelName{ "polyp-cad" };
   std::string DeviceSerialNumber{ "0" };
+  /** Empty: the module's version (also for AlgorithmVersion). */
   std::string SoftwareVersions;
   /** Algorithm Name and Version of every finding (TID 4019); Algorithm Parameters (empty: none). */
   std::string AlgorithmName{ "LinesOfCurvature polyp CAD" };

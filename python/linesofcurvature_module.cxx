@@ -897,6 +897,7 @@ Detect(const ImageType *   image,
   out["patient_id"] = DicomTag(dictionary, "0010|0020");
   out["study_instance_uid"] = DicomTag(dictionary, "0020|000d");
   out["series_instance_uid"] = DicomTag(dictionary, "0020|000e");
+  out["frame_of_reference_uid"] = DicomTag(dictionary, "0020|0052");
   out["scoring"] = ScoringModeName(parameters.Scoring);
   out["operating_point"] = applied;
   out["marks"] = marks;

@@ -45,3 +45,6 @@ target_include_directories(LinesOfCurvature PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 # system DCMTK that ITK's ITKDCMTK module (itk-module.cmake) is built against.
 find_package(DCMTK REQUIRED NO_MODULE)
 target_link_libraries(LinesOfCurvature PRIVATE DCMTK::dcmsr DCMTK::dcmdata)
+# The module's version, the reports' default Software Versions and Algorithm Version.
+set_property(SOURCE itkCadStructuredReport.cxx APPEND PROPERTY COMPILE_DEFINITIONS
+  LOC_MODULE_VERSION="${LinesOfCurvature_VERSION}")

@@ -29,6 +29,10 @@
 #include <mutex>
 #include <sstream>
 
+#ifndef LOC_MODULE_VERSION
+#  define LOC_MODULE_VERSION "unknown"
+#endif
+
 namespace itk {
 namespace LinesOfCurvature {
 
@@ -457,10 +461,19 @@ WriteCadStructuredReports(const CTImageType *                   image,
                           const std::vector<CadReportFinding> & findings,
                           const std::string &                   colonCadFile,
                           const std::string &                   measurementFile,
-                          const CadStructuredReportOptions &    options)
+                          const CadStructuredReportOptions &    given)
 {
   QuietDcmtk();
-  const SourceSeries source = ReadSource(image, "the CT volume");
+  const SourceSeries         source = ReadSource(image, "the CT volume");
+  CadStructuredReportOptions options = given;
+  if (options.SoftwareVersions.empty())
+  {
+    options.SoftwareVersions = LOC_MODULE_VERSION;
+  }
+  if (options.AlgorithmVersion.empty())
+  {
+    options.AlgorithmVersion = LOC_MODULE_VERSION;
+  }
   for (const auto & f : findings)
   {
     if (!(std::isfinite(f.Score) && f.Score >= 0.0 && f.Score <= 1.0))

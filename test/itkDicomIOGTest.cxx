@@ -14,6 +14,7 @@
 // tilt, truncated and non-DICOM files) read with a message and a decision, never a crash.
 #include "itkCTVolumeReader.h"
 #include "itkColonPhantomImageSource.h"
+#include "itkCadStructuredReport.h"
 #include "itkDicomSeriesWriter.h"
 #include "itkGDCMImageIO.h"
 #include "itkImageFileReader.h"
@@ -618,4 +619,118 @@ TEST(DicomIO, MultiFrameFileIsReadAsAVolume)
   {
     EXPECT_LE(SliceDifference(back, k, image, k), 1e-3) << k;
   }
+}
+
+TEST(DicomIO, SliceReferencesListTheInstancesInSliceOrder)
+{
+  const std::string folder = Scratch("slice-references");
+  WritePattern(folder, {}, 12, true);
+  std::string log;
+  const auto  back = Read(folder, &log);
+  const auto  references = VolumeSliceReferences(back->GetMetaDataDictionary());
+  const auto  files = Files(folder); // IM00001.dcm ... in the volume's slice order
+  ASSERT_EQ(references.size(), files.size());
+  for (std::size_t k = 0; k < files.size(); ++k)
+  {
+    auto io = itk::GDCMImageIO::New();
+    io->SetFileName(files[k]);
+    io->ReadImageInformation();
+    std::string uid;
+    itk::ExposeMetaData<std::string>(io->GetMetaDataDictionary(), "0008|0018", uid);
+    while (!uid.empty() && (uid.back() == ' ' || uid.back() == '\0'))
+    {
+      uid.pop_back();
+    }
+    EXPECT_EQ(references[k].SOPInstanceUID, uid) << k;
+    EXPECT_EQ(references[k].SOPClassUID, "1.2.840.10008.5.1.4.1.1.2") << k;
+  }
+  // A volume that did not come from DICOM has none.
+  EXPECT_TRUE(VolumeSliceReferences(PatternVolume(4)->GetMetaDataDictionary()).empty());
+}
+
+TEST(CadStructuredReport, PointsScoresAndReferencesComeBackFromBothReports)
+{
+  const std::string  folder = Scratch("sr-series");
+  DicomSeriesOptions options;
+  options.PatientPosition = "FFP";
+  WritePattern(folder, options, 12, true);
+  std::string                   log;
+  const auto                    image = Read(folder, &log);
+  std::vector<CadReportFinding> findings(3);
+  findings[0] = { 7, { { -12.3456, 40.5, 33.125 } }, 8.25, 0.9 };
+  findings[1] = { 3, { { 250.75, -199.5, 1.0 } }, 12.5, 0.5 };
+  findings[2] = { 11, { { 0.001, -0.002, 300.0 } }, 5.04, 0.123456 };
+  const std::string out = Scratch("sr-out");
+  itksys::SystemTools::MakeDirectory(out);
+  const auto  files = WriteCadStructuredReports(image, findings, out + "/colon.dcm", out + "/tid1500.dcm");
+  std::string frame;
+  itk::ExposeMetaData<std::string>(image->GetMetaDataDictionary(), "0020|0052", frame);
+  while (!frame.empty() && (frame.back() == ' ' || frame.back() == '\0'))
+  {
+    frame.pop_back();
+  }
+  const auto references = VolumeSliceReferences(image->GetMetaDataDictionary());
+  const auto colon = ReadCadStructuredReport(files.ColonCadFile);
+  const auto tid1500 = ReadCadStructuredReport(files.MeasurementReportFile);
+  EXPECT_EQ(colon.SOPClassUID, "1.2.840.10008.5.1.4.1.1.88.69");
+  EXPECT_EQ(colon.TemplateIdentifier, "4120");
+  EXPECT_EQ(colon.SOPInstanceUID, files.ColonCadSOPInstanceUID);
+  EXPECT_EQ(tid1500.SOPClassUID, "1.2.840.10008.5.1.4.1.1.88.34");
+  EXPECT_EQ(tid1500.TemplateIdentifier, "1500");
+  EXPECT_EQ(tid1500.SOPInstanceUID, files.MeasurementReportSOPInstanceUID);
+  EXPECT_EQ(tid1500.ImageReferences.size(), references.size());
+  for (const auto * report : { &colon, &tid1500 })
+  {
+    EXPECT_EQ(report->FrameOfReferenceUID, frame);
+    EXPECT_EQ(report->EvidenceInstances.size(), references.size());
+    EXPECT_EQ(report->Manufacturer, "LinesOfCurvature");
+    ASSERT_EQ(report->Findings.size(), findings.size());
+    for (std::size_t n = 0; n < findings.size(); ++n)
+    {
+      const auto & f = report->Findings[n];
+      EXPECT_TRUE(f.HasPoint);
+      EXPECT_EQ(f.FrameOfReferenceUID, frame);
+      EXPECT_EQ(f.FindingCode, "68496003");
+      for (unsigned a = 0; a < 3; ++a)
+      {
+        EXPECT_NEAR(f.Point[a], findings[n].Position[a], 1e-4) << n; // SCOORD3D holds 32-bit floats
+      }
+      EXPECT_NEAR(f.CertaintyPercent, 100.0 * findings[n].Score, 1e-4) << n;
+      EXPECT_NEAR(f.DiameterMm, std::round(findings[n].DiameterMm * 100.0) / 100.0, 1e-9) << n;
+      EXPECT_EQ(f.TrackingUID, colon.Findings[n].TrackingUID); // the same mark in both reports
+      EXPECT_EQ(f.TrackingIdentifier, "polyp-cad mark " + std::to_string(n + 1));
+    }
+  }
+  // No marks: reports without findings.
+  const auto none = WriteCadStructuredReports(image, {}, out + "/colon0.dcm", out + "/tid0.dcm");
+  EXPECT_TRUE(ReadCadStructuredReport(none.ColonCadFile).Findings.empty());
+  EXPECT_TRUE(ReadCadStructuredReport(none.MeasurementReportFile).Findings.empty());
+
+  // Refused, with nothing written: a score that is not a probability, a series without frame of reference or not
+  // CT, a volume that is not a DICOM series; a file that is not a report.
+  auto bad = findings;
+  bad[1].Score = 1.5;
+  EXPECT_THROW(WriteCadStructuredReports(image, bad, out + "/bad1.dcm", out + "/bad2.dcm"), itk::ExceptionObject);
+  EXPECT_FALSE(itksys::SystemTools::FileExists(out + "/bad1.dcm"));
+  auto copy = ImageType::New();
+  copy->Graft(image);
+  itk::MetaDataDictionary dictionary = image->GetMetaDataDictionary();
+  dictionary.Erase("0020|0052");
+  copy->SetMetaDataDictionary(dictionary);
+  try
+  {
+    CheckCadReportSource(copy, "series");
+    ADD_FAILURE() << "a series without frame of reference was accepted";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_TRUE(Contains(e.GetDescription(), "no Frame of Reference UID")) << e.GetDescription();
+  }
+  dictionary = image->GetMetaDataDictionary();
+  itk::EncapsulateMetaData<std::string>(dictionary, "0008|0060", "MR");
+  copy->SetMetaDataDictionary(dictionary);
+  EXPECT_THROW(CheckCadReportSource(copy, "series"), itk::ExceptionObject);
+  EXPECT_THROW(CheckCadReportSource(PatternVolume(4), "volume"), itk::ExceptionObject);
+  EXPECT_THROW(ReadCadStructuredReport(Files(folder)[0]), itk::ExceptionObject);
+  EXPECT_THROW(ReadCadStructuredReport(out + "/absent.dcm"), itk::ExceptionObject);
 }

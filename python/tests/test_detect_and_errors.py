@@ -94,7 +94,7 @@ class PhantomAndDetect(unittest.TestCase):
             np.testing.assert_allclose(mine["position"], theirs["position"], atol=0.0006)
             self.assertAlmostEqual(mine["diameter_mm"], theirs["diameter_mm"], delta=0.006)
             self.assertAlmostEqual(mine["score"], theirs["score"], places=9)
-        for key in ("patient_id", "study_instance_uid", "series_instance_uid"):
+        for key in ("patient_id", "study_instance_uid", "series_instance_uid", "frame_of_reference_uid"):
             self.assertTrue(result[key])
             self.assertEqual(result[key], cli[key])
         # Marks are real: polyps >= 6 mm with a mark within the polyp's diameter of its centre.
