@@ -64,7 +64,8 @@ if(TARGET polyp-cad)
     itk_add_test(NAME polypCadOrthancCli
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/orthanc.sh $<TARGET_FILE:polyp-cad>
         $<TARGET_FILE:itkMakeObliqueSeries> ${CMAKE_CURRENT_BINARY_DIR}/cli-orthanc)
-    set_tests_properties(polypCadOrthancCli PROPERTIES TIMEOUT 120)
+    # The test holds itself to two minutes (test/cli/orthanc.sh); this is only the hard stop.
+    set_tests_properties(polypCadOrthancCli PROPERTIES TIMEOUT 300)
   endif()
 endif()
 if(TARGET polyp-cad)

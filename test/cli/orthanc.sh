@@ -139,5 +139,8 @@ expect_error "send with Orthanc down" 1 "is Orthanc running" "${client[@]}" send
 expect_error "wait with Orthanc down" 1 "cannot reach Orthanc" "${client[@]}" wait "$study" --timeout 2
 expect_error "reports with Orthanc down" 1 "cannot reach Orthanc" "${client[@]}" reports "$study" none3
 check "no report folder when Orthanc is down" "$([ ! -e none3 ]; echo $?)"
-echo "orthanc: the loop test took $(($(date +%s) - began)) s"
+took=$(($(date +%s) - began))
+echo "orthanc: the loop test took $took s"
+# Its own bar: two minutes (not under the sanitizers, whose polyp-cad is several times slower).
+[ "${LOC_SANITIZER:-0}" = 1 ] || [ "$took" -le 120 ]; check "the loop test within 2 minutes" $?
 cli_finish "orthanc"
