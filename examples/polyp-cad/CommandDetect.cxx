@@ -16,10 +16,13 @@
 #include "RenderReport.h"
 #include "itkLinesOfCurvatureIO.h"
 #include "itkLinesOfCurvatureJson.h"
+#include "itkCadStructuredReport.h"
 #include "itkCommand.h"
 #include "itkPolypCadFilter.h"
 #include "itkPolypCadPipeline.h"
 #include "itkStreamlineWriters.h"
+
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -297,6 +300,7 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   marks.Set("patient_id", JsonValue::MakeString(DicomTag(dictionary, "0010|0020")));
   marks.Set("study_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000d")));
   marks.Set("series_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000e")));
+  marks.Set("frame_of_reference_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|0052")));
   marks.Set("source", JsonValue::MakeString(source));
   marks.Set("scoring", JsonValue::MakeString(ScoringModeName(parameters.Scoring)));
   JsonValue list = JsonValue::MakeArray();
@@ -430,14 +434,16 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
 int
 RunDetect(const std::vector<std::string> & arguments)
 {
-  CommandLine cli("detect",
-                  "Computer-aided detection on one CT colonography scan: lumen, candidates (shape index and\n"
-                  "curvedness), lines of curvature on each candidate's 16 mm patch, features (paper 5), score, marks.\n"
-                  "Writes OUTDIR/candidates.csv, marks.json, streamlines.vtp and summary.json; the folder appears\n"
-                  "only when the run succeeds.  With --render marks (default) or all: candidate-<id>.png (the patch\n"
-                  "rendered) and candidate-<id>-surface.vtp per mark or candidate.  OUTDIR gets a manifest\n"
-                  "(.polyp-cad-manifest.json); an existing OUTDIR is written only when it holds nothing but an\n"
-                  "earlier result on the same series, and only the files that result lists are replaced.");
+  CommandLine cli(
+    "detect",
+    "Computer-aided detection on one CT colonography scan: lumen, candidates (shape index and\n"
+    "curvedness), lines of curvature on each candidate's 16 mm patch, features (paper 5), score, marks.\n"
+    "Writes OUTDIR/candidates.csv, marks.json, streamlines.vtp and summary.json (with --sr also two\n"
+    "DICOM structured reports of the CT series: colon-cad-sr.dcm, measurement-report.dcm); the folder appears\n"
+    "only when the run succeeds.  With --render marks (default) or all: candidate-<id>.png (the patch\n"
+    "rendered) and candidate-<id>-surface.vtp per mark or candidate.  OUTDIR gets a manifest\n"
+    "(.polyp-cad-manifest.json); an existing OUTDIR is written only when it holds nothing but an\n"
+    "earlier result on the same series, and only the files that result lists are replaced.");
   AddVolumeOptions(cli);
   cli.AddOption("out", "OUTDIR", "output folder (not the input, nor a folder above or inside it)");
   AddForceOption(cli,
@@ -449,6 +455,12 @@ RunDetect(const std::vector<std::string> & arguments)
                 "take the candidates of an earlier run's candidates.csv (same scan) instead of segmenting the lumen "
                 "and pre-detecting: the lines, features and scores are computed again");
   cli.AddFlag("verbose", "report the lumen segmentation's decisions on standard error (also when no lumen is found)");
+  cli.AddFlag("sr",
+              "also write the marks as DICOM structured reports of the CT series: colon-cad-sr.dcm (Colon CAD SR) and "
+              "measurement-report.dcm (TID 1500 imaging measurement report); needs a DICOM CT series with a frame "
+              "of reference (--dicom) and the logistic scoring");
+  cli.AddOption(
+    "device-serial", "SERIAL", "Device Serial Number written into the reports (default: this machine's host name)");
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -463,8 +475,24 @@ RunDetect(const std::vector<std::string> & arguments)
     settings.Parameters.UseGivenCandidates = true;
     settings.Parameters.GivenCandidates = ReadCandidateList(cli.Get("candidates-from"));
   }
-  const std::string  input = cli.Has("image") ? cli.Get("image") : cli.Get("dicom");
-  const auto         image = ReadVolume(cli);
+  const bool reports = cli.Has("sr");
+  if (reports && settings.Parameters.Scoring != ScoringMode::Logistic)
+  {
+    throw UsageError("--sr needs --scoring logistic: a report's Certainty of Finding is the model's probability");
+  }
+  if (!reports && cli.Has("device-serial"))
+  {
+    throw UsageError("--device-serial is for the reports of --sr");
+  }
+  const std::string input = cli.Has("image") ? cli.Get("image") : cli.Get("dicom");
+  // With --sr the reader's notes wait until the series is known to suit the reports: a refusal is one line.
+  std::ostringstream notes;
+  const auto         image = ReadVolume(cli, reports ? &notes : &std::cerr);
+  if (reports)
+  {
+    CheckCadReportSource(image, input); // before the run: a scan the reports cannot refer to is refused now
+    std::cerr << notes.str() << std::flush;
+  }
   AtomicOutputFolder folder(outDir, ResultFolderOptions(cli, "detect", input, image));
   const auto         result = RunDetectOn(image, settings, "detect", input);
   if (result.Input.DenseVoxels > 0)
@@ -474,6 +502,31 @@ RunDetect(const std::vector<std::string> & arguments)
               << std::endl;
   }
   WriteDetectFolder(folder, result, image, settings, input);
+  if (reports)
+  {
+    CadStructuredReportOptions options;
+    options.SoftwareVersions = POLYP_CAD_VERSION;
+    options.AlgorithmVersion = POLYP_CAD_VERSION;
+    options.AlgorithmParameters = "scoring " + std::string(ScoringModeName(settings.Parameters.Scoring)) +
+                                  ", operating point " + settings.OperatingPoint + ", model " + settings.ModelSource;
+    if (cli.Has("device-serial"))
+    {
+      options.DeviceSerialNumber = cli.Get("device-serial");
+    }
+    else
+    {
+      char host[256] = {};
+      if (gethostname(host, sizeof(host) - 1) == 0 && host[0] != 0)
+      {
+        options.DeviceSerialNumber = std::string(host).substr(0, 64);
+      }
+    }
+    WriteCadStructuredReports(image,
+                              CadReportFindings(result),
+                              folder.File("colon-cad-sr.dcm"),
+                              folder.File("measurement-report.dcm"),
+                              options);
+  }
   folder.Commit();
   if (result.Candidates.empty())
   {

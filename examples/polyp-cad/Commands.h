@@ -18,6 +18,7 @@
 #include "itkCurvatureLineTracer.h"
 #include "itkOutputFolderPolicy.h"
 
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,8 @@ int
 RunRender(const std::vector<std::string> & arguments);
 int
 RunCompare(const std::vector<std::string> & arguments);
+int
+RunSrRead(const std::vector<std::string> & arguments);
 
 /** Declares --image IMG, --dicom DIR and --series UID on a command. */
 void
@@ -76,9 +79,10 @@ DenseMaterialWarning(const std::string &                                command,
                      const itk::LinesOfCurvature::CTVolumeCheckResult & input,
                      double                                             ceiling,
                      std::size_t                                        dropped);
-/** Reads the volume named by --image or --dicom (exactly one of them); decisions go to stderr. */
+/** Reads the volume named by --image or --dicom (exactly one of them); the reader's decisions go to `log`
+ * (standard error by default). */
 itk::LinesOfCurvature::CTImageType::Pointer
-ReadVolume(const CommandLine & cli);
+ReadVolume(const CommandLine & cli, std::ostream * log = &std::cerr);
 
 /** Declares --force on a command that writes (the output policy, itkOutputFolderPolicy.h). */
 void
