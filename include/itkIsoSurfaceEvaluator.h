@@ -29,7 +29,7 @@ enum class InterpolationMode : std::uint8_t
   Cubic = 1
 };
 
-/** Which iso-surface points are projected onto (DESIGN.md). */
+/** Which iso-surface points are projected onto (README, Conventions and decisions). */
 enum class SurfaceSource : std::uint8_t
 {
   /** The input data's own interpolated iso-surface (default): no shrinkage on curved surfaces. */

@@ -70,8 +70,8 @@ struct LinesOfCurvature_EXPORT NormalVectorVotingParameters
  *     marching-cubes meshes.)
  *  4. Eigen-analysis of S gives k1 >= k2 and e1, e2 (e1 x e2 = N).
  *
- * Sign convention (DESIGN.md): N follows the triangles' orientation, which the mesh path makes point into
- * the air; then a convex cap of tissue has k1, k2 > 0.  Result per vertex as a SurfaceGeometry
+ * Sign convention (README, Conventions and decisions): N follows the triangles' orientation, which the mesh path makes
+ * point into the air; then a convex cap of tissue has k1, k2 > 0.  Result per vertex as a SurfaceGeometry
  * (GradientMagnitude is set to 1): status Flat when v has no usable triangle or fewer than MinimumVotes
  * voting triangles (an isolated vertex, a degenerate fan), Umbilic within UmbilicTolerance, otherwise Valid.
  *

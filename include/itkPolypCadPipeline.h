@@ -41,7 +41,7 @@ enum class ScoringMode : std::uint8_t
 LinesOfCurvature_EXPORT const char *
 ScoringModeName(ScoringMode mode);
 
-/** Every parameter of the CAD run, with the defaults of DESIGN.md and the paper. */
+/** Every parameter of the CAD run, with the defaults of the README and the paper. */
 struct LinesOfCurvature_EXPORT PolypCadParameters
 {
   LumenSegmentationParameters Lumen;

@@ -49,11 +49,11 @@ struct SurfaceDerivatives
 
 /** Principal curvatures and frame of the iso-surface through one point.
  *
- * Conventions (DESIGN.md): the normal N = -grad f / |grad f| points from tissue (high HU) into the
- * lumen (air); k = -lambda / |grad f| with lambda the eigenvalues of the Hessian restricted to the
- * tangent plane, k1 >= k2.  A tissue cap bulging into air has k1, k2 > 0; the inner wall of an air
- * tube of radius R has k = -1/R across it.  e1 (for k1, the maximum-curvature direction) and e2 are
- * unit tangent vectors with e1 x e2 = N; as line fields their sign carries no meaning. */
+ * Conventions (README, Conventions and decisions): the normal N = -grad f / |grad f| points from tissue (high HU) into
+ * the lumen (air); k = -lambda / |grad f| with lambda the eigenvalues of the Hessian restricted to the tangent plane,
+ * k1 >= k2.  A tissue cap bulging into air has k1, k2 > 0; the inner wall of an air tube of radius R has k = -1/R
+ * across it.  e1 (for k1, the maximum-curvature direction) and e2 are unit tangent vectors with e1 x e2 = N; as line
+ * fields their sign carries no meaning. */
 struct SurfaceGeometry
 {
   double            K1{ 0.0 };

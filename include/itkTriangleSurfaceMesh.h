@@ -42,7 +42,8 @@ LinesOfCurvature_EXPORT std::ostream &
  * Plain C++ (no VTK, no ITK pipeline); built once, then read-only and safe to share between threads.
  *
  * Orientation: a triangle (a, b, c) has the normal (b - a) x (c - a) / |.|; the mesh path expects the
- * triangles oriented so that this normal points into the air (DESIGN.md: N = -grad f / |grad f|).
+ * triangles oriented so that this normal points into the air (README, Conventions and decisions: N = -grad f / |grad
+ * f|).
  *
  * Adjacency: edge i of triangle t joins its corners i and (i + 1) mod 3.  GetNeighbor(t, i) is the
  * other triangle on that edge, or NoNeighbor on a boundary edge (one triangle) and on a non-manifold

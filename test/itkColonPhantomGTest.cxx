@@ -1385,7 +1385,7 @@ TEST(ColonPhantomFamily, CoronalSagittalAndProneDicomKeepPhysicalPositions)
       }
       it.Set(image->GetPixel(index));
     }
-    const std::string  folder = std::string(LOC_TEST_OUTPUT_DIR) + "/phantom-family-dicom/" + stratum;
+    const std::string folder = std::string(LOC_TEST_OUTPUT_DIR) + "/phantom-family-dicom/" + stratum;
     std::filesystem::remove_all(folder); // this test's own folder, left by an earlier (interrupted) run
     DicomSeriesOptions options;
     options.SliceThickness = c.SliceThickness;

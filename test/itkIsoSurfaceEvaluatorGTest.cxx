@@ -126,7 +126,7 @@ TEST(IsoSurfaceEvaluator, CubicValuesInterpolateTheVoxels)
 
 TEST(IsoSurfaceEvaluator, SmoothedSurfaceShrinksInsideConvexTube)
 {
-  // DESIGN.md: the smoothed volume's iso-surface lies inside a convex surface by about sigma^2 / (2 r).
+  // The smoothed volume's iso-surface lies inside a convex surface by about sigma^2 / (2 r).
   TorusFixture            f;
   GaussianDerivativeField field(f.image->GetBufferPointer(), f.geometry, 2.0);
   IsoSurfaceEvaluator     smoothed(field, InterpolationMode::Cubic, SurfaceSource::Smoothed);

@@ -157,6 +157,6 @@ main()
       }
     }
   }
-  std::printf("reference (DESIGN.md): CGAL jet fitting on the marching-cubes mesh 2.3 %% / 0.45 deg noise-free\n");
+  std::printf("reference: CGAL jet fitting on the marching-cubes mesh 2.3 %% / 0.45 deg noise-free\n");
   return 0;
 }

@@ -29,8 +29,8 @@ namespace polypcad {
  * variant) on the voxels of `image` inside the axis-aligned index box that holds the ball (centre,
  * radius + margin) (mm, LPS), turned into the module's TriangleSurfaceMesh in physical coordinates
  * (spacing, origin and direction cosines honoured).  The triangles are oriented so that their normals
- * point towards lower values (into the air, DESIGN.md).  radius <= 0 takes the whole image.  A box
- * outside the image, or without the iso-value, gives an empty mesh (the caller records the stop). */
+ * point towards lower values (into the air; README, Conventions and decisions).  radius <= 0 takes the whole image.  A
+ * box outside the image, or without the iso-value, gives an empty mesh (the caller records the stop). */
 itk::LinesOfCurvature::TriangleSurfaceMesh
 ExtractIsoSurfaceMesh(const itk::Image<float, 3> *  image,
                       double                        isoValue,
