@@ -277,28 +277,90 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   {
     itkGenericExceptionMacro(<< folder << ": cannot list the folder");
   }
-  std::vector<std::string> files;
+  std::vector<std::string> files, folders;
+  bool                     dicomdir = false;
   for (unsigned long n = 0; n < directory.GetNumberOfFiles(); ++n)
   {
     const std::string name = directory.GetFile(n);
     const std::string path = folder + "/" + name;
-    if (name != "." && name != ".." && !itksys::SystemTools::FileIsDirectory(path))
+    if (name == "." || name == "..")
+    {
+      continue;
+    }
+    if (itksys::SystemTools::FileIsDirectory(path))
+    {
+      folders.push_back(path);
+    }
+    else if (itksys::SystemTools::UpperCase(name) == "DICOMDIR")
+    {
+      dicomdir = true; // the index of a CD's layout, not a slice
+    }
+    else
     {
       files.push_back(path);
+    }
+  }
+  if (files.empty() && !folders.empty())
+  {
+    // A CD or export layout (DICOMDIR beside nested folders of slices, or one folder per series): the files of the
+    // sub-folders, a few levels deep, are the candidates; the series are told apart by their UIDs below.
+    std::vector<std::pair<std::string, int>> pending;
+    for (const auto & f : folders)
+    {
+      pending.emplace_back(f, 1);
+    }
+    std::size_t searched = 0;
+    while (!pending.empty())
+    {
+      const auto [sub, depth] = pending.back();
+      pending.pop_back();
+      itksys::Directory listing;
+      if (!listing.Load(sub))
+      {
+        continue;
+      }
+      ++searched;
+      for (unsigned long n = 0; n < listing.GetNumberOfFiles(); ++n)
+      {
+        const std::string name = listing.GetFile(n);
+        const std::string path = sub + "/" + name;
+        if (name == "." || name == ".." || name.front() == '.')
+        {
+          continue;
+        }
+        if (itksys::SystemTools::FileIsDirectory(path))
+        {
+          if (depth < 6 && !itksys::SystemTools::FileIsSymlink(path))
+          {
+            pending.emplace_back(path, depth + 1);
+          }
+        }
+        else if (itksys::SystemTools::UpperCase(name) != "DICOMDIR")
+        {
+          files.push_back(path);
+        }
+      }
+    }
+    if (!files.empty())
+    {
+      log(std::string(dicomdir ? "a DICOMDIR and " : "") + "no files at the top: searched " + std::to_string(searched) +
+          " sub-folder(s), " + std::to_string(files.size()) + " file(s) found");
     }
   }
   std::sort(files.begin(), files.end());
   if (files.empty())
   {
-    itkGenericExceptionMacro(<< folder << ": the folder holds no files");
+    itkGenericExceptionMacro(<< folder << ": the folder holds no files"
+                             << (folders.empty() ? "" : ", nor do its sub-folders (searched 6 levels deep)"));
   }
 
   const gdcm::Tag tSeries(0x0020, 0x000e), tModality(0x0008, 0x0060), tPosition(0x0020, 0x0032),
     tOrientation(0x0020, 0x0037), tRows(0x0028, 0x0010), tColumns(0x0028, 0x0011), tInstance(0x0020, 0x0013),
     tTilt(0x0018, 0x1120), tDescription(0x0008, 0x103e), tFrames(0x0028, 0x0008), tPixels(0x7fe0, 0x0010),
-    tSamples(0x0028, 0x0002), tSOPClass(0x0008, 0x0016), tSOPInstance(0x0008, 0x0018);
-  const std::vector<gdcm::Tag> tags{ tSeries, tModality,    tPosition, tOrientation, tRows,     tColumns,    tInstance,
-                                     tTilt,   tDescription, tFrames,   tSamples,     tSOPClass, tSOPInstance };
+    tSamples(0x0028, 0x0002), tSOPClass(0x0008, 0x0016), tSOPInstance(0x0008, 0x0018), tPixelSpacing(0x0028, 0x0030);
+  const std::vector<gdcm::Tag> tags{ tSeries,  tModality, tPosition,    tOrientation, tRows,
+                                     tColumns, tInstance, tTilt,        tDescription, tFrames,
+                                     tSamples, tSOPClass, tSOPInstance, tPixelSpacing };
   gdcm::Scanner                scanner;
   for (const auto & t : tags)
   {
@@ -455,6 +517,25 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
       log("series " + chosen + " is one multi-frame file (" + std::to_string(static_cast<long>(frames)) +
           " frames); reading it as a volume");
       return ReadFile(members.front());
+    }
+  }
+
+  // The in-plane voxel size: without PixelSpacing a reader would take 1 mm and every mark would land in the wrong
+  // place.
+  {
+    std::size_t missing = 0;
+    for (const auto & f : members)
+    {
+      double       spacing[2] = { 0.0, 0.0 };
+      const char * value = scanner.GetValue(f.c_str(), tPixelSpacing);
+      missing +=
+        (value == nullptr || !ParseNumbers(value, spacing, 2) || !(spacing[0] > 0.0) || !(spacing[1] > 0.0)) ? 1 : 0;
+    }
+    if (missing > 0)
+    {
+      itkGenericExceptionMacro(<< folder << ": series " << chosen << ": " << missing << " of " << members.size()
+                               << " file(s) have no valid PixelSpacing (0028,0030); the voxel size is unknown, so the "
+                                  "series is not read (a spacing of 1 mm would put every mark in the wrong place)");
     }
   }
 

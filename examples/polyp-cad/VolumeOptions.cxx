@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "Commands.h"
+#include "itksys/SystemTools.hxx"
 
 #include <sstream>
 #include "itkMemoryBudget.h"
@@ -91,6 +92,14 @@ ReadVolume(const CommandLine & cli, std::ostream * log)
   if (cli.Has("image") == cli.Has("dicom"))
   {
     throw UsageError("give exactly one of --image IMG and --dicom DIR");
+  }
+  if (cli.Has("dicom") && itksys::SystemTools::FileExists(cli.Get("dicom")) &&
+      !itksys::SystemTools::FileIsDirectory(cli.Get("dicom")))
+  {
+    // One slice is not a scan: the series is the folder of its files.
+    const std::string folder = itksys::SystemTools::GetFilenamePath(cli.Get("dicom"));
+    throw UsageError("--dicom " + cli.Get("dicom") + " is a file: give the folder holding the series' files (" +
+                     (folder.empty() ? std::string(".") : folder) + "), or --image for a volume in one file");
   }
   ApplyMemoryOption(cli);
   itk::LinesOfCurvature::CTReadOptions options;

@@ -44,4 +44,21 @@ ok = summary["dense_voxels"] > 0 and summary["candidates_dropped_on_dense_materi
 sys.exit(0 if ok else 1)
 PY
 check "metal: counted, its candidate dropped, no mark on it" $?
+# DICOM series: a CD layout (DICOMDIR beside nested folders) is searched; a series without PixelSpacing is refused
+# (a spacing of 1 mm would misplace every mark); a single slice file given to --dicom names the folder to give.
+"$cad" phantom --out dscan --seed 4 --size 160,160,100 --polyps 2 --format dicom > /dev/null; check "DICOM phantom" $?
+mkdir -p cd/DICOM/ST000001/SE000001 && cp dscan/dicom/* cd/DICOM/ST000001/SE000001/ && printf 'index' > cd/DICOMDIR
+"$cad" candidates --dicom cd --out cd.csv > cd.out 2> cd.err; check "CD layout read" $?
+grep -q "a DICOMDIR and no files at the top: searched 3 sub-folder(s), 100 file(s) found" cd.err
+check "CD layout: the search is reported" $?
+"$cad" candidates --dicom dscan/dicom --out flat.csv > /dev/null 2>&1 && cmp -s cd.csv flat.csv
+check "CD layout: the same candidates as the plain folder" $?
+mkdir -p empty/a/b; expect_error "nested folders without files" 1 "nor do its sub-folders" "$cad" detect --dicom empty \
+  --out o6 --quiet
+cp -r dscan/dicom nospacing && dcmodify -nb -ie -e "(0028,0030)" nospacing/IM00007.dcm > /dev/null 2>&1
+expect_error "no PixelSpacing" 1 "1 of 100 file(s) have no valid PixelSpacing (0028,0030)" "$cad" detect --dicom nospacing \
+  --out o7 --quiet
+check "no folder without PixelSpacing" "$([ ! -e o7 ]; echo $?)"
+expect_error "a single slice to --dicom" 2 "is a file: give the folder holding the series' files (dscan/dicom)" \
+  "$cad" detect --dicom dscan/dicom/IM00001.dcm --out o8 --quiet
 cli_finish "input checks"
