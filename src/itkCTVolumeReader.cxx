@@ -28,11 +28,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
 #include <vector>
+
+#include <unistd.h>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -266,11 +269,62 @@ private:
   bool m_Warning;
 };
 
+/** While alive, what is written to the standard error file descriptor (by GDCM's codecs, which print straight to
+ * it) is held in a temporary file; on destruction it is written out again without the lines GDCM's JPEG codec
+ * prints when it hands a 12-bit lossy image from its 8-bit decoder to its 12-bit one, which then decodes it
+ * ("Unsupported JPEG data precision 12"): a note of a successful read, not a problem of the series. */
+class GdcmCodecStderrFilter
+{
+public:
+  GdcmCodecStderrFilter()
+  {
+    std::fflush(stderr);
+    m_Held = std::tmpfile();
+    m_Saved = m_Held != nullptr ? ::dup(2) : -1;
+    if (m_Saved >= 0 && ::dup2(::fileno(m_Held), 2) < 0)
+    {
+      ::close(m_Saved);
+      m_Saved = -1;
+    }
+  }
+  ~GdcmCodecStderrFilter()
+  {
+    if (m_Saved >= 0)
+    {
+      std::fflush(stderr);
+      ::dup2(m_Saved, 2);
+      ::close(m_Saved);
+      std::rewind(m_Held);
+      char line[4096];
+      while (std::fgets(line, sizeof(line), m_Held) != nullptr)
+      {
+        if (std::strstr(line, "Unsupported JPEG data precision 12") == nullptr)
+        {
+          std::fputs(line, stderr);
+        }
+      }
+      std::fflush(stderr);
+    }
+    if (m_Held != nullptr)
+    {
+      std::fclose(m_Held);
+    }
+  }
+  GdcmCodecStderrFilter(const GdcmCodecStderrFilter &) = delete;
+  GdcmCodecStderrFilter &
+  operator=(const GdcmCodecStderrFilter &) = delete;
+
+private:
+  std::FILE * m_Held{ nullptr };
+  int         m_Saved{ -1 };
+};
+
 CTImageType::Pointer
 ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::vector<std::string> & notes)
 {
-  auto      log = [&](const std::string & message) { notes.push_back(message); };
-  QuietGdcm quiet;
+  GdcmCodecStderrFilter codecNotes;
+  auto                  log = [&](const std::string & message) { notes.push_back(message); };
+  QuietGdcm             quiet;
 
   itksys::Directory directory;
   if (!directory.Load(folder))

@@ -61,4 +61,8 @@ expect_error "no PixelSpacing" 1 "1 of 100 file(s) have no valid PixelSpacing (0
 check "no folder without PixelSpacing" "$([ ! -e o7 ]; echo $?)"
 expect_error "a single slice to --dicom" 2 "is a file: give the folder holding the series' files (dscan/dicom)" \
   "$cad" detect --dicom dscan/dicom/IM00001.dcm --out o8 --quiet
+# A 12-bit lossy JPEG series (DCMTK's dcmcjpeg, extended process): read without GDCM's codec notes on stderr.
+mkdir -p jpeg12 && for f in dscan/dicom/*.dcm; do dcmcjpeg +ee "$f" "jpeg12/$(basename "$f")" || break; done
+"$cad" candidates --dicom jpeg12 --out jpeg12.csv > /dev/null 2> jpeg12.err; check "12-bit JPEG series read" $?
+check "no codec notes on stderr" "$(! grep -q "Unsupported JPEG data precision" jpeg12.err; echo $?)"
 cli_finish "input checks"
