@@ -28,7 +28,7 @@ sys.exit(0 if big and len(found) == len(big) else 1)
 PY
 check "every polyp >= 6 mm found" $?
 
-"$cad" detect --image scan/volume.nrrd --out det --quiet > /dev/null; check "detect runs" $?
+"$cad" detect --image scan/volume.nrrd --out det --quiet --render none > /dev/null; check "detect runs" $?
 python3 - scan/truth.json det/summary.json <<'PY'
 import json, math, sys
 truth, summary = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
