@@ -32,6 +32,10 @@ struct CTReadOptions
   std::string SeriesUID;
   /** Where decisions taken while reading are reported (one line each); may be null. */
   std::ostream * Log{ nullptr };
+  /** DICOM folders: hold the standard error stream while reading and write it out without the notes GDCM's JPEG
+   * codec prints on every 12-bit lossy slice it decodes.  false leaves standard error alone (a fuzzer or a debugger
+   * wants every byte as it comes).  Default true. */
+  bool HoldCodecNotes{ true };
 };
 
 /** Keys of the two entries ReadCTVolume adds to the metadata dictionary of a volume read from a DICOM series

@@ -32,6 +32,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -322,9 +323,13 @@ private:
 CTImageType::Pointer
 ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::vector<std::string> & notes)
 {
-  GdcmCodecStderrFilter codecNotes;
-  auto                  log = [&](const std::string & message) { notes.push_back(message); };
-  QuietGdcm             quiet;
+  std::unique_ptr<GdcmCodecStderrFilter> codecNotes;
+  if (options.HoldCodecNotes)
+  {
+    codecNotes = std::make_unique<GdcmCodecStderrFilter>();
+  }
+  auto      log = [&](const std::string & message) { notes.push_back(message); };
+  QuietGdcm quiet;
 
   itksys::Directory directory;
   if (!directory.Load(folder))

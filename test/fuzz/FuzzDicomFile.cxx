@@ -74,6 +74,7 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
   std::ostringstream                   log;
   itk::LinesOfCurvature::CTReadOptions options;
   options.Log = &log;
+  options.HoldCodecNotes = false; // a crash report must reach standard error as it is written
   try
   {
     const auto image = itk::LinesOfCurvature::ReadCTVolume(Folder(), options);
