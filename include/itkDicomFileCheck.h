@@ -42,6 +42,10 @@ namespace LinesOfCurvature {
 LinesOfCurvature_EXPORT bool
 DicomElementLengthsFit(const std::string & fileName, std::string & problem);
 
+/** A DICOM string value as it means: without the padding (trailing spaces and NULs) and leading spaces. */
+LinesOfCurvature_EXPORT std::string
+                        TrimDicomValue(std::string value);
+
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

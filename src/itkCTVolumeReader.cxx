@@ -21,6 +21,8 @@
 #include "itksys/SystemTools.hxx"
 
 #include "gdcmScanner.h"
+
+#include <mutex>
 #include "gdcmTrace.h"
 
 #include <algorithm>
@@ -225,17 +227,9 @@ ParseNumbers(const char * text, double * values, unsigned count)
 std::string
 Trimmed(const char * text)
 {
-  std::string s = text != nullptr ? text : "";
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\0'))
-  {
-    s.pop_back();
-  }
-  while (!s.empty() && s.front() == ' ')
-  {
-    s.erase(s.begin());
-  }
-  return s;
+  return TrimDicomValue(text != nullptr ? text : "");
 }
+
 
 std::string
 NameList(const std::vector<std::string> & names)
@@ -278,6 +272,7 @@ class GdcmCodecStderrFilter
 {
 public:
   GdcmCodecStderrFilter()
+      : m_Lock(Mutex())
   {
     std::fflush(stderr);
     m_Held = std::tmpfile();
@@ -316,8 +311,17 @@ public:
   operator=(const GdcmCodecStderrFilter &) = delete;
 
 private:
-  std::FILE * m_Held{ nullptr };
-  int         m_Saved{ -1 };
+  /** Standard error is one per process: two folders read at once in two threads take turns (a folder's search may
+   * read its sub-folders with the filter held, hence recursive). */
+  static std::recursive_mutex &
+  Mutex()
+  {
+    static std::recursive_mutex mutex;
+    return mutex;
+  }
+  std::unique_lock<std::recursive_mutex> m_Lock;
+  std::FILE *                            m_Held{ nullptr };
+  int                                    m_Saved{ -1 };
 };
 
 CTImageType::Pointer

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkCadStructuredReport.h"
+#include "itkDicomFileCheck.h"
 
 #include "itkLinesOfCurvatureIO.h"
 #include "itkMetaDataObject.h"
@@ -60,25 +61,11 @@ QuietDcmtk()
 }
 
 std::string
-Trim(std::string s)
-{
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\0'))
-  {
-    s.pop_back();
-  }
-  while (!s.empty() && s.front() == ' ')
-  {
-    s.erase(s.begin());
-  }
-  return s;
-}
-
-std::string
 Tag(const MetaDataDictionary & dictionary, const char * key)
 {
   std::string value;
   ExposeMetaData<std::string>(dictionary, key, value);
-  return Trim(value);
+  return TrimDicomValue(value);
 }
 
 std::string
@@ -680,7 +667,7 @@ Text(DcmItem & item, const DcmTagKey & key)
 {
   OFString value;
   item.findAndGetOFStringArray(key, value);
-  return Trim(value.c_str());
+  return TrimDicomValue(value.c_str());
 }
 
 ConceptCode

@@ -446,6 +446,17 @@ private:
 };
 } // namespace
 
+std::string
+TrimDicomValue(std::string value)
+{
+  while (!value.empty() && (value.back() == ' ' || value.back() == '\0'))
+  {
+    value.pop_back();
+  }
+  const auto first = value.find_first_not_of(' ');
+  return first == std::string::npos ? std::string() : value.substr(first);
+}
+
 bool
 DicomElementLengthsFit(const std::string & fileName, std::string & problem)
 {
