@@ -133,6 +133,10 @@ IsModelTerm(const std::string & term);
 LinesOfCurvature_EXPORT double
 ModelTermValue(const std::map<std::string, double> & values, const std::string & term);
 
+/** The row of a model with `terms` (ModelTermValue of each, in order): what LogisticModel::Predict takes. */
+LinesOfCurvature_EXPORT std::vector<double>
+ModelTermValues(const std::map<std::string, double> & values, const std::vector<std::string> & terms);
+
 /** One scored candidate. */
 struct PolypCadCandidate
 {

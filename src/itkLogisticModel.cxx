@@ -14,7 +14,9 @@
 #include "itk_eigen.h"
 #include ITK_EIGEN(Dense)
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -27,13 +29,40 @@ Sigmoid(double t)
 }
 } // namespace
 
-LogisticModel
-LogisticModel::Train(const std::vector<std::string> &         featureNames,
-                     const std::vector<std::vector<double>> & x,
-                     const std::vector<int> &                 labels,
-                     double                                   lambda)
+std::string
+ModelKindName(ModelKind kind)
 {
-  const std::size_t n = x.size(), d = featureNames.size();
+  switch (kind)
+  {
+    case ModelKind::Logistic:
+      return "logistic";
+    case ModelKind::BoostedStumps:
+      return "stumps";
+    case ModelKind::LogisticPlusStumps:
+      return "logistic+stumps";
+  }
+  return "logistic";
+}
+
+ModelKind
+ModelKindFromName(const std::string & name)
+{
+  for (const auto kind : { ModelKind::Logistic, ModelKind::BoostedStumps, ModelKind::LogisticPlusStumps })
+  {
+    if (ModelKindName(kind) == name)
+    {
+      return kind;
+    }
+  }
+  itkGenericExceptionMacro(<< "unknown model kind '" << name << "' (logistic, stumps or logistic+stumps)");
+}
+
+namespace {
+/** Throws unless `x` and `labels` are a non-empty, rectangular, two-class training set of `d` features. */
+void
+CheckTrainingSet(std::size_t d, const std::vector<std::vector<double>> & x, const std::vector<int> & labels)
+{
+  const std::size_t n = x.size();
   if (n == 0 || labels.size() != n)
   {
     itkGenericExceptionMacro(<< "LogisticModel::Train: " << n << " rows and " << labels.size() << " labels");
@@ -46,6 +75,13 @@ LogisticModel::Train(const std::vector<std::string> &         featureNames,
       itkGenericExceptionMacro(<< "LogisticModel::Train: row " << i << " has " << x[i].size() << " features, expected "
                                << d);
     }
+    for (double v : x[i])
+    {
+      if (!std::isfinite(v))
+      {
+        itkGenericExceptionMacro(<< "LogisticModel::Train: row " << i << " holds a value that is not a finite number");
+      }
+    }
     positives += labels[i] ? 1 : 0;
   }
   if (positives == 0 || positives == n)
@@ -53,10 +89,169 @@ LogisticModel::Train(const std::vector<std::string> &         featureNames,
     itkGenericExceptionMacro(<< "LogisticModel::Train: the training set holds one class only (" << positives
                              << " positives of " << n << ")");
   }
+}
+
+/** The stump thresholds of one feature: midpoints below the quantiles k / bins (k = 1 .. bins - 1) of its values,
+ * each strictly inside their range, ascending and distinct. */
+std::vector<double>
+QuantileThresholds(std::vector<double> values, unsigned int bins)
+{
+  std::sort(values.begin(), values.end());
+  std::vector<double> thresholds;
+  const std::size_t   n = values.size();
+  for (unsigned int k = 1; k < bins; ++k)
+  {
+    const std::size_t at = (n * k) / bins;
+    if (at == 0 || at >= n)
+    {
+      continue;
+    }
+    // The largest value below values[at]: the split lies between the two.
+    const auto below = std::lower_bound(values.begin(), values.end(), values[at]);
+    if (below == values.begin())
+    {
+      continue;
+    }
+    const double t = 0.5 * (*(below - 1) + values[at]);
+    if (thresholds.empty() || t > thresholds.back())
+    {
+      thresholds.push_back(t);
+    }
+  }
+  return thresholds;
+}
+
+/** Adds `settings.Rounds` stumps to `model` by gradient boosting of the logistic loss from its current scores. */
+void
+BoostStumps(LogisticModel &                          model,
+            const std::vector<std::vector<double>> & x,
+            const std::vector<int> &                 labels,
+            const ModelTrainingSettings &            settings)
+{
+  const std::size_t                     n = x.size(), d = model.Features.size();
+  std::vector<std::vector<double>>      thresholds(d);
+  std::vector<std::vector<std::size_t>> bin(d, std::vector<std::size_t>(n, 0)); // thresholds <= value
+  for (std::size_t j = 0; j < d; ++j)
+  {
+    std::vector<double> column(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      column[i] = x[i][j];
+    }
+    thresholds[j] = QuantileThresholds(column, settings.Bins);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      bin[j][i] = static_cast<std::size_t>(std::upper_bound(thresholds[j].begin(), thresholds[j].end(), x[i][j]) -
+                                           thresholds[j].begin());
+    }
+  }
+  std::vector<double> score(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    score[i] = model.Score(x[i]);
+  }
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> merged; // (feature, threshold index) -> stump
+  std::vector<double>                                        g(n), h(n);
+  for (unsigned int round = 0; round < settings.Rounds; ++round)
+  {
+    double G = 0.0, H = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const double p = Sigmoid(score[i]);
+      g[i] = p - (labels[i] ? 1.0 : 0.0);
+      h[i] = std::max(1e-12, p * (1.0 - p));
+      G += g[i];
+      H += h[i];
+    }
+    const double lambda = settings.LeafPenalty;
+    double       bestGain = 1e-12;
+    std::size_t  bestFeature = d, bestSplit = 0;
+    double       bestGL = 0.0, bestHL = 0.0;
+    for (std::size_t j = 0; j < d; ++j)
+    {
+      const std::size_t   splits = thresholds[j].size();
+      std::vector<double> gb(splits + 1, 0.0), hb(splits + 1, 0.0);
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        gb[bin[j][i]] += g[i];
+        hb[bin[j][i]] += h[i];
+      }
+      double GL = 0.0, HL = 0.0;
+      for (std::size_t k = 0; k < splits; ++k)
+      {
+        GL += gb[k];
+        HL += hb[k];
+        const double GR = G - GL, HR = H - HL;
+        if (HL < settings.MinimumLeafWeight || HR < settings.MinimumLeafWeight)
+        {
+          continue;
+        }
+        const double gain = GL * GL / (HL + lambda) + GR * GR / (HR + lambda) - G * G / (H + lambda);
+        if (gain > bestGain)
+        {
+          bestGain = gain;
+          bestFeature = j;
+          bestSplit = k;
+          bestGL = GL;
+          bestHL = HL;
+        }
+      }
+    }
+    if (bestFeature == d)
+    {
+      break; // no split lowers the loss
+    }
+    const double below = -settings.Shrinkage * bestGL / (bestHL + lambda);
+    const double above = -settings.Shrinkage * (G - bestGL) / (H - bestHL + lambda);
+    const auto   key = std::make_pair(bestFeature, bestSplit);
+    const auto   found = merged.find(key);
+    if (found == merged.end())
+    {
+      merged.emplace(key, model.Stumps.size());
+      model.Stumps.push_back({ bestFeature, thresholds[bestFeature][bestSplit], below, above });
+    }
+    else
+    {
+      model.Stumps[found->second].Below += below;
+      model.Stumps[found->second].Above += above;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      score[i] += bin[bestFeature][i] <= bestSplit ? below : above;
+    }
+  }
+}
+} // namespace
+
+LogisticModel
+LogisticModel::Train(const std::vector<std::string> &         featureNames,
+                     const std::vector<std::vector<double>> & x,
+                     const std::vector<int> &                 labels,
+                     double                                   lambda)
+{
+  ModelTrainingSettings settings;
+  settings.Lambda = lambda;
+  return Train(featureNames, x, labels, settings);
+}
+
+LogisticModel
+LogisticModel::Train(const std::vector<std::string> &         featureNames,
+                     const std::vector<std::vector<double>> & x,
+                     const std::vector<int> &                 labels,
+                     const ModelTrainingSettings &            settings)
+{
+  const std::size_t n = x.size(), d = featureNames.size();
+  CheckTrainingSet(d, x, labels);
+  if (!(settings.Lambda >= 0.0) || !(settings.Shrinkage > 0.0 && settings.Shrinkage <= 1.0) || settings.Bins < 2 ||
+      !(settings.LeafPenalty >= 0.0) || !(settings.MinimumLeafWeight >= 0.0))
+  {
+    itkGenericExceptionMacro(<< "LogisticModel::Train: penalties >= 0, shrinkage in (0, 1] and at least 2 bins");
+  }
   LogisticModel model;
   model.Features = featureNames;
   model.Mean.assign(d, 0.0);
   model.Scale.assign(d, 1.0);
+  model.Weights.assign(d, 0.0);
   for (std::size_t j = 0; j < d; ++j)
   {
     double s = 0.0, s2 = 0.0;
@@ -68,6 +263,17 @@ LogisticModel::Train(const std::vector<std::string> &         featureNames,
     model.Mean[j] = s / n;
     const double variance = std::max(0.0, s2 / n - model.Mean[j] * model.Mean[j]);
     model.Scale[j] = variance > 1e-24 ? std::sqrt(variance) : 1.0;
+  }
+  if (settings.Kind == ModelKind::BoostedStumps)
+  {
+    std::size_t positives = 0;
+    for (int label : labels)
+    {
+      positives += label ? 1 : 0;
+    }
+    model.Bias = std::log(static_cast<double>(positives) / static_cast<double>(n - positives));
+    BoostStumps(model, x, labels, settings);
+    return model;
   }
   // Design matrix with a leading column of ones for the bias.
   Eigen::MatrixXd A(n, d + 1);
@@ -82,7 +288,7 @@ LogisticModel::Train(const std::vector<std::string> &         featureNames,
     y(i) = labels[i] ? 1.0 : 0.0;
   }
   Eigen::VectorXd beta = Eigen::VectorXd::Zero(d + 1);
-  Eigen::MatrixXd penalty = lambda * Eigen::MatrixXd::Identity(d + 1, d + 1);
+  Eigen::MatrixXd penalty = settings.Lambda * Eigen::MatrixXd::Identity(d + 1, d + 1);
   penalty(0, 0) = 0.0;
   for (int iteration = 0; iteration < 50; ++iteration)
   {
@@ -103,16 +309,19 @@ LogisticModel::Train(const std::vector<std::string> &         featureNames,
     }
   }
   model.Bias = beta(0);
-  model.Weights.resize(d);
   for (std::size_t j = 0; j < d; ++j)
   {
     model.Weights[j] = beta(j + 1);
+  }
+  if (settings.Kind == ModelKind::LogisticPlusStumps)
+  {
+    BoostStumps(model, x, labels, settings);
   }
   return model;
 }
 
 double
-LogisticModel::Predict(const std::vector<double> & row) const
+LogisticModel::Score(const std::vector<double> & row) const
 {
   if (row.size() != Weights.size())
   {
@@ -124,7 +333,17 @@ LogisticModel::Predict(const std::vector<double> & row) const
   {
     t += Weights[j] * (row[j] - Mean[j]) / Scale[j];
   }
-  return Sigmoid(t);
+  for (const auto & stump : Stumps)
+  {
+    t += row[stump.Feature] < stump.Threshold ? stump.Below : stump.Above;
+  }
+  return t;
+}
+
+double
+LogisticModel::Predict(const std::vector<double> & row) const
+{
+  return Sigmoid(Score(row));
 }
 
 JsonValue
@@ -139,7 +358,7 @@ LogisticModel::ToJson() const
     return a;
   };
   JsonValue j = JsonValue::MakeObject();
-  j.Set("type", JsonValue::MakeString("logistic"));
+  j.Set("type", JsonValue::MakeString(Stumps.empty() ? "logistic" : "boosted-stumps"));
   JsonValue names = JsonValue::MakeArray();
   for (const auto & f : Features)
   {
@@ -150,6 +369,20 @@ LogisticModel::ToJson() const
   j.Set("scale", numbers(Scale));
   j.Set("weights", numbers(Weights));
   j.Set("bias", JsonValue::MakeNumber(Bias));
+  if (!Stumps.empty())
+  {
+    JsonValue stumps = JsonValue::MakeArray();
+    for (const auto & stump : Stumps)
+    {
+      JsonValue t = JsonValue::MakeObject();
+      t.Set("feature", JsonValue::MakeString(Features[stump.Feature]));
+      t.Set("threshold", JsonValue::MakeNumber(stump.Threshold));
+      t.Set("below", JsonValue::MakeNumber(stump.Below));
+      t.Set("above", JsonValue::MakeNumber(stump.Above));
+      stumps.Append(t);
+    }
+    j.Set("stumps", stumps);
+  }
   if (!OperatingPoints.empty())
   {
     JsonValue points = JsonValue::MakeArray();
@@ -174,9 +407,10 @@ LogisticModel::ToJson() const
 LogisticModel
 LogisticModel::FromJson(const JsonValue & json, const std::string & context)
 {
-  if (json.Get("type", context).AsString(context + ": type") != "logistic")
+  const std::string type = json.Get("type", context).AsString(context + ": type");
+  if (type != "logistic" && type != "boosted-stumps")
   {
-    itkGenericExceptionMacro(<< context << ": type must be \"logistic\"");
+    itkGenericExceptionMacro(<< context << ": type must be \"logistic\" or \"boosted-stumps\"");
   }
   LogisticModel m;
   for (const auto & f : json.Get("features", context).AsArray(context + ": features"))
@@ -200,6 +434,37 @@ LogisticModel::FromJson(const JsonValue & json, const std::string & context)
   m.Scale = numbers("scale");
   m.Weights = numbers("weights");
   m.Bias = json.Get("bias", context).AsNumber(context + ": bias");
+  if (type == "boosted-stumps")
+  {
+    for (const auto & t : json.Get("stumps", context).AsArray(context + ": stumps"))
+    {
+      const std::string where = context + ": stumps[]";
+      const std::string name = t.Get("feature", where).AsString(where + ".feature");
+      const auto        at = std::find(m.Features.begin(), m.Features.end(), name);
+      if (at == m.Features.end())
+      {
+        itkGenericExceptionMacro(<< where << ": feature '" << name << "' is not one of the model's features");
+      }
+      ModelStump stump;
+      stump.Feature = static_cast<std::size_t>(at - m.Features.begin());
+      stump.Threshold = t.Get("threshold", where).AsNumber(where + ".threshold");
+      stump.Below = t.Get("below", where).AsNumber(where + ".below");
+      stump.Above = t.Get("above", where).AsNumber(where + ".above");
+      if (!std::isfinite(stump.Threshold) || !std::isfinite(stump.Below) || !std::isfinite(stump.Above))
+      {
+        itkGenericExceptionMacro(<< where << ": threshold, below and above must be finite numbers");
+      }
+      m.Stumps.push_back(stump);
+    }
+    if (m.Stumps.empty())
+    {
+      itkGenericExceptionMacro(<< context << ": a boosted-stumps model needs at least one stump");
+    }
+  }
+  else if (json.Has("stumps"))
+  {
+    itkGenericExceptionMacro(<< context << ": a logistic model has no stumps (type \"boosted-stumps\" has)");
+  }
   if (json.Has("operating_points"))
   {
     for (const auto & q : json.Get("operating_points", context).AsArray(context + ": operating_points"))
@@ -291,6 +556,19 @@ CrossValidatedPredictions(const std::vector<std::string> &         featureNames,
                           unsigned int                             folds,
                           double                                   lambda)
 {
+  ModelTrainingSettings settings;
+  settings.Lambda = lambda;
+  return CrossValidatedPredictions(featureNames, x, labels, groups, folds, settings);
+}
+
+std::vector<double>
+CrossValidatedPredictions(const std::vector<std::string> &         featureNames,
+                          const std::vector<std::vector<double>> & x,
+                          const std::vector<int> &                 labels,
+                          const std::vector<std::size_t> &         groups,
+                          unsigned int                             folds,
+                          const ModelTrainingSettings &            settings)
+{
   if (groups.size() != x.size() || folds < 2)
   {
     itkGenericExceptionMacro(<< "CrossValidatedPredictions: one group per row and at least 2 folds are needed");
@@ -312,7 +590,7 @@ CrossValidatedPredictions(const std::vector<std::string> &         featureNames,
     {
       continue; // empty fold
     }
-    const LogisticModel model = LogisticModel::Train(featureNames, trainX, trainY, lambda);
+    const LogisticModel model = LogisticModel::Train(featureNames, trainX, trainY, settings);
     for (std::size_t i = 0; i < x.size(); ++i)
     {
       if (groups[i] % folds == f)

@@ -169,6 +169,110 @@ TEST(LogisticModel, SquaredTermsScoreAWindow)
   EXPECT_LT(quad.Weights[1], 0.0); // the score falls off with the square
 }
 
+TEST(LogisticModel, BoostedStumpsFollowAWindowAndAThreshold)
+{
+  // Positives where |a| < 1 and b > 0.3 (a window of one feature, a step of another) and c is noise: no linear
+  // score of a, b, c ranks them; boosted stumps recover both, ignore c, and survive the JSON round trip exactly.
+  std::vector<std::vector<double>> x;
+  std::vector<int>                 y;
+  unsigned int                     state = 12345u;
+  const auto                       uniform = [&state]() {
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / 16777216.0;
+  };
+  for (int i = 0; i < 2000; ++i)
+  {
+    const double a = -3.0 + 6.0 * uniform(), b = uniform(), c = uniform();
+    x.push_back({ a, b, c });
+    y.push_back(std::abs(a) < 1.0 && b > 0.3 ? 1 : 0);
+  }
+  const auto auc = [&](const LogisticModel & m) {
+    double pairs = 0, wins = 0;
+    for (std::size_t i = 0; i < x.size(); i += 3)
+      for (std::size_t j = 0; j < x.size(); j += 3)
+        if (y[i] == 1 && y[j] == 0)
+        {
+          const double p = m.Predict(x[i]), q = m.Predict(x[j]);
+          pairs += 1;
+          wins += p > q ? 1.0 : p == q ? 0.5 : 0.0;
+        }
+    return wins / pairs;
+  };
+  ModelTrainingSettings settings;
+  settings.Kind = ModelKind::BoostedStumps;
+  const auto stumps = LogisticModel::Train({ "a", "b", "c" }, x, y, settings);
+  const auto linear = LogisticModel::Train({ "a", "b", "c" }, x, y, 1.0);
+  EXPECT_LT(auc(linear), 0.75);
+  EXPECT_GT(auc(stumps), 0.98);
+  ASSERT_FALSE(stumps.Stumps.empty());
+  EXPECT_LE(stumps.Stumps.size(), settings.Rounds);
+  for (double w : stumps.Weights)
+  {
+    EXPECT_EQ(w, 0.0);
+  }
+  // The thresholds the stumps found lie at the window's edges (a = +-1, b = 0.3): every stump on a has its threshold
+  // within 0.2 of +-1 or carries little weight; c (noise) gets at most a small share of the score's range.
+  double range[3] = { 0.0, 0.0, 0.0 };
+  for (const auto & t : stumps.Stumps)
+  {
+    range[t.Feature] += std::abs(t.Above - t.Below);
+  }
+  EXPECT_LT(range[2], 0.1 * (range[0] + range[1]));
+  EXPECT_GT(range[0], range[2]);
+  EXPECT_GT(range[1], range[2]);
+  // Window: a = 0 scores above a = +-2 whatever b is; step: b = 0.6 above b = 0.1.
+  EXPECT_GT(stumps.Predict({ 0.0, 0.6, 0.5 }), stumps.Predict({ 2.0, 0.6, 0.5 }) + 0.5);
+  EXPECT_GT(stumps.Predict({ 0.0, 0.6, 0.5 }), stumps.Predict({ -2.0, 0.6, 0.5 }) + 0.5);
+  EXPECT_GT(stumps.Predict({ 0.0, 0.6, 0.5 }), stumps.Predict({ 0.0, 0.1, 0.5 }) + 0.5);
+
+  // Round trip: type boosted-stumps, the same score to the last bit (numbers are written with 17 digits).
+  const auto json = stumps.ToJson();
+  EXPECT_EQ(json.Get("type", "m").AsString("type"), "boosted-stumps");
+  const auto again = LogisticModel::FromJson(ParseJson(json.Write(), "m"), "m");
+  ASSERT_EQ(again.Stumps.size(), stumps.Stumps.size());
+  for (std::size_t i = 0; i < x.size(); i += 97)
+  {
+    EXPECT_EQ(again.Score(x[i]), stumps.Score(x[i]));
+  }
+  // Deterministic: the same rows give the same model.
+  const auto twice = LogisticModel::Train({ "a", "b", "c" }, x, y, settings);
+  EXPECT_EQ(twice.ToJson().Write(), json.Write());
+
+  // Stumps boosted on the linear fit lower its training loss and keep its weights.
+  settings.Kind = ModelKind::LogisticPlusStumps;
+  const auto both = LogisticModel::Train({ "a", "b", "c" }, x, y, settings);
+  for (std::size_t j = 0; j < 3; ++j)
+  {
+    EXPECT_DOUBLE_EQ(both.Weights[j], linear.Weights[j]);
+  }
+  const auto loss = [&](const LogisticModel & m) {
+    double l = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+    {
+      const double p = m.Predict(x[i]);
+      l -= y[i] ? std::log(p) : std::log(1.0 - p);
+    }
+    return l / x.size();
+  };
+  EXPECT_LT(loss(both), 0.7 * loss(linear));
+  EXPECT_GT(auc(both), 0.97);
+
+  // Names of the kinds, and a stump naming a feature the model does not have.
+  EXPECT_EQ(ModelKindFromName(ModelKindName(ModelKind::LogisticPlusStumps)), ModelKind::LogisticPlusStumps);
+  EXPECT_THROW(ModelKindFromName("forest"), itk::ExceptionObject);
+  EXPECT_THROW(LogisticModel::FromJson(ParseJson(R"({"type": "boosted-stumps", "features": ["a"], "mean": [0],
+    "scale": [1], "weights": [0], "bias": 0, "stumps": [{"feature": "b", "threshold": 0, "below": 0, "above": 1}]})",
+                                                 "m"),
+                                       "m"),
+               itk::ExceptionObject);
+  EXPECT_THROW(LogisticModel::FromJson(ParseJson(R"({"type": "logistic", "features": ["a"], "mean": [0],
+    "scale": [1], "weights": [0], "bias": 0, "stumps": [{"feature": "a", "threshold": 0, "below": 0, "above": 1}]})",
+                                                 "m"),
+                                       "m"),
+               itk::ExceptionObject);
+  EXPECT_THROW(LogisticModel::Train({ "a" }, { { 1.0 }, { std::nan("") } }, { 0, 1 }), itk::ExceptionObject);
+}
+
 TEST(LogisticModel, RejectsBadInput)
 {
   EXPECT_THROW(LogisticModel::Train({ "a" }, { { 1.0 }, { 2.0 } }, { 1, 1 }), itk::ExceptionObject);

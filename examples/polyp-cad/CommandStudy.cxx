@@ -164,6 +164,13 @@ LoadCohort(const std::string &  cohort,
 {
   LoadedCohort loaded;
   loaded.Scans = ListCohort(cohort);
+  // A scan that fails is reported with its reason and its polyps count as missed; the others go on.
+  const auto recordFailure = [&loaded](const CohortScan & scan, const itk::ExceptionObject & e) {
+    loaded.Failed.back() = true;
+    loaded.Failures.emplace_back(scan.Name, OneLineMessage(e.GetDescription()));
+    std::cerr << "polyp-cad study: " << scan.Name << ": " << loaded.Failures.back().second << " (counted as missed)"
+              << std::endl;
+  };
   for (const auto & scan : loaded.Scans)
   {
     LoadScanTruth(scan); // every truth file read before any scan runs (checked against its scan once read)
@@ -206,11 +213,7 @@ LoadCohort(const std::string &  cohort,
     }
     catch (const itk::ExceptionObject & e)
     {
-      // A scan that cannot be read is a result too: its polyps count as missed, and the study says why.
-      loaded.Failed.back() = true;
-      loaded.Failures.emplace_back(scan.Name, OneLineMessage(e.GetDescription()));
-      std::cerr << "polyp-cad study: " << scan.Name << ": " << loaded.Failures.back().second << " (counted as missed)"
-                << std::endl;
+      recordFailure(scan, e); // a scan that cannot be read is a result too
       continue;
     }
     loaded.Truths.back() = LoadScanTruth(scan, image, &std::cerr); // a wrong truth stops the study
@@ -224,11 +227,7 @@ LoadCohort(const std::string &  cohort,
     }
     catch (const itk::ExceptionObject & e)
     {
-      // A scan the CAD cannot analyse (no colon lumen, say) likewise.
-      loaded.Failed.back() = true;
-      loaded.Failures.emplace_back(scan.Name, OneLineMessage(e.GetDescription()));
-      std::cerr << "polyp-cad study: " << scan.Name << ": " << loaded.Failures.back().second << " (counted as missed)"
-                << std::endl;
+      recordFailure(scan, e); // so is a scan the CAD cannot analyse (no colon lumen, say)
       continue;
     }
     if (folder != nullptr)
@@ -280,11 +279,7 @@ MakeTrainingData(const std::vector<StudyCandidate> & candidates,
     {
       continue;
     }
-    std::vector<double> row;
-    for (const auto & name : names)
-    {
-      row.push_back(ModelTermValue(candidates[i].Features, name));
-    }
+    const auto row = ModelTermValues(candidates[i].Features, names);
     data.Rows.push_back(row);
     data.Labels.push_back(candidates[i].Polyp >= 0 ? 1 : 0);
     data.Groups.push_back(candidates[i].Scan);
@@ -336,12 +331,12 @@ TrainCalibratedModel(const std::vector<std::string> &    names,
                      const std::vector<StudyCandidate> & candidates,
                      const std::vector<ScanTruth> &      truths,
                      unsigned int                        folds,
-                     double                              lambda,
+                     const ModelTrainingSettings &       training,
                      double                              defaultFalsePositives,
                      std::vector<double> *               crossValidated)
 {
-  auto                        model = LogisticModel::Train(names, data.Rows, data.Labels, lambda);
-  const auto                  cv = CrossValidatedPredictions(names, data.Rows, data.Labels, data.Groups, folds, lambda);
+  auto       model = LogisticModel::Train(names, data.Rows, data.Labels, training);
+  const auto cv = CrossValidatedPredictions(names, data.Rows, data.Labels, data.Groups, folds, training);
   std::vector<StudyCandidate> scored = candidates;
   for (std::size_t i = 0; i < scored.size(); ++i)
   {
@@ -429,7 +424,7 @@ RunStudy(const std::vector<std::string> & arguments)
                  "write into an OUTDIR that holds other files (they are kept) or another study's result (it is "
                  "replaced), and replace an existing --train-model file");
   cli.AddFlag("rerun", "run detect even where a scan has a detect/ folder");
-  cli.AddFlag("cross-validate", "score candidates by cross-validated logistic regression");
+  cli.AddFlag("cross-validate", "score candidates by the cross-validated model (--model-kind)");
   cli.AddOption("folds", "K", "folds of the cross-validation (by scan)", "5");
   cli.AddOption("train-cohort", "DIR", "train the scoring model on this cohort's scans and score --cohort with it");
   cli.AddFlag("leave-one-stratum-out",
@@ -439,6 +434,12 @@ RunStudy(const std::vector<std::string> & arguments)
                 "A,B,...",
                 "features of the models trained here, NAME^2 for the square of one (default: every feature)");
   cli.AddOption("lambda", "L", "L2 penalty of the models trained here (standardised features)", "1");
+  cli.AddOption("model-kind",
+                "logistic|stumps|logistic+stumps",
+                "models trained here: logistic regression, boosted stumps, or stumps boosted on a logistic regression",
+                "logistic");
+  cli.AddOption("boost-rounds", "N", "boosting rounds of a stumps model (one stump each)", "200");
+  cli.AddOption("shrinkage", "S", "each stump's Newton step is shrunk by this factor", "0.1");
   cli.AddOption("calibrate-fp", "N", "the default operating point of a trained model (false marks per scan)", "3");
   cli.AddOption("train-model", "MODEL.json", "write the model trained on --train-cohort (else on --cohort) here");
   AddDetectOptions(cli);
@@ -473,9 +474,22 @@ RunStudy(const std::vector<std::string> & arguments)
   DetectSettings settings = ReadDetectOptions(cli);
   ApplyMemoryOption(cli);
   const std::vector<std::string> features = ReadFeatureList(cli);
-  const double                   lambda = cli.GetDouble("lambda", 1e-6, 1e6);
-  const double                   calibrateFp = cli.GetDouble("calibrate-fp", 0.25, 10.0);
-  const auto                     folds = static_cast<unsigned int>(cli.GetInteger("folds", 2, 100));
+  ModelTrainingSettings          training;
+  training.Lambda = cli.GetDouble("lambda", 1e-6, 1e6);
+  try
+  {
+    training.Kind = ModelKindFromName(cli.Get("model-kind"));
+  }
+  catch (const itk::ExceptionObject &)
+  {
+    throw UsageError("--model-kind: unknown model kind '" + cli.Get("model-kind") +
+                     "' (logistic, stumps or logistic+stumps)");
+  }
+  training.Rounds = static_cast<unsigned int>(cli.GetInteger("boost-rounds", 1, 100000));
+  training.Shrinkage = cli.GetDouble("shrinkage", 1e-4, 1.0);
+  const std::string kindName = ModelKindName(training.Kind);
+  const double      calibrateFp = cli.GetDouble("calibrate-fp", 0.25, 10.0);
+  const auto        folds = static_cast<unsigned int>(cli.GetInteger("folds", 2, 100));
   // Scans that detect runs on are measured under both termination rules (the §6.1 table of each).
   settings.Parameters.CompareTerminations = true;
   const std::string rule = TerminationRuleName(settings.Termination);
@@ -509,36 +523,28 @@ RunStudy(const std::vector<std::string> & arguments)
         const auto model = LogisticModel::Train(features,
                                                 MakeTrainingData(trainingCandidates, features, {}).Rows,
                                                 MakeTrainingData(trainingCandidates, features, {}).Labels,
-                                                lambda);
+                                                training);
         for (auto & c : test.Candidates)
         {
           if (test.Truths[c.Scan].Stratum == stratum)
           {
-            std::vector<double> row;
-            for (const auto & name : features)
-            {
-              row.push_back(ModelTermValue(c.Features, name));
-            }
+            const auto row = ModelTermValues(c.Features, features);
             c.Score = model.Predict(row);
           }
         }
       }
-      scoring = "logistic, each stratum scored by a model trained on the training cohort's other strata";
+      scoring = kindName + ", each stratum scored by a model trained on the training cohort's other strata";
     }
     else
     {
       const auto data = MakeTrainingData(train.Candidates, features, {});
-      const auto model = LogisticModel::Train(features, data.Rows, data.Labels, lambda);
+      const auto model = LogisticModel::Train(features, data.Rows, data.Labels, training);
       for (auto & c : test.Candidates)
       {
-        std::vector<double> row;
-        for (const auto & name : features)
-        {
-          row.push_back(ModelTermValue(c.Features, name));
-        }
+        const auto row = ModelTermValues(c.Features, features);
         c.Score = model.Predict(row);
       }
-      scoring = "logistic, trained on the training cohort";
+      scoring = kindName + ", trained on the training cohort";
     }
   }
   else if (cli.Has("cross-validate"))
@@ -563,13 +569,13 @@ RunStudy(const std::vector<std::string> & arguments)
         throw UsageError("--leave-one-stratum-out: the cohort holds one stratum only");
       }
     }
-    const auto cv = CrossValidatedPredictions(features, data.Rows, data.Labels, data.Groups, k, lambda);
+    const auto cv = CrossValidatedPredictions(features, data.Rows, data.Labels, data.Groups, k, training);
     for (std::size_t i = 0; i < test.Candidates.size(); ++i)
     {
       test.Candidates[i].Score = cv[i];
     }
-    scoring = cli.Has("leave-one-stratum-out") ? "logistic, cross-validated by stratum (each left out)"
-                                               : "logistic, cross-validated by scan";
+    scoring = kindName + (cli.Has("leave-one-stratum-out") ? ", cross-validated by stratum (each left out)"
+                                                           : ", cross-validated by scan");
   }
 
   else
@@ -580,11 +586,7 @@ RunStudy(const std::vector<std::string> & arguments)
     {
       if (settings.Parameters.Scoring == ScoringMode::Logistic)
       {
-        std::vector<double> row;
-        for (const auto & name : settings.Parameters.Model.Features)
-        {
-          row.push_back(ModelTermValue(c.Features, name));
-        }
+        const auto row = ModelTermValues(c.Features, settings.Parameters.Model.Features);
         c.Score = settings.Parameters.Model.Predict(row);
       }
       else
@@ -607,7 +609,7 @@ RunStudy(const std::vector<std::string> & arguments)
                                       source.Candidates,
                                       source.Truths,
                                       folds,
-                                      lambda,
+                                      training,
                                       calibrateFp,
                                       &cv);
     JsonValue            p = JsonValue::MakeObject();
@@ -616,7 +618,14 @@ RunStudy(const std::vector<std::string> & arguments)
     p.Set("hyperbolic_tolerance_per_mm", JsonValue::MakeNumber(settings.Parameters.HyperbolicTolerance));
     p.Set("sigma_mm", JsonValue::MakeNumber(settings.Parameters.Sigma));
     p.Set("iso_hu", JsonValue::MakeNumber(settings.Parameters.IsoValue));
-    p.Set("lambda", JsonValue::MakeNumber(lambda));
+    p.Set("model_kind", JsonValue::MakeString(kindName));
+    p.Set("lambda", JsonValue::MakeNumber(training.Lambda));
+    if (training.Kind != ModelKind::Logistic)
+    {
+      p.Set("boost_rounds", JsonValue::MakeNumber(training.Rounds));
+      p.Set("shrinkage", JsonValue::MakeNumber(training.Shrinkage));
+      p.Set("stump_bins", JsonValue::MakeNumber(training.Bins));
+    }
     p.Set("training_scans", ScanList(source.Scans));
     std::size_t positives = 0;
     for (const auto & c : source.Candidates)

@@ -313,9 +313,10 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
     figures.MinimumMeanRadius, figures.MinimumMeanRadius, figures.MaximumMeanRadius, figures.MaximumMeanRadius
   };
   // The logistic model's decision boundary in this plane: the other features at their cohort medians, the
-  // linear predictor equal to logit(threshold), solved for the mean radius along the winding axis.
+  // linear predictor equal to logit(threshold), solved for the mean radius along the winding axis (a model with
+  // boosted stumps has no straight boundary: none is drawn).
   Series logistic;
-  if (figures.Model != nullptr && !candidates.empty())
+  if (figures.Model != nullptr && figures.Model->Stumps.empty() && !candidates.empty())
   {
     const auto & m = *figures.Model;
     double       constant = m.Bias - std::log(figures.ProbabilityThreshold / (1.0 - figures.ProbabilityThreshold));
