@@ -67,6 +67,13 @@ struct PolypCandidateFeatures
   double NoiseHU{ 0.0 };
   /** How far (mm) the candidate's surface stands above the wall around it (set by the CAD pipeline). */
   double ProtrusionMM{ 0.0 };
+  /** How much the wall around the candidate rises and falls twice round it (mm; set by the CAD pipeline): the
+   * amplitude of the cos 2theta part of the heights of a ring of wall points about the candidate.  A fold running
+   * through the ring (a thickened knob on a fold) raises it on two opposite sides. */
+  double RingFoldMM{ 0.0 };
+  /** The fraction of points inside the candidate's tissue that hold air (set by the CAD pipeline): gas pockets are
+   * common in stool, never in a polyp. */
+  double InteriorAirFraction{ 0.0 };
 };
 } // end namespace LinesOfCurvature
 

@@ -112,7 +112,9 @@ CandidateFeatureNames()
                                                   "interior_std_hu",
                                                   "interior_contrast_hu",
                                                   "interior_texture",
-                                                  "protrusion_mm" };
+                                                  "protrusion_mm",
+                                                  "ring_fold_mm",
+                                                  "interior_air_fraction" };
   return names;
 }
 
@@ -154,6 +156,18 @@ ModelTermValue(const std::map<std::string, double> & values, const std::string &
   return base.empty() ? v->second : v->second * v->second;
 }
 
+std::vector<double>
+ModelTermValues(const std::map<std::string, double> & values, const std::vector<std::string> & terms)
+{
+  std::vector<double> row;
+  row.reserve(terms.size());
+  for (const auto & term : terms)
+  {
+    row.push_back(ModelTermValue(values, term));
+  }
+  return row;
+}
+
 std::map<std::string, double>
 CandidateFeatureValues(const PolypCandidateFeatures & f)
 {
@@ -173,6 +187,8 @@ CandidateFeatureValues(const PolypCandidateFeatures & f)
            { "interior_contrast_hu", f.InteriorContrastHU },
            { "interior_texture", f.InteriorTexture },
            { "protrusion_mm", f.ProtrusionMM },
+           { "ring_fold_mm", f.RingFoldMM },
+           { "interior_air_fraction", f.InteriorAirFraction },
            { "mean_si", f.ShapeIndex },
            { "mean_cv", f.Curvedness },
            { "volume_mm3", f.VolumeMM3 },
@@ -190,13 +206,7 @@ Since(std::chrono::steady_clock::time_point t0)
 std::vector<double>
 ModelRow(const LogisticModel & model, const PolypCandidateFeatures & features)
 {
-  const auto          values = CandidateFeatureValues(features);
-  std::vector<double> row;
-  for (const auto & name : model.Features)
-  {
-    row.push_back(ModelTermValue(values, name));
-  }
-  return row;
+  return ModelTermValues(CandidateFeatureValues(features), model.Features);
 }
 /** Mean and standard deviation of the input (the evaluator's surface source must be the input) along the inward normal,
  * 0.5 to 3 mm under the surface, at the candidate centre and at four points 1.5 mm around it in the tangent plane (25
@@ -244,20 +254,21 @@ InteriorIntensity(const IsoSurfaceEvaluator &   evaluator,
   f.InteriorStdHU = std::sqrt(std::max(0.0, sum2 / values.size() - f.InteriorMeanHU * f.InteriorMeanHU));
 }
 /** The voxel value nearest to a physical point, or NaN outside the image. */
+template <typename TImage>
 double
-NearestVoxel(const Image<float, 3> * image, const std::array<double, 3> & p)
+NearestVoxel(const TImage * image, const std::array<double, 3> & p)
 {
-  Image<float, 3>::PointType point;
+  typename TImage::PointType point;
   for (unsigned int a = 0; a < 3; ++a)
   {
     point[a] = p[a];
   }
-  Image<float, 3>::IndexType index;
+  typename TImage::IndexType index;
   if (!image->TransformPhysicalPointToIndex(point, index))
   {
     return std::numeric_limits<double>::quiet_NaN();
   }
-  return image->GetPixel(index);
+  return static_cast<double>(image->GetPixel(index));
 }
 
 /** Mean and standard deviation of the finite values; false when fewer than `minimum`. */
@@ -287,10 +298,18 @@ MeanStd(const std::vector<double> & values, std::size_t minimum, double & mean, 
  * candidate's centre (the centroid of its wall voxels) lies a little under the surface; the wall is sampled on a ring
  * 3 mm beyond the candidate's extent at the same depths under the surface as the interior (the centre's depth plus
  * 0.5-3 mm, median of the samples), the noise in the air 3-6 mm in front of the surface at the centre (standard
- * deviation of the voxels there below -500 HU).  Without enough samples the contrast is 0 and the texture 1. */
+ * deviation of the voxels there below -500 HU).  Without enough samples the contrast is 0 and the texture 1.
+ * The ring also gives RingFoldMM: with h_k the heights of its 16 points over that plane, the largest
+ * min(h_k, h_k+8) - median(h) over the 8 opposite pairs (a fold running through the ring raises two opposite sides;
+ * the wall of a tube of radius R raises those along the tube by about rho^2 / (2 R) at ring radius rho).
+ * InteriorAirFraction: of the voxels within 0.4 of the candidate's extent (at least 2 mm) of its centre that are
+ * tissue (above the iso-value) or air (below the lumen's air threshold) outside the lumen, the fraction that are the
+ * latter: pockets sealed in tissue (the lumen's own air, in a crease too, is the lumen's). */
 void
 SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
                     const Image<float, 3> *               image,
+                    const LumenMaskImageType *            lumen,
+                    double                                airThreshold,
                     const PolypCandidate &                candidate,
                     const CurvatureLineTracerParameters & tracing,
                     PolypCandidateFeatures &              f)
@@ -299,8 +318,65 @@ SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
   f.InteriorTexture = 1.0;
   f.NoiseHU = 0.0;
   f.ProtrusionMM = 0.0;
+  f.RingFoldMM = 0.0;
+  f.InteriorAirFraction = 0.0;
   const auto & c = candidate.Center;
-  auto         surface = evaluator.Project(c, tracing.IsoValue, tracing.ProjectionStep, tracing.InitialSeedSearch);
+  // Air pockets inside the candidate's tissue: the voxels within 0.4 of its extent of its centre.
+  if (lumen != nullptr)
+  {
+    const double               radius = std::max(2.0, 0.4 * candidate.ExtentMM);
+    Image<float, 3>::PointType low, high;
+    Image<float, 3>::IndexType from, to;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      low[a] = c[a] - radius;
+      high[a] = c[a] + radius;
+    }
+    const auto                      region = image->GetLargestPossibleRegion();
+    itk::ContinuousIndex<double, 3> lowIndex, highIndex;
+    image->TransformPhysicalPointToContinuousIndex(low, lowIndex);
+    image->TransformPhysicalPointToContinuousIndex(high, highIndex);
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      const double first = std::floor(std::min(lowIndex[a], highIndex[a]));
+      const double last = std::ceil(std::max(lowIndex[a], highIndex[a]));
+      from[a] = static_cast<IndexValueType>(std::max<double>(first, region.GetIndex(a)));
+      to[a] = static_cast<IndexValueType>(
+        std::min<double>(last, region.GetIndex(a) + static_cast<double>(region.GetSize(a)) - 1.0));
+    }
+    std::size_t tissue = 0, pockets = 0;
+    for (IndexValueType k = from[2]; k <= to[2]; ++k)
+    {
+      for (IndexValueType j = from[1]; j <= to[1]; ++j)
+      {
+        for (IndexValueType i = from[0]; i <= to[0]; ++i)
+        {
+          const Image<float, 3>::IndexType index{ { i, j, k } };
+          Image<float, 3>::PointType       p;
+          image->TransformIndexToPhysicalPoint(index, p);
+          if ((p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) + (p[2] - c[2]) * (p[2] - c[2]) >
+              radius * radius)
+          {
+            continue;
+          }
+          const double x = image->GetPixel(index);
+          if (x > tracing.IsoValue)
+          {
+            ++tissue;
+          }
+          else if (x < airThreshold && lumen->GetPixel(index) == 0)
+          {
+            ++pockets;
+          }
+        }
+      }
+    }
+    if (tissue + pockets >= 10)
+    {
+      f.InteriorAirFraction = static_cast<double>(pockets) / static_cast<double>(tissue + pockets);
+    }
+  }
+  auto surface = evaluator.Project(c, tracing.IsoValue, tracing.ProjectionStep, tracing.InitialSeedSearch);
   if (!surface.Success)
   {
     surface = evaluator.NearestSurfacePoint(c, tracing.IsoValue, tracing.ProjectionStep, tracing.InitialSeedSearch);
@@ -345,10 +421,12 @@ SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
   const bool haveNoise = MeanStd(air, 12, airMean, noise) && noise > 0.0;
   // The wall around the candidate: a ring beyond its extent, each point moved onto the surface, sampled at the depths
   // of the interior.
-  std::vector<double>   wall;
-  std::array<double, 3> ringSum{ { 0.0, 0.0, 0.0 } }, normalSum{ { 0.0, 0.0, 0.0 } };
-  unsigned int          ringPoints = 0;
-  const double          ring = 0.5 * candidate.ExtentMM + 3.0;
+  std::vector<double>                wall;
+  std::array<double, 3>              ringSum{ { 0.0, 0.0, 0.0 } }, normalSum{ { 0.0, 0.0, 0.0 } };
+  unsigned int                       ringPoints = 0;
+  std::vector<std::array<double, 3>> ringAt;
+  std::vector<std::size_t>           ringIndex;
+  const double                       ring = 0.5 * candidate.ExtentMM + 3.0;
   for (int k = 0; k < 16; ++k)
   {
     const double theta = k * 0.39269908169872414;
@@ -371,6 +449,8 @@ SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
       normalSum[a] += w.Normal[a];
     }
     ++ringPoints;
+    ringAt.push_back({ { projected.Point[0], projected.Point[1], projected.Point[2] } });
+    ringIndex.push_back(static_cast<std::size_t>(k));
     for (int step = 0; step < 5; ++step)
     {
       const double          depth = centreDepth + 0.5 + 0.625 * step; // as InteriorIntensity samples
@@ -406,6 +486,30 @@ SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
       height += (s0[a] - ringSum[a] / ringPoints) * normalSum[a] / normalLength;
     }
     f.ProtrusionMM = height;
+    std::array<double, 16> heights;
+    heights.fill(std::numeric_limits<double>::quiet_NaN());
+    std::vector<double> valid;
+    for (std::size_t k = 0; k < ringAt.size(); ++k)
+    {
+      double h = 0.0;
+      for (unsigned int a = 0; a < 3; ++a)
+      {
+        h += (ringAt[k][a] - ringSum[a] / ringPoints) * normalSum[a] / normalLength;
+      }
+      heights[ringIndex[k]] = h;
+      valid.push_back(h);
+    }
+    std::nth_element(valid.begin(), valid.begin() + valid.size() / 2, valid.end());
+    const double median = valid[valid.size() / 2];
+    double       rise = 0.0;
+    for (std::size_t k = 0; k < 8; ++k)
+    {
+      if (std::isfinite(heights[k]) && std::isfinite(heights[k + 8]))
+      {
+        rise = std::max(rise, std::min(heights[k], heights[k + 8]) - median);
+      }
+    }
+    f.RingFoldMM = rise;
   }
 }
 
@@ -572,7 +676,8 @@ RunPolypCad(const Image<float, 3> *     image,
 
       out.Features = CandidateFeatures(out.Candidate, out.Streamlines, parameters, local);
       InteriorIntensity(evaluator, out.Candidate.Center, out.Features);
-      SurroundingFeatures(evaluator, image, out.Candidate, local, out.Features);
+      SurroundingFeatures(
+        evaluator, image, result.Lumen.Mask, parameters.Lumen.AirThreshold, out.Candidate, local, out.Features);
       if (parameters.CompareTerminations)
       {
         CurvatureLineTracerParameters other = local;
@@ -587,6 +692,8 @@ RunPolypCad(const Image<float, 3> *     image,
         out.ComparisonFeatures.InteriorTexture = out.Features.InteriorTexture;
         out.ComparisonFeatures.NoiseHU = out.Features.NoiseHU;
         out.ComparisonFeatures.ProtrusionMM = out.Features.ProtrusionMM;
+        out.ComparisonFeatures.RingFoldMM = out.Features.RingFoldMM;
+        out.ComparisonFeatures.InteriorAirFraction = out.Features.InteriorAirFraction;
         out.HasComparison = true;
       }
 

@@ -19,6 +19,7 @@
 #include "gtest/gtest.h"
 
 #include <cmath>
+#include <map>
 #include <iostream>
 
 using namespace itk::LinesOfCurvatureTest;
@@ -218,4 +219,55 @@ TEST(PolypCadFilter, IntensityFeaturesAreRelativeToTheWallAndTheNoise)
   }
   EXPECT_GT(noises[1], 3.0 * noises[0]);
   EXPECT_LT(textures[1], 2.0 * textures[0]); // the raw spread grows fourfold, the texture does not
+}
+
+// The surroundings features: a fold running through a bump raises the ring of wall around it on two opposite sides
+// (RingFoldMM; on a plain tube wall only the tube's own curvature, rho^2 / (4 R), remains), and an air pocket inside a
+// bump shows in InteriorAirFraction while a solid bump has none.
+TEST(PolypCadFilter, SurroundingsShowAFoldThroughTheRingAndAirInside)
+{
+  struct Case
+  {
+    const char * Name;
+    bool         Fold;
+    bool         Pocket;
+  };
+  std::map<std::string, itk::LinesOfCurvature::PolypCandidateFeatures> found;
+  for (const Case & c :
+       { Case{ "plain", false, false }, Case{ "on a fold", true, false }, Case{ "pocket", false, true } })
+  {
+    TubeScene scene;
+    scene.Noise = 20.0;
+    scene.Bumps = { { 0.0, 0.0, 14.0 } };
+    if (c.Fold)
+    {
+      scene.Folds = { { 0.0, 4.0, 3.0 } };
+    }
+    const Point3 onWall = scene.BumpCentre(scene.Bumps[0]); // the sphere's centre, on the wall at x = 22 mm
+    if (c.Pocket)
+    {
+      // A 2.5 mm air pocket 3 mm off the wall inside the cap (whose top stands 7 mm off it): 1.5 mm of tissue over it.
+      scene.AirBodies = { { { { onWall[0] - 3.0, onWall[1], onWall[2] } }, 2.5 } };
+    }
+    const auto                                image = scene.Render(CentredGrid(70.0, 60.0), 5);
+    itk::LinesOfCurvature::PolypCadParameters parameters;
+    auto                                      cad = FeatureScoredCad(image, parameters);
+    cad->Update();
+    const auto * candidate = CandidateNear(cad->GetResult(), onWall, 10.0);
+    ASSERT_NE(candidate, nullptr) << c.Name;
+    const auto & f = candidate->Features;
+    std::cout << c.Name << ": ring fold " << f.RingFoldMM << " mm, interior air " << f.InteriorAirFraction
+              << ", protrusion " << f.ProtrusionMM << " mm, extent " << candidate->Candidate.ExtentMM << " mm, centre "
+              << candidate->Candidate.Center[0] << " " << candidate->Candidate.Center[1] << " "
+              << candidate->Candidate.Center[2] << std::endl;
+    found[c.Name] = f;
+  }
+  // Tube of radius 22 mm, ring of radius 0.5 extent + 3 mm (about 10 mm): up to rho^2 / (2 R) = 2.3 mm from the tube
+  // alone, less where the ring lies on the bump's skirt; the fold (4 mm high) adds more than a millimetre to that.
+  EXPECT_LT(found["plain"].RingFoldMM, 2.0);
+  EXPECT_GT(found["on a fold"].RingFoldMM, found["plain"].RingFoldMM + 1.0);
+  EXPECT_EQ(found["plain"].InteriorAirFraction, 0.0);
+  EXPECT_EQ(found["on a fold"].InteriorAirFraction, 0.0);
+  EXPECT_GT(found["pocket"].InteriorAirFraction, 0.02);
+  EXPECT_LT(found["pocket"].InteriorAirFraction, 0.2); // the pocket is about a tenth of the tissue within 5 mm
 }
