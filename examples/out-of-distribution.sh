@@ -7,15 +7,16 @@
 #      stratum, and the paper's two-feature rule beside it;
 #   3. --train-model writes the model trained on the whole training cohort, with operating points calibrated on
 #      its cross-validated FROC and the seeds, strata and generator version it was trained on.
-# The feature set (FEATURES) was chosen by leave-one-stratum-out cross-validation on the training cohort alone
-# (README, "Detection on scans the model never saw").
+# The feature set (FEATURES) and the model (boosted stumps, 100 rounds; MODEL_OPTIONS) were chosen by
+# leave-one-stratum-out cross-validation on the training cohort alone (README, "How well it detects: scans the model
+# never saw").
 # usage: out-of-distribution.sh POLYP_CAD WORKDIR [TRAIN_PER_STRATUM [TEST_PER_STRATUM]]
 set -euo pipefail
 cad=${1:?usage: out-of-distribution.sh POLYP_CAD WORKDIR [TRAIN_PER_STRATUM [TEST_PER_STRATUM]]}
 work=${2:?usage: out-of-distribution.sh POLYP_CAD WORKDIR [TRAIN_PER_STRATUM [TEST_PER_STRATUM]]}
 train_n=${3:-6}
 test_n=${4:-4}
-features=${FEATURES:-winding_angle,mean_radius_mm,hyperbolic_percentage,closed,extent_mm,mean_cv,interior_contrast_hu,interior_texture,protrusion_mm,mean_si,line_mean_k1,line_mean_k2,interior_contrast_hu^2,interior_texture^2}
+features=${FEATURES:-winding_angle,mean_radius_mm,hyperbolic_percentage,closed,extent_mm,mean_cv,interior_contrast_hu,interior_texture,protrusion_mm,mean_si,line_mean_k1,line_mean_k2,ring_fold_mm,interior_air_fraction,selected_loops,loop_gap_mm,selected_streamlines,streamlines,volume_mm3}
 mkdir -p "$work"
 i=0
 for s in $("$cad" phantom --list-strata | awk '$1 != "any" { print $1 }'); do
@@ -31,6 +32,8 @@ for s in $("$cad" phantom --list-strata | awk '$1 != "any" { print $1 }'); do
   done
   i=$((i + 1))
 done
+read -r -a model_options <<< "${MODEL_OPTIONS:---model-kind stumps --boost-rounds 100}"
 "$cad" study --cohort "$work/test" --train-cohort "$work/train" --leave-one-stratum-out --features "$features" \
+  "${model_options[@]}" \
   --train-model "$work/model.json" --out "$work/study" --render none
 echo "held-out figures: $work/study/table.txt and study.json; the model trained on every stratum: $work/model.json"
