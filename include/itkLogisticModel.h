@@ -31,27 +31,44 @@ struct ModelOperatingPoint
   double Sensitivity{ 0.0 };
 };
 
-/** One additive term of a boosted model: adds Below to the score when the feature's value (the model's row, before
- * standardisation) is below Threshold, else Above (a value that is not a number counts as not below). */
-struct ModelStump
+/** A node of a boosted regression tree: a split (rows whose value of Feature, before standardisation, is below
+ * Threshold go to node Below, the others, also a value that is not a number, to node Above) or, when Leaf, a value
+ * added to the score. */
+struct ModelTreeNode
 {
+  bool        Leaf{ true };
+  double      Value{ 0.0 };
   std::size_t Feature{ 0 };
   double      Threshold{ 0.0 };
-  double      Below{ 0.0 };
-  double      Above{ 0.0 };
+  std::size_t Below{ 0 };
+  std::size_t Above{ 0 };
 };
 
-/** What LogisticModel::Train fits: the linear score only, boosted stumps only (the linear weights stay 0), or the
- * linear score first and stumps boosted on top of it. */
+/** One additive term of a boosted model: a regression tree over the model's features, its root Nodes[0] (a stump is
+ * a tree of one split and two leaves). */
+struct LinesOfCurvature_EXPORT ModelTree
+{
+  std::vector<ModelTreeNode> Nodes;
+
+  /** The value of the leaf a row reaches. */
+  double
+  Evaluate(const std::vector<double> & row) const;
+  /** Splits on the longest path from the root to a leaf. */
+  unsigned int
+  Depth() const;
+};
+
+/** What LogisticModel::Train fits: the linear score only, boosted trees only (the linear weights stay 0), or the
+ * linear score first and trees boosted on top of it. */
 enum class ModelKind
 {
   Logistic,
-  BoostedStumps,
-  LogisticPlusStumps
+  BoostedTrees,
+  LogisticPlusTrees
 };
 
-/** The name of a model kind on the command line and in a study's record: "logistic", "stumps",
- * "logistic+stumps". */
+/** The name of a model kind on the command line and in a study's record: "logistic", "trees",
+ * "logistic+trees". */
 LinesOfCurvature_EXPORT std::string
                         ModelKindName(ModelKind kind);
 /** The kind of a name ModelKindName writes; throws (one line) for any other. */
@@ -64,32 +81,37 @@ struct ModelTrainingSettings
   ModelKind Kind{ ModelKind::Logistic };
   /** L2 penalty of the linear weights (standardised features; the bias is not penalised). */
   double Lambda{ 1.0 };
-  /** Boosting rounds (one stump each; stumps on the same feature and threshold are merged). */
+  /** Boosting rounds (one tree each; trees of one split on the same feature and threshold are merged). */
   unsigned int Rounds{ 200 };
-  /** Each stump's values are its Newton step times this (0 < shrinkage <= 1). */
+  /** Splits from a tree's root to its leaves at most (1: stumps; 2 or more let features act together, e.g. a high
+   * curvedness counting for a candidate of low contrast and against one of a polyp's). */
+  unsigned int TreeDepth{ 3 };
+  /** Each tree's leaf values are their Newton step times this (0 < shrinkage <= 1). */
   double Shrinkage{ 0.1 };
-  /** A stump's threshold is one of the quantiles k / Bins of its feature on the training rows. */
+  /** A split's threshold is one of the quantiles k / Bins of its feature on the training rows. */
   unsigned int Bins{ 32 };
-  /** L2 penalty of a stump's two values (in units of the summed Hessian of the logistic loss). */
+  /** L2 penalty of a leaf's value (in units of the summed Hessian of the logistic loss). */
   double LeafPenalty{ 1.0 };
-  /** Each side of a stump must hold at least this much of the logistic loss's Hessian (about 4 / p(1-p) rows). */
+  /** Each side of a split must hold at least this much of the logistic loss's Hessian (about 4 / p(1-p) rows). */
   double MinimumLeafWeight{ 1.0 };
 };
 
 /** \class LogisticModel
  * \brief The CAD's second-stage score: the logistic of an additive score over named candidate features, a linear
- * part (L2-regularised logistic regression) plus, optionally, boosted stumps.
+ * part (L2-regularised logistic regression) plus, optionally, boosted regression trees.
  *
- * The score of a row x is  Bias + sum_j Weights_j (x_j - Mean_j) / Scale_j + sum_k Stump_k(x),  and the probability
+ * The score of a row x is  Bias + sum_j Weights_j (x_j - Mean_j) / Scale_j + sum_k Tree_k(x),  and the probability
  * of a polyp its logistic.  Features are standardised (mean, standard deviation of the training set) and the linear
  * weights found by Newton's method (iteratively reweighted least squares, at most 50 iterations) on the penalised
- * log-likelihood with penalty lambda/2 |w|^2 (the bias is not penalised).  Stumps are fitted by gradient boosting of
- * the logistic loss (one Newton step per stump, shrunk; thresholds at training quantiles): each stump is a step
- * function of one feature, so the sum can follow a window (a polyp's contrast lies between untagged and tagged
- * stool's) or a bounded effect without choosing squares by hand, and no single feature can move the score without
- * bound on a scan unlike the training ones.  The model is a small JSON file:
- * {"type": "logistic" or "boosted-stumps", "features": [...], "mean": [...], "scale": [...], "weights": [...],
- * "bias": b, "stumps": [{"feature": name, "threshold": t, "below": a, "above": c}, ...] (boosted-stumps only),
+ * log-likelihood with penalty lambda/2 |w|^2 (the bias is not penalised).  Trees are fitted by gradient boosting of
+ * the logistic loss (each grown greedily to ModelTrainingSettings::TreeDepth on the gradient and Hessian, its leaves
+ * one shrunk Newton step; thresholds at training quantiles): a sum of trees can follow a window of a feature (a
+ * polyp's contrast lies between untagged and tagged stool's) and, with two or more levels, features acting together,
+ * without squares or products chosen by hand, and no feature can move the score without bound on a scan unlike the
+ * training ones.  The model is a small JSON file:
+ * {"type": "logistic" or "boosted-trees", "features": [...], "mean": [...], "scale": [...], "weights": [...],
+ * "bias": b, "trees": [node, ...] (boosted-trees only; node = {"feature": name, "threshold": t, "below": node or
+ * value, "above": node or value}),
  * "operating_points": [...], "default_false_positives_per_scan": f, "provenance": {...}}; the operating points
  * (the threshold for a budget of false marks per scan, calibrated on training data) and the provenance (which scans
  * trained it, with which settings, and how it was checked) are optional; the provenance is kept as written. */
@@ -101,8 +123,8 @@ public:
   std::vector<double>      Scale;
   std::vector<double>      Weights;
   double                   Bias{ 0.0 };
-  /** Boosted stumps added to the linear score (empty for a plain logistic model). */
-  std::vector<ModelStump> Stumps;
+  /** Boosted trees added to the linear score (empty for a plain logistic model). */
+  std::vector<ModelTree> Trees;
   /** Where the model comes from (an object; null when unknown): written and read back unchanged. */
   JsonValue Provenance;
   /** Calibrated operating points, false marks per scan ascending (empty: uncalibrated). */

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 
 namespace itk {
@@ -36,10 +37,10 @@ ModelKindName(ModelKind kind)
   {
     case ModelKind::Logistic:
       return "logistic";
-    case ModelKind::BoostedStumps:
-      return "stumps";
-    case ModelKind::LogisticPlusStumps:
-      return "logistic+stumps";
+    case ModelKind::BoostedTrees:
+      return "trees";
+    case ModelKind::LogisticPlusTrees:
+      return "logistic+trees";
   }
   return "logistic";
 }
@@ -47,14 +48,14 @@ ModelKindName(ModelKind kind)
 ModelKind
 ModelKindFromName(const std::string & name)
 {
-  for (const auto kind : { ModelKind::Logistic, ModelKind::BoostedStumps, ModelKind::LogisticPlusStumps })
+  for (const auto kind : { ModelKind::Logistic, ModelKind::BoostedTrees, ModelKind::LogisticPlusTrees })
   {
     if (ModelKindName(kind) == name)
     {
       return kind;
     }
   }
-  itkGenericExceptionMacro(<< "unknown model kind '" << name << "' (logistic, stumps or logistic+stumps)");
+  itkGenericExceptionMacro(<< "unknown model kind '" << name << "' (logistic, trees or logistic+trees)");
 }
 
 namespace {
@@ -91,7 +92,7 @@ CheckTrainingSet(std::size_t d, const std::vector<std::vector<double>> & x, cons
   }
 }
 
-/** The stump thresholds of one feature: midpoints below the quantiles k / bins (k = 1 .. bins - 1) of its values,
+/** The split thresholds of one feature: midpoints below the quantiles k / bins (k = 1 .. bins - 1) of its values,
  * each strictly inside their range, ascending and distinct. */
 std::vector<double>
 QuantileThresholds(std::vector<double> values, unsigned int bins)
@@ -121,16 +122,106 @@ QuantileThresholds(std::vector<double> values, unsigned int bins)
   return thresholds;
 }
 
-/** Adds `settings.Rounds` stumps to `model` by gradient boosting of the logistic loss from its current scores. */
-void
-BoostStumps(LogisticModel &                          model,
-            const std::vector<std::vector<double>> & x,
-            const std::vector<int> &                 labels,
-            const ModelTrainingSettings &            settings)
+/** The boosting's view of the training rows: each feature's thresholds and each row's bin (thresholds <= value). */
+struct BinnedRows
 {
-  const std::size_t                     n = x.size(), d = model.Features.size();
-  std::vector<std::vector<double>>      thresholds(d);
-  std::vector<std::vector<std::size_t>> bin(d, std::vector<std::size_t>(n, 0)); // thresholds <= value
+  std::vector<std::vector<double>>      Thresholds;
+  std::vector<std::vector<std::size_t>> Bin; // [feature][row]
+};
+
+/** Grows one tree on the rows `rows` of `binned` with gradients g and Hessians h, to `depth` more splits; appends its
+ * nodes to `tree` and returns the index of its root. */
+std::size_t
+GrowTree(ModelTree &                      tree,
+         const BinnedRows &               binned,
+         const std::vector<std::size_t> & rows,
+         const std::vector<double> &      g,
+         const std::vector<double> &      h,
+         unsigned int                     depth,
+         const ModelTrainingSettings &    settings)
+{
+  double G = 0.0, H = 0.0;
+  for (std::size_t i : rows)
+  {
+    G += g[i];
+    H += h[i];
+  }
+  const double lambda = settings.LeafPenalty;
+  const auto   leaf = [&]() {
+    ModelTreeNode node;
+    node.Value = -settings.Shrinkage * G / (H + lambda);
+    tree.Nodes.push_back(node);
+    return tree.Nodes.size() - 1;
+  };
+  if (depth == 0)
+  {
+    return leaf();
+  }
+  const std::size_t d = binned.Thresholds.size();
+  double            bestGain = 1e-12;
+  std::size_t       bestFeature = d, bestSplit = 0;
+  for (std::size_t j = 0; j < d; ++j)
+  {
+    const std::size_t   splits = binned.Thresholds[j].size();
+    std::vector<double> gb(splits + 1, 0.0), hb(splits + 1, 0.0);
+    for (std::size_t i : rows)
+    {
+      gb[binned.Bin[j][i]] += g[i];
+      hb[binned.Bin[j][i]] += h[i];
+    }
+    double GL = 0.0, HL = 0.0;
+    for (std::size_t k = 0; k < splits; ++k)
+    {
+      GL += gb[k];
+      HL += hb[k];
+      const double GR = G - GL, HR = H - HL;
+      if (HL < settings.MinimumLeafWeight || HR < settings.MinimumLeafWeight)
+      {
+        continue;
+      }
+      const double gain = GL * GL / (HL + lambda) + GR * GR / (HR + lambda) - G * G / (H + lambda);
+      if (gain > bestGain)
+      {
+        bestGain = gain;
+        bestFeature = j;
+        bestSplit = k;
+      }
+    }
+  }
+  if (bestFeature == d)
+  {
+    return leaf(); // no split lowers the loss
+  }
+  std::vector<std::size_t> below, above;
+  for (std::size_t i : rows)
+  {
+    (binned.Bin[bestFeature][i] <= bestSplit ? below : above).push_back(i);
+  }
+  ModelTreeNode split;
+  split.Leaf = false;
+  split.Feature = bestFeature;
+  split.Threshold = binned.Thresholds[bestFeature][bestSplit];
+  tree.Nodes.push_back(split);
+  const std::size_t at = tree.Nodes.size() - 1;
+  const std::size_t left = GrowTree(tree, binned, below, g, h, depth - 1, settings);
+  const std::size_t right = GrowTree(tree, binned, above, g, h, depth - 1, settings);
+  tree.Nodes[at].Below = left;
+  tree.Nodes[at].Above = right;
+  return at;
+}
+
+/** Adds `settings.Rounds` trees to `model` by gradient boosting of the logistic loss from its current scores; trees of
+ * one split on the same feature and threshold are merged into one. */
+void
+BoostTrees(LogisticModel &                          model,
+           const std::vector<std::vector<double>> & x,
+           const std::vector<int> &                 labels,
+           const ModelTrainingSettings &            settings)
+{
+  const std::size_t n = x.size(), d = model.Features.size();
+  BinnedRows        binned;
+  binned.Thresholds.resize(d);
+  binned.Bin.assign(d, std::vector<std::size_t>(n, 0));
   for (std::size_t j = 0; j < d; ++j)
   {
     std::vector<double> column(n);
@@ -138,11 +229,12 @@ BoostStumps(LogisticModel &                          model,
     {
       column[i] = x[i][j];
     }
-    thresholds[j] = QuantileThresholds(column, settings.Bins);
+    binned.Thresholds[j] = QuantileThresholds(column, settings.Bins);
     for (std::size_t i = 0; i < n; ++i)
     {
-      bin[j][i] = static_cast<std::size_t>(std::upper_bound(thresholds[j].begin(), thresholds[j].end(), x[i][j]) -
-                                           thresholds[j].begin());
+      binned.Bin[j][i] =
+        static_cast<std::size_t>(std::upper_bound(binned.Thresholds[j].begin(), binned.Thresholds[j].end(), x[i][j]) -
+                                 binned.Thresholds[j].begin());
     }
   }
   std::vector<double> score(n);
@@ -150,75 +242,51 @@ BoostStumps(LogisticModel &                          model,
   {
     score[i] = model.Score(x[i]);
   }
-  std::map<std::pair<std::size_t, std::size_t>, std::size_t> merged; // (feature, threshold index) -> stump
-  std::vector<double>                                        g(n), h(n);
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    all[i] = i;
+  }
+  std::map<std::pair<std::size_t, double>, std::size_t> stumps; // (feature, threshold) -> tree of one split
+  std::vector<double>                                   g(n), h(n);
   for (unsigned int round = 0; round < settings.Rounds; ++round)
   {
-    double G = 0.0, H = 0.0;
     for (std::size_t i = 0; i < n; ++i)
     {
       const double p = Sigmoid(score[i]);
       g[i] = p - (labels[i] ? 1.0 : 0.0);
       h[i] = std::max(1e-12, p * (1.0 - p));
-      G += g[i];
-      H += h[i];
     }
-    const double lambda = settings.LeafPenalty;
-    double       bestGain = 1e-12;
-    std::size_t  bestFeature = d, bestSplit = 0;
-    double       bestGL = 0.0, bestHL = 0.0;
-    for (std::size_t j = 0; j < d; ++j)
-    {
-      const std::size_t   splits = thresholds[j].size();
-      std::vector<double> gb(splits + 1, 0.0), hb(splits + 1, 0.0);
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        gb[bin[j][i]] += g[i];
-        hb[bin[j][i]] += h[i];
-      }
-      double GL = 0.0, HL = 0.0;
-      for (std::size_t k = 0; k < splits; ++k)
-      {
-        GL += gb[k];
-        HL += hb[k];
-        const double GR = G - GL, HR = H - HL;
-        if (HL < settings.MinimumLeafWeight || HR < settings.MinimumLeafWeight)
-        {
-          continue;
-        }
-        const double gain = GL * GL / (HL + lambda) + GR * GR / (HR + lambda) - G * G / (H + lambda);
-        if (gain > bestGain)
-        {
-          bestGain = gain;
-          bestFeature = j;
-          bestSplit = k;
-          bestGL = GL;
-          bestHL = HL;
-        }
-      }
-    }
-    if (bestFeature == d)
+    ModelTree tree;
+    GrowTree(tree, binned, all, g, h, settings.TreeDepth, settings);
+    if (tree.Nodes.front().Leaf)
     {
       break; // no split lowers the loss
     }
-    const double below = -settings.Shrinkage * bestGL / (bestHL + lambda);
-    const double above = -settings.Shrinkage * (G - bestGL) / (H - bestHL + lambda);
-    const auto   key = std::make_pair(bestFeature, bestSplit);
-    const auto   found = merged.find(key);
-    if (found == merged.end())
-    {
-      merged.emplace(key, model.Stumps.size());
-      model.Stumps.push_back({ bestFeature, thresholds[bestFeature][bestSplit], below, above });
-    }
-    else
-    {
-      model.Stumps[found->second].Below += below;
-      model.Stumps[found->second].Above += above;
-    }
     for (std::size_t i = 0; i < n; ++i)
     {
-      score[i] += bin[bestFeature][i] <= bestSplit ? below : above;
+      std::size_t at = 0;
+      while (!tree.Nodes[at].Leaf)
+      {
+        const auto & node = tree.Nodes[at];
+        at = x[i][node.Feature] < node.Threshold ? node.Below : node.Above;
+      }
+      score[i] += tree.Nodes[at].Value;
     }
+    if (tree.Depth() == 1)
+    {
+      const auto key = std::make_pair(tree.Nodes[0].Feature, tree.Nodes[0].Threshold);
+      const auto found = stumps.find(key);
+      if (found != stumps.end())
+      {
+        auto & merged = model.Trees[found->second];
+        merged.Nodes[merged.Nodes[0].Below].Value += tree.Nodes[tree.Nodes[0].Below].Value;
+        merged.Nodes[merged.Nodes[0].Above].Value += tree.Nodes[tree.Nodes[0].Above].Value;
+        continue;
+      }
+      stumps.emplace(key, model.Trees.size());
+    }
+    model.Trees.push_back(std::move(tree));
   }
 }
 } // namespace
@@ -243,9 +311,11 @@ LogisticModel::Train(const std::vector<std::string> &         featureNames,
   const std::size_t n = x.size(), d = featureNames.size();
   CheckTrainingSet(d, x, labels);
   if (!(settings.Lambda >= 0.0) || !(settings.Shrinkage > 0.0 && settings.Shrinkage <= 1.0) || settings.Bins < 2 ||
-      !(settings.LeafPenalty >= 0.0) || !(settings.MinimumLeafWeight >= 0.0))
+      !(settings.LeafPenalty >= 0.0) || !(settings.MinimumLeafWeight >= 0.0) || settings.TreeDepth < 1 ||
+      settings.TreeDepth > 8)
   {
-    itkGenericExceptionMacro(<< "LogisticModel::Train: penalties >= 0, shrinkage in (0, 1] and at least 2 bins");
+    itkGenericExceptionMacro(<< "LogisticModel::Train: penalties >= 0, shrinkage in (0, 1], at least 2 bins and a "
+                                "tree depth of 1 to 8");
   }
   LogisticModel model;
   model.Features = featureNames;
@@ -264,7 +334,7 @@ LogisticModel::Train(const std::vector<std::string> &         featureNames,
     const double variance = std::max(0.0, s2 / n - model.Mean[j] * model.Mean[j]);
     model.Scale[j] = variance > 1e-24 ? std::sqrt(variance) : 1.0;
   }
-  if (settings.Kind == ModelKind::BoostedStumps)
+  if (settings.Kind == ModelKind::BoostedTrees)
   {
     std::size_t positives = 0;
     for (int label : labels)
@@ -272,7 +342,7 @@ LogisticModel::Train(const std::vector<std::string> &         featureNames,
       positives += label ? 1 : 0;
     }
     model.Bias = std::log(static_cast<double>(positives) / static_cast<double>(n - positives));
-    BoostStumps(model, x, labels, settings);
+    BoostTrees(model, x, labels, settings);
     return model;
   }
   // Design matrix with a leading column of ones for the bias.
@@ -313,9 +383,9 @@ LogisticModel::Train(const std::vector<std::string> &         featureNames,
   {
     model.Weights[j] = beta(j + 1);
   }
-  if (settings.Kind == ModelKind::LogisticPlusStumps)
+  if (settings.Kind == ModelKind::LogisticPlusTrees)
   {
-    BoostStumps(model, x, labels, settings);
+    BoostTrees(model, x, labels, settings);
   }
   return model;
 }
@@ -333,11 +403,50 @@ LogisticModel::Score(const std::vector<double> & row) const
   {
     t += Weights[j] * (row[j] - Mean[j]) / Scale[j];
   }
-  for (const auto & stump : Stumps)
+  for (const auto & tree : Trees)
   {
-    t += row[stump.Feature] < stump.Threshold ? stump.Below : stump.Above;
+    t += tree.Evaluate(row);
   }
   return t;
+}
+
+double
+ModelTree::Evaluate(const std::vector<double> & row) const
+{
+  std::size_t at = 0;
+  for (std::size_t steps = 0; steps <= Nodes.size() && at < Nodes.size(); ++steps)
+  {
+    const auto & node = Nodes[at];
+    if (node.Leaf)
+    {
+      return node.Value;
+    }
+    at = row[node.Feature] < node.Threshold ? node.Below : node.Above;
+  }
+  itkGenericExceptionMacro(<< "ModelTree::Evaluate: a malformed tree (a node index out of range or a cycle)");
+}
+
+unsigned int
+ModelTree::Depth() const
+{
+  // Nodes are written parent before child (GrowTree and the JSON reader): one pass from the root down.
+  std::vector<unsigned int> depth(Nodes.size(), 0);
+  unsigned int              deepest = 0;
+  for (std::size_t i = 0; i < Nodes.size(); ++i)
+  {
+    if (!Nodes[i].Leaf)
+    {
+      for (const std::size_t child : { Nodes[i].Below, Nodes[i].Above })
+      {
+        if (child > i && child < Nodes.size())
+        {
+          depth[child] = depth[i] + 1;
+          deepest = std::max(deepest, depth[child]);
+        }
+      }
+    }
+  }
+  return deepest;
 }
 
 double
@@ -358,7 +467,7 @@ LogisticModel::ToJson() const
     return a;
   };
   JsonValue j = JsonValue::MakeObject();
-  j.Set("type", JsonValue::MakeString(Stumps.empty() ? "logistic" : "boosted-stumps"));
+  j.Set("type", JsonValue::MakeString(Trees.empty() ? "logistic" : "boosted-trees"));
   JsonValue names = JsonValue::MakeArray();
   for (const auto & f : Features)
   {
@@ -369,19 +478,27 @@ LogisticModel::ToJson() const
   j.Set("scale", numbers(Scale));
   j.Set("weights", numbers(Weights));
   j.Set("bias", JsonValue::MakeNumber(Bias));
-  if (!Stumps.empty())
+  if (!Trees.empty())
   {
-    JsonValue stumps = JsonValue::MakeArray();
-    for (const auto & stump : Stumps)
+    JsonValue trees = JsonValue::MakeArray();
+    for (const auto & tree : Trees)
     {
-      JsonValue t = JsonValue::MakeObject();
-      t.Set("feature", JsonValue::MakeString(Features[stump.Feature]));
-      t.Set("threshold", JsonValue::MakeNumber(stump.Threshold));
-      t.Set("below", JsonValue::MakeNumber(stump.Below));
-      t.Set("above", JsonValue::MakeNumber(stump.Above));
-      stumps.Append(t);
+      const std::function<JsonValue(std::size_t)> node = [&](std::size_t at) {
+        const auto & n = tree.Nodes[at];
+        if (n.Leaf)
+        {
+          return JsonValue::MakeNumber(n.Value);
+        }
+        JsonValue t = JsonValue::MakeObject();
+        t.Set("feature", JsonValue::MakeString(Features[n.Feature]));
+        t.Set("threshold", JsonValue::MakeNumber(n.Threshold));
+        t.Set("below", node(n.Below));
+        t.Set("above", node(n.Above));
+        return t;
+      };
+      trees.Append(node(0));
     }
-    j.Set("stumps", stumps);
+    j.Set("trees", trees);
   }
   if (!OperatingPoints.empty())
   {
@@ -408,9 +525,9 @@ LogisticModel
 LogisticModel::FromJson(const JsonValue & json, const std::string & context)
 {
   const std::string type = json.Get("type", context).AsString(context + ": type");
-  if (type != "logistic" && type != "boosted-stumps")
+  if (type != "logistic" && type != "boosted-trees")
   {
-    itkGenericExceptionMacro(<< context << ": type must be \"logistic\" or \"boosted-stumps\"");
+    itkGenericExceptionMacro(<< context << ": type must be \"logistic\" or \"boosted-trees\"");
   }
   LogisticModel m;
   for (const auto & f : json.Get("features", context).AsArray(context + ": features"))
@@ -434,36 +551,63 @@ LogisticModel::FromJson(const JsonValue & json, const std::string & context)
   m.Scale = numbers("scale");
   m.Weights = numbers("weights");
   m.Bias = json.Get("bias", context).AsNumber(context + ": bias");
-  if (type == "boosted-stumps")
+  if (type == "boosted-trees")
   {
-    for (const auto & t : json.Get("stumps", context).AsArray(context + ": stumps"))
+    for (const auto & t : json.Get("trees", context).AsArray(context + ": trees"))
     {
-      const std::string where = context + ": stumps[]";
-      const std::string name = t.Get("feature", where).AsString(where + ".feature");
-      const auto        at = std::find(m.Features.begin(), m.Features.end(), name);
-      if (at == m.Features.end())
+      ModelTree                                                                       tree;
+      const std::function<void(const JsonValue &, const std::string &, unsigned int)> read =
+        [&](const JsonValue & v, const std::string & where, unsigned int level) {
+          ModelTreeNode node;
+          if (!v.IsObject())
+          {
+            node.Value = v.AsNumber(where);
+            if (!std::isfinite(node.Value))
+            {
+              itkGenericExceptionMacro(<< where << ": a leaf must be a finite number");
+            }
+            tree.Nodes.push_back(node);
+            return;
+          }
+          if (level >= 16)
+          {
+            itkGenericExceptionMacro(<< where << ": trees deeper than 16 splits are not read");
+          }
+          const std::string name = v.Get("feature", where).AsString(where + ".feature");
+          const auto        at = std::find(m.Features.begin(), m.Features.end(), name);
+          if (at == m.Features.end())
+          {
+            itkGenericExceptionMacro(<< where << ": feature '" << name << "' is not one of the model's features");
+          }
+          node.Leaf = false;
+          node.Feature = static_cast<std::size_t>(at - m.Features.begin());
+          node.Threshold = v.Get("threshold", where).AsNumber(where + ".threshold");
+          if (!std::isfinite(node.Threshold))
+          {
+            itkGenericExceptionMacro(<< where << ": the threshold must be a finite number");
+          }
+          tree.Nodes.push_back(node);
+          const std::size_t self = tree.Nodes.size() - 1;
+          tree.Nodes[self].Below = tree.Nodes.size();
+          read(v.Get("below", where), where + ".below", level + 1);
+          tree.Nodes[self].Above = tree.Nodes.size();
+          read(v.Get("above", where), where + ".above", level + 1);
+        };
+      read(t, context + ": trees[]", 0);
+      if (tree.Nodes.front().Leaf)
       {
-        itkGenericExceptionMacro(<< where << ": feature '" << name << "' is not one of the model's features");
+        itkGenericExceptionMacro(<< context << ": trees[]: a tree must split at its root");
       }
-      ModelStump stump;
-      stump.Feature = static_cast<std::size_t>(at - m.Features.begin());
-      stump.Threshold = t.Get("threshold", where).AsNumber(where + ".threshold");
-      stump.Below = t.Get("below", where).AsNumber(where + ".below");
-      stump.Above = t.Get("above", where).AsNumber(where + ".above");
-      if (!std::isfinite(stump.Threshold) || !std::isfinite(stump.Below) || !std::isfinite(stump.Above))
-      {
-        itkGenericExceptionMacro(<< where << ": threshold, below and above must be finite numbers");
-      }
-      m.Stumps.push_back(stump);
+      m.Trees.push_back(std::move(tree));
     }
-    if (m.Stumps.empty())
+    if (m.Trees.empty())
     {
-      itkGenericExceptionMacro(<< context << ": a boosted-stumps model needs at least one stump");
+      itkGenericExceptionMacro(<< context << ": a boosted-trees model needs at least one tree");
     }
   }
-  else if (json.Has("stumps"))
+  else if (json.Has("trees"))
   {
-    itkGenericExceptionMacro(<< context << ": a logistic model has no stumps (type \"boosted-stumps\" has)");
+    itkGenericExceptionMacro(<< context << ": a logistic model has no trees (type \"boosted-trees\" has)");
   }
   if (json.Has("operating_points"))
   {

@@ -169,12 +169,12 @@ TEST(LogisticModel, SquaredTermsScoreAWindow)
   EXPECT_LT(quad.Weights[1], 0.0); // the score falls off with the square
 }
 
-TEST(LogisticModel, BoostedStumpsFollowAWindowAndAThreshold)
+TEST(LogisticModel, BoostedTreesFollowAWindowAThresholdAndAnInteraction)
 {
   // Positives where |a| < 1 and b > 0.3 (a window of one feature, a step of another) and c is noise: no linear
   // score of a, b, c ranks them; boosted stumps recover both, ignore c, and survive the JSON round trip exactly.
   std::vector<std::vector<double>> x;
-  std::vector<int>                 y;
+  std::vector<int>                 y, xorLabels;
   unsigned int                     state = 12345u;
   const auto                       uniform = [&state]() {
     state = state * 1664525u + 1013904223u;
@@ -185,12 +185,13 @@ TEST(LogisticModel, BoostedStumpsFollowAWindowAndAThreshold)
     const double a = -3.0 + 6.0 * uniform(), b = uniform(), c = uniform();
     x.push_back({ a, b, c });
     y.push_back(std::abs(a) < 1.0 && b > 0.3 ? 1 : 0);
+    xorLabels.push_back((a > 0.0) != (b > 0.5) ? 1 : 0);
   }
-  const auto auc = [&](const LogisticModel & m) {
+  const auto auc = [&](const LogisticModel & m, const std::vector<int> & labels) {
     double pairs = 0, wins = 0;
     for (std::size_t i = 0; i < x.size(); i += 3)
       for (std::size_t j = 0; j < x.size(); j += 3)
-        if (y[i] == 1 && y[j] == 0)
+        if (labels[i] == 1 && labels[j] == 0)
         {
           const double p = m.Predict(x[i]), q = m.Predict(x[j]);
           pairs += 1;
@@ -199,23 +200,25 @@ TEST(LogisticModel, BoostedStumpsFollowAWindowAndAThreshold)
     return wins / pairs;
   };
   ModelTrainingSettings settings;
-  settings.Kind = ModelKind::BoostedStumps;
+  settings.Kind = ModelKind::BoostedTrees;
+  settings.TreeDepth = 1;
   const auto stumps = LogisticModel::Train({ "a", "b", "c" }, x, y, settings);
   const auto linear = LogisticModel::Train({ "a", "b", "c" }, x, y, 1.0);
-  EXPECT_LT(auc(linear), 0.75);
-  EXPECT_GT(auc(stumps), 0.98);
-  ASSERT_FALSE(stumps.Stumps.empty());
-  EXPECT_LE(stumps.Stumps.size(), settings.Rounds);
+  EXPECT_LT(auc(linear, y), 0.75);
+  EXPECT_GT(auc(stumps, y), 0.98);
+  ASSERT_FALSE(stumps.Trees.empty());
+  EXPECT_LE(stumps.Trees.size(), settings.Rounds);
   for (double w : stumps.Weights)
   {
     EXPECT_EQ(w, 0.0);
   }
-  // The thresholds the stumps found lie at the window's edges (a = +-1, b = 0.3): every stump on a has its threshold
-  // within 0.2 of +-1 or carries little weight; c (noise) gets at most a small share of the score's range.
+  // c (noise) gets at most a small share of the score's range; a and b carry it.
   double range[3] = { 0.0, 0.0, 0.0 };
-  for (const auto & t : stumps.Stumps)
+  for (const auto & t : stumps.Trees)
   {
-    range[t.Feature] += std::abs(t.Above - t.Below);
+    ASSERT_EQ(t.Depth(), 1u);
+    ASSERT_EQ(t.Nodes.size(), 3u);
+    range[t.Nodes[0].Feature] += std::abs(t.Nodes[t.Nodes[0].Above].Value - t.Nodes[t.Nodes[0].Below].Value);
   }
   EXPECT_LT(range[2], 0.1 * (range[0] + range[1]));
   EXPECT_GT(range[0], range[2]);
@@ -225,21 +228,39 @@ TEST(LogisticModel, BoostedStumpsFollowAWindowAndAThreshold)
   EXPECT_GT(stumps.Predict({ 0.0, 0.6, 0.5 }), stumps.Predict({ -2.0, 0.6, 0.5 }) + 0.5);
   EXPECT_GT(stumps.Predict({ 0.0, 0.6, 0.5 }), stumps.Predict({ 0.0, 0.1, 0.5 }) + 0.5);
 
-  // Round trip: type boosted-stumps, the same score to the last bit (numbers are written with 17 digits).
-  const auto json = stumps.ToJson();
-  EXPECT_EQ(json.Get("type", "m").AsString("type"), "boosted-stumps");
-  const auto again = LogisticModel::FromJson(ParseJson(json.Write(), "m"), "m");
-  ASSERT_EQ(again.Stumps.size(), stumps.Stumps.size());
-  for (std::size_t i = 0; i < x.size(); i += 97)
+  // An interaction (positive where exactly one of a > 0, b > 0.5 holds): no sum of one-feature terms ranks it, trees
+  // of two levels do.
+  const auto xorStumps = LogisticModel::Train({ "a", "b", "c" }, x, xorLabels, settings);
+  settings.TreeDepth = 2;
+  const auto xorTrees = LogisticModel::Train({ "a", "b", "c" }, x, xorLabels, settings);
+  EXPECT_LT(auc(xorStumps, xorLabels), 0.6);
+  EXPECT_GT(auc(xorTrees, xorLabels), 0.98);
+  unsigned int deepest = 0;
+  for (const auto & t : xorTrees.Trees)
   {
-    EXPECT_EQ(again.Score(x[i]), stumps.Score(x[i]));
+    deepest = std::max(deepest, t.Depth());
+  }
+  EXPECT_EQ(deepest, 2u);
+
+  // Round trip: type boosted-trees, the same score to the last bit (numbers are written with 17 digits).
+  for (const LogisticModel * model : { &stumps, &xorTrees })
+  {
+    const auto json = model->ToJson();
+    EXPECT_EQ(json.Get("type", "m").AsString("type"), "boosted-trees");
+    const auto again = LogisticModel::FromJson(ParseJson(json.Write(), "m"), "m");
+    ASSERT_EQ(again.Trees.size(), model->Trees.size());
+    for (std::size_t i = 0; i < x.size(); i += 97)
+    {
+      EXPECT_EQ(again.Score(x[i]), model->Score(x[i]));
+    }
+    EXPECT_EQ(again.ToJson().Write(), json.Write());
   }
   // Deterministic: the same rows give the same model.
-  const auto twice = LogisticModel::Train({ "a", "b", "c" }, x, y, settings);
-  EXPECT_EQ(twice.ToJson().Write(), json.Write());
+  EXPECT_EQ(LogisticModel::Train({ "a", "b", "c" }, x, xorLabels, settings).ToJson().Write(),
+            xorTrees.ToJson().Write());
 
-  // Stumps boosted on the linear fit lower its training loss and keep its weights.
-  settings.Kind = ModelKind::LogisticPlusStumps;
+  // Trees boosted on the linear fit lower its training loss and keep its weights.
+  settings.Kind = ModelKind::LogisticPlusTrees;
   const auto both = LogisticModel::Train({ "a", "b", "c" }, x, y, settings);
   for (std::size_t j = 0; j < 3; ++j)
   {
@@ -255,21 +276,35 @@ TEST(LogisticModel, BoostedStumpsFollowAWindowAndAThreshold)
     return l / x.size();
   };
   EXPECT_LT(loss(both), 0.7 * loss(linear));
-  EXPECT_GT(auc(both), 0.97);
+  EXPECT_GT(auc(both, y), 0.97);
 
-  // Names of the kinds, and a stump naming a feature the model does not have.
-  EXPECT_EQ(ModelKindFromName(ModelKindName(ModelKind::LogisticPlusStumps)), ModelKind::LogisticPlusStumps);
+  // Names of the kinds; a tree naming a feature the model does not have, trees in a logistic model, a tree that does
+  // not split, a tree deeper than the reader takes.
+  EXPECT_EQ(ModelKindFromName(ModelKindName(ModelKind::LogisticPlusTrees)), ModelKind::LogisticPlusTrees);
   EXPECT_THROW(ModelKindFromName("forest"), itk::ExceptionObject);
-  EXPECT_THROW(LogisticModel::FromJson(ParseJson(R"({"type": "boosted-stumps", "features": ["a"], "mean": [0],
-    "scale": [1], "weights": [0], "bias": 0, "stumps": [{"feature": "b", "threshold": 0, "below": 0, "above": 1}]})",
-                                                 "m"),
-                                       "m"),
+  const std::string head = R"({"features": ["a"], "mean": [0], "scale": [1], "weights": [0], "bias": 0, )";
+  EXPECT_THROW(LogisticModel::FromJson(
+                 ParseJson(head + R"("type": "boosted-trees", "trees": [{"feature": "b", "threshold": 0, "below": 0,
+                   "above": 1}]})",
+                           "m"),
+                 "m"),
                itk::ExceptionObject);
-  EXPECT_THROW(LogisticModel::FromJson(ParseJson(R"({"type": "logistic", "features": ["a"], "mean": [0],
-    "scale": [1], "weights": [0], "bias": 0, "stumps": [{"feature": "a", "threshold": 0, "below": 0, "above": 1}]})",
-                                                 "m"),
-                                       "m"),
+  EXPECT_THROW(LogisticModel::FromJson(
+                 ParseJson(head + R"("type": "logistic", "trees": [{"feature": "a", "threshold": 0, "below": 0,
+                   "above": 1}]})",
+                           "m"),
+                 "m"),
                itk::ExceptionObject);
+  EXPECT_THROW(LogisticModel::FromJson(ParseJson(head + R"("type": "boosted-trees", "trees": [0.5]})", "m"), "m"),
+               itk::ExceptionObject);
+  std::string deep = "0";
+  for (int level = 0; level < 20; ++level)
+  {
+    deep = R"({"feature": "a", "threshold": 0, "below": )" + deep + R"(, "above": 1})";
+  }
+  EXPECT_THROW(
+    LogisticModel::FromJson(ParseJson(head + R"("type": "boosted-trees", "trees": [)" + deep + "]}", "m"), "m"),
+    itk::ExceptionObject);
   EXPECT_THROW(LogisticModel::Train({ "a" }, { { 1.0 }, { std::nan("") } }, { 0, 1 }), itk::ExceptionObject);
 }
 

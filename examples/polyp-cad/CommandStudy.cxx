@@ -435,11 +435,12 @@ RunStudy(const std::vector<std::string> & arguments)
                 "features of the models trained here, NAME^2 for the square of one (default: every feature)");
   cli.AddOption("lambda", "L", "L2 penalty of the models trained here (standardised features)", "1");
   cli.AddOption("model-kind",
-                "logistic|stumps|logistic+stumps",
-                "models trained here: logistic regression, boosted stumps, or stumps boosted on a logistic regression",
+                "logistic|trees|logistic+trees",
+                "models trained here: logistic regression, boosted trees, or trees boosted on a logistic regression",
                 "logistic");
-  cli.AddOption("boost-rounds", "N", "boosting rounds of a stumps model (one stump each)", "200");
-  cli.AddOption("shrinkage", "S", "each stump's Newton step is shrunk by this factor", "0.1");
+  cli.AddOption("boost-rounds", "N", "boosting rounds of a trees model (one tree each)", "200");
+  cli.AddOption("tree-depth", "D", "splits from a tree's root to its leaves at most (1: stumps)", "3");
+  cli.AddOption("shrinkage", "S", "each tree's Newton step is shrunk by this factor", "0.1");
   cli.AddOption("calibrate-fp", "N", "the default operating point of a trained model (false marks per scan)", "3");
   cli.AddOption("train-model", "MODEL.json", "write the model trained on --train-cohort (else on --cohort) here");
   AddDetectOptions(cli);
@@ -483,10 +484,11 @@ RunStudy(const std::vector<std::string> & arguments)
   catch (const itk::ExceptionObject &)
   {
     throw UsageError("--model-kind: unknown model kind '" + cli.Get("model-kind") +
-                     "' (logistic, stumps or logistic+stumps)");
+                     "' (logistic, trees or logistic+trees)");
   }
   training.Rounds = static_cast<unsigned int>(cli.GetInteger("boost-rounds", 1, 100000));
   training.Shrinkage = cli.GetDouble("shrinkage", 1e-4, 1.0);
+  training.TreeDepth = static_cast<unsigned int>(cli.GetInteger("tree-depth", 1, 8));
   const std::string kindName = ModelKindName(training.Kind);
   const double      calibrateFp = cli.GetDouble("calibrate-fp", 0.25, 10.0);
   const auto        folds = static_cast<unsigned int>(cli.GetInteger("folds", 2, 100));
@@ -623,8 +625,9 @@ RunStudy(const std::vector<std::string> & arguments)
     if (training.Kind != ModelKind::Logistic)
     {
       p.Set("boost_rounds", JsonValue::MakeNumber(training.Rounds));
+      p.Set("tree_depth", JsonValue::MakeNumber(training.TreeDepth));
       p.Set("shrinkage", JsonValue::MakeNumber(training.Shrinkage));
-      p.Set("stump_bins", JsonValue::MakeNumber(training.Bins));
+      p.Set("split_bins", JsonValue::MakeNumber(training.Bins));
     }
     p.Set("training_scans", ScanList(source.Scans));
     std::size_t positives = 0;

@@ -314,9 +314,9 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
   };
   // The logistic model's decision boundary in this plane: the other features at their cohort medians, the
   // linear predictor equal to logit(threshold), solved for the mean radius along the winding axis (a model with
-  // boosted stumps has no straight boundary: none is drawn).
+  // boosted trees has no straight boundary: none is drawn).
   Series logistic;
-  if (figures.Model != nullptr && figures.Model->Stumps.empty() && !candidates.empty())
+  if (figures.Model != nullptr && figures.Model->Trees.empty() && !candidates.empty())
   {
     const auto & m = *figures.Model;
     double       constant = m.Bias - std::log(figures.ProbabilityThreshold / (1.0 - figures.ProbabilityThreshold));

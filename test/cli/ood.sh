@@ -66,30 +66,30 @@ sys.exit(0 if ok else 1)
 PY
 check "operating points: thresholds from the model, nested marks" $?
 
-# A boosted-stumps model: trained the same way, recorded as such, used by detect at its calibrated points; the
+# A boosted-trees model: trained the same way, recorded as such, used by detect at its calibrated points; the
 # study rescoring the test scans with it gives each candidate the score detect gave it.
-"$cad" study --cohort test --train-cohort train --features $features,interior_air_fraction --model-kind stumps \
-  --boost-rounds 20 --render none --train-model stumps.json --out study-stumps --quiet > /dev/null
-check "study --model-kind stumps --train-model" $?
-json stumps.json "d['type'] == 'boosted-stumps' and 1 <= len(d['stumps']) <= 20 and
-  all(w == 0 for w in d['weights']) and d['provenance']['model_kind'] == 'stumps' and
-  d['provenance']['boost_rounds'] == 20 and len(d['operating_points']) >= 2"
-check "stumps.json: type, stumps, provenance, operating points" $?
-"$cad" detect --dicom test/standard/dicom --model stumps.json --operating-point fp=4 --render none --quiet \
-  --out det-stumps > /dev/null
-check "detect with a boosted-stumps model" $?
-"$cad" study --cohort test --model stumps.json --render none --out study-rescored --quiet > /dev/null
-check "study --model stumps.json" $?
+"$cad" study --cohort test --train-cohort train --features $features,interior_air_fraction --model-kind trees \
+  --boost-rounds 20 --tree-depth 2 --render none --train-model trees.json --out study-trees --quiet > /dev/null
+check "study --model-kind trees --train-model" $?
+json trees.json "d['type'] == 'boosted-trees' and 1 <= len(d['trees']) <= 20 and
+  all(w == 0 for w in d['weights']) and d['provenance']['model_kind'] == 'trees' and
+  d['provenance']['boost_rounds'] == 20 and d['provenance']['tree_depth'] == 2 and len(d['operating_points']) >= 2"
+check "trees.json: type, trees, provenance, operating points" $?
+"$cad" detect --dicom test/standard/dicom --model trees.json --operating-point fp=4 --render none --quiet \
+  --out det-trees > /dev/null
+check "detect with a boosted-trees model" $?
+"$cad" study --cohort test --model trees.json --render none --out study-rescored --quiet > /dev/null
+check "study --model trees.json" $?
 $py - << 'PY'
 import csv, sys
 key = lambda r: (r["x"], r["y"], r["z"])
-detected = {key(r): float(r["score"]) for r in csv.DictReader(open("det-stumps/candidates.csv"))}
+detected = {key(r): float(r["score"]) for r in csv.DictReader(open("det-trees/candidates.csv"))}
 rescored = [r for r in csv.DictReader(open("study-rescored/candidates.csv")) if r["scan"] == "standard"]
 ok = len(rescored) == len(detected) > 0 and all(abs(float(r["score"]) - detected[key(r)]) < 1e-6 for r in rescored)
 print("  candidates scored by detect and by the study:", len(detected), len(rescored))
 sys.exit(0 if ok else 1)
 PY
-check "the stumps model scores a candidate the same in detect and in the study" $?
+check "the trees model scores a candidate the same in detect and in the study" $?
 expect_error "unknown model kind" 2 "--model-kind: unknown model kind 'forest'" "$cad" study --cohort test \
   --train-cohort train --model-kind forest --out bad5 --quiet
 

@@ -99,7 +99,15 @@ main(int argc, char * argv[])
       Write(out + "/TruthJson/truth" + std::to_string(seed) + ".json", model.TruthJson());
     }
     // The built-in scoring model.
-    Write(out + "/ModelJson/default.json", DefaultPolypModel().ToJson().Write());
+    Write(out + "/ModelJson/default.json", DefaultPolypModel().ToJson().Write()); // beyond -max_len: truncated
+    // A small boosted-trees model within the fuzzers' input size: a tree of two levels and a stump.
+    Write(out + "/ModelJson/trees.json",
+          R"({"type": "boosted-trees", "features": ["mean_cv", "interior_contrast_hu^2"], "mean": [0.2, 900],)"
+          R"( "scale": [0.1, 400], "weights": [0, 0], "bias": -1.5, "trees": [{"feature": "mean_cv", "threshold":)"
+          R"( 0.3, "below": {"feature": "interior_contrast_hu^2", "threshold": 2500, "below": 0.4, "above": -0.2},)"
+          R"( "above": -0.3}, {"feature": "interior_contrast_hu^2", "threshold": 90000, "below": 0.1, "above": -1}],)"
+          R"( "operating_points": [{"false_positives_per_scan": 1, "threshold": 0.3, "sensitivity_6mm": 0.5}],)"
+          R"( "default_false_positives_per_scan": 1})");
     // Command lines (one argument per line).
     Write(out + "/CommandLine/detect.txt", "--dicom\nscan/dicom\n--sigma\n2.5\n--threads\n2\n--quiet");
     Write(out + "/CommandLine/inline.txt",
