@@ -7,7 +7,7 @@
 #      stratum, and the paper's two-feature rule beside it;
 #   3. --train-model writes the model trained on the whole training cohort, with operating points calibrated on
 #      its cross-validated FROC and the seeds, strata and generator version it was trained on.
-# The feature set (FEATURES) and the model (boosted stumps, 100 rounds; MODEL_OPTIONS) were chosen by
+# The feature set (FEATURES) and the model (boosted trees of depth 5, 200 rounds; MODEL_OPTIONS) were chosen by
 # leave-one-stratum-out cross-validation on the training cohort alone (README, "How well it detects: scans the model
 # never saw").
 # usage: out-of-distribution.sh POLYP_CAD WORKDIR [TRAIN_PER_STRATUM [TEST_PER_STRATUM]]
@@ -32,7 +32,7 @@ for s in $("$cad" phantom --list-strata | awk '$1 != "any" { print $1 }'); do
   done
   i=$((i + 1))
 done
-read -r -a model_options <<< "${MODEL_OPTIONS:---model-kind stumps --boost-rounds 100}"
+read -r -a model_options <<< "${MODEL_OPTIONS:---model-kind trees --tree-depth 5 --boost-rounds 200}"
 "$cad" study --cohort "$work/test" --train-cohort "$work/train" --leave-one-stratum-out --features "$features" \
   "${model_options[@]}" \
   --train-model "$work/model.json" --out "$work/study" --render none
