@@ -178,15 +178,7 @@ LinesOfCurvature_EXPORT std::vector<double>
                                                   const std::vector<int> &                 labels,
                                                   const std::vector<std::size_t> &         groups,
                                                   unsigned int                             folds,
-                                                  double                                   lambda = 1.0);
-/** The same with every setting of the fit. */
-LinesOfCurvature_EXPORT std::vector<double>
-                        CrossValidatedPredictions(const std::vector<std::string> &         featureNames,
-                                                  const std::vector<std::vector<double>> & x,
-                                                  const std::vector<int> &                 labels,
-                                                  const std::vector<std::size_t> &         groups,
-                                                  unsigned int                             folds,
-                                                  const ModelTrainingSettings &            settings);
+                                                  const ModelTrainingSettings &            settings = {});
 
 } // end namespace LinesOfCurvature
 } // end namespace itk

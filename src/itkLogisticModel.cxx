@@ -698,19 +698,6 @@ CrossValidatedPredictions(const std::vector<std::string> &         featureNames,
                           const std::vector<int> &                 labels,
                           const std::vector<std::size_t> &         groups,
                           unsigned int                             folds,
-                          double                                   lambda)
-{
-  ModelTrainingSettings settings;
-  settings.Lambda = lambda;
-  return CrossValidatedPredictions(featureNames, x, labels, groups, folds, settings);
-}
-
-std::vector<double>
-CrossValidatedPredictions(const std::vector<std::string> &         featureNames,
-                          const std::vector<std::vector<double>> & x,
-                          const std::vector<int> &                 labels,
-                          const std::vector<std::size_t> &         groups,
-                          unsigned int                             folds,
                           const ModelTrainingSettings &            settings)
 {
   if (groups.size() != x.size() || folds < 2)

@@ -119,7 +119,9 @@ TEST(LogisticModel, RecoversGeneratingWeights)
   std::vector<std::size_t> groups(x.size());
   for (std::size_t i = 0; i < groups.size(); ++i)
     groups[i] = i / 400; // ten "scans"
-  const auto cv = CrossValidatedPredictions({ "a", "b" }, x, y, groups, 5, 1e-6);
+  ModelTrainingSettings almostUnpenalised;
+  almostUnpenalised.Lambda = 1e-6;
+  const auto cv = CrossValidatedPredictions({ "a", "b" }, x, y, groups, 5, almostUnpenalised);
   double     agree = 0;
   for (std::size_t i = 0; i < x.size(); ++i)
     agree += (cv[i] > 0.5) == (model.Predict(x[i]) > 0.5) ? 1 : 0;
