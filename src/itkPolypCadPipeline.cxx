@@ -324,22 +324,23 @@ SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
   // Air pockets inside the candidate's tissue: the voxels within 0.4 of its extent of its centre.
   if (lumen != nullptr)
   {
-    const double               radius = std::max(2.0, 0.4 * candidate.ExtentMM);
-    Image<float, 3>::PointType low, high;
+    const double radius = std::max(2.0, 0.4 * candidate.ExtentMM);
+    // The sphere's box in index space: radius / spacing about the centre's index along each axis (whatever the
+    // direction cosines).
+    Image<float, 3>::PointType centre;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      centre[a] = c[a];
+    }
+    const auto                      region = image->GetLargestPossibleRegion();
+    const auto                      spacing = image->GetSpacing();
+    itk::ContinuousIndex<double, 3> at;
+    image->TransformPhysicalPointToContinuousIndex(centre, at);
     Image<float, 3>::IndexType from, to;
     for (unsigned int a = 0; a < 3; ++a)
     {
-      low[a] = c[a] - radius;
-      high[a] = c[a] + radius;
-    }
-    const auto                      region = image->GetLargestPossibleRegion();
-    itk::ContinuousIndex<double, 3> lowIndex, highIndex;
-    image->TransformPhysicalPointToContinuousIndex(low, lowIndex);
-    image->TransformPhysicalPointToContinuousIndex(high, highIndex);
-    for (unsigned int a = 0; a < 3; ++a)
-    {
-      const double first = std::floor(std::min(lowIndex[a], highIndex[a]));
-      const double last = std::ceil(std::max(lowIndex[a], highIndex[a]));
+      const double first = std::floor(at[a] - radius / spacing[a]);
+      const double last = std::ceil(at[a] + radius / spacing[a]);
       from[a] = static_cast<IndexValueType>(std::max<double>(first, region.GetIndex(a)));
       to[a] = static_cast<IndexValueType>(
         std::min<double>(last, region.GetIndex(a) + static_cast<double>(region.GetSize(a)) - 1.0));
