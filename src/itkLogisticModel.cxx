@@ -265,13 +265,7 @@ BoostTrees(LogisticModel &                          model,
     }
     for (std::size_t i = 0; i < n; ++i)
     {
-      std::size_t at = 0;
-      while (!tree.Nodes[at].Leaf)
-      {
-        const auto & node = tree.Nodes[at];
-        at = x[i][node.Feature] < node.Threshold ? node.Below : node.Above;
-      }
-      score[i] += tree.Nodes[at].Value;
+      score[i] += tree.Evaluate(x[i]);
     }
     if (tree.Depth() == 1)
     {
