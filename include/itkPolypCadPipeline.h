@@ -15,6 +15,7 @@
 #include "LinesOfCurvatureExport.h"
 #include "itkCTVolumeChecks.h"
 #include "itkColonLumenSegmentation.h"
+#include "itkElectronicCleansing.h"
 #include "itkCurvatureLineTracer.h"
 #include "itkLogisticModel.h"
 #include "itkPolypCandidateFeatureCalculator.h"
@@ -45,6 +46,12 @@ ScoringModeName(ScoringMode mode);
 struct LinesOfCurvature_EXPORT PolypCadParameters
 {
   LumenSegmentationParameters Lumen;
+  /** Electronic cleansing of tagged fluid and stool that touch the lumen (CleanseTaggedMaterial), between the lumen
+   * segmentation and the pre-detection: Auto (the default) cleanses when tagged material touches the lumen, so a
+   * scan without tagging is analysed exactly as with Off.  The lumen's AirThreshold is the cleansing's
+   * LumenAirThreshold. */
+  CleansingMode                 Cleansing{ CleansingMode::Auto };
+  ElectronicCleansingParameters CleansingParameters;
   /** Gaussian scale (mm) of all derivatives: pre-detection and tracing.  Default 2.0 (§4.2.1). */
   double Sigma{ 2.0 };
   /** Iso-value of the colon wall (HU).  Default -650. */
@@ -156,6 +163,7 @@ struct PolypCadCandidate
 struct PolypCadTimings
 {
   double Lumen{ 0.0 };
+  double Cleansing{ 0.0 };
   double Candidates{ 0.0 };
   double Streamlines{ 0.0 };
   double Total{ 0.0 };
@@ -164,9 +172,13 @@ struct PolypCadTimings
 struct PolypCadResult
 {
   /** What the input check found (CheckCTVolume), and the candidates dropped because they touch dense voxels. */
-  CTVolumeCheckResult            Input;
-  std::size_t                    DenseCandidatesDropped{ 0 };
-  LumenSegmentationResult        Lumen;
+  CTVolumeCheckResult     Input;
+  std::size_t             DenseCandidatesDropped{ 0 };
+  LumenSegmentationResult Lumen;
+  /** What the electronic cleansing found and did (CleansingRan false with Cleansing Off or given candidates).  The
+   * lumen mask above is the segmentation's; the candidates were found on Cleansing.Image and Cleansing.Lumen. */
+  bool                           CleansingRan{ false };
+  ElectronicCleansingResult      Cleansing;
   std::vector<PolypCadCandidate> Candidates;
   PolypCadTimings                Timings;
   std::size_t                    NumberOfMarks{ 0 };

@@ -17,6 +17,8 @@ set(LinesOfCurvature_SRCS
   itkDicomSeriesWriter.cxx
   itkCadStructuredReport.cxx
   itkColonLumenSegmentation.cxx
+  itkElectronicCleansing.cxx
+  itkElectronicCleansingImageFilter.cxx
   itkPolypCandidateRegions.cxx
   itkStreamlineFeatures.cxx
   itkCohortStatistics.cxx

@@ -595,7 +595,10 @@ RunPolypCad(const Image<float, 3> *     image,
     result.Input = CheckCTVolume(image, check, parameters.InputName);
   }
 
-  std::vector<PolypCandidate> candidates;
+  // The volume and lumen the candidates are found and measured on: the input's, or the cleansed ones.
+  Image<float, 3>::ConstPointer    work = image;
+  LumenMaskImageType::ConstPointer lumenMask;
+  std::vector<PolypCandidate>      candidates;
   if (parameters.UseGivenCandidates)
   {
     candidates = parameters.GivenCandidates;
@@ -615,14 +618,32 @@ RunPolypCad(const Image<float, 3> *     image,
     {
       itkGenericExceptionMacro(<< "no colon lumen: " << DescribeMissingLumen(result.Lumen, parameters.Lumen));
     }
+    lumenMask = result.Lumen.Mask;
+
+    // 1b. Electronic cleansing: tagged material touching the lumen becomes air, and the lumen grows with it.
+    if (parameters.Cleansing != CleansingMode::Off)
+    {
+      report("cleansing", 0.05);
+      ElectronicCleansingParameters cleansing = parameters.CleansingParameters;
+      cleansing.LumenAirThreshold = parameters.Lumen.AirThreshold;
+      cleansing.DenseCeiling = std::min(cleansing.DenseCeiling, parameters.DenseCeiling);
+      result.Cleansing = CleanseTaggedMaterial(image, result.Lumen.Mask, cleansing);
+      result.CleansingRan = true;
+      result.Timings.Cleansing = result.Cleansing.Seconds;
+      if (result.Cleansing.AnyCleansed())
+      {
+        work = result.Cleansing.Image;
+        lumenMask = result.Cleansing.Lumen;
+      }
+    }
 
     // 2. Candidates.
     report("candidates", 0.1);
     t0 = std::chrono::steady_clock::now();
     using DetectorType = PolypCandidateDetector<Image<float, 3>>;
     auto detector = DetectorType::New();
-    detector->SetInput(image);
-    detector->SetLumenMask(result.Lumen.Mask);
+    detector->SetInput(work);
+    detector->SetLumenMask(lumenMask);
     detector->SetSigma(parameters.Sigma);
     detector->SetIsoValue(parameters.IsoValue);
     if (parameters.Threads > 0)
@@ -643,8 +664,8 @@ RunPolypCad(const Image<float, 3> *     image,
   // 3. Lines of curvature and features per candidate, in parallel over candidates.
   report("streamlines", 0.3);
   const auto                    t0 = std::chrono::steady_clock::now();
-  const VolumeGeometry          geometry = MakeVolumeGeometry(image);
-  GaussianDerivativeField       field(image->GetBufferPointer(), geometry, parameters.Sigma);
+  const VolumeGeometry          geometry = MakeVolumeGeometry(work.GetPointer());
+  GaussianDerivativeField       field(work->GetBufferPointer(), geometry, parameters.Sigma);
   IsoSurfaceEvaluator           evaluator(field, parameters.Interpolation);
   CurvatureLineTracerParameters tracing =
     parameters.TracerDefaults ? CurvatureLineTracerParameters::Defaults(geometry.VoxelDiagonal()) : parameters.Tracer;
@@ -678,7 +699,7 @@ RunPolypCad(const Image<float, 3> *     image,
       out.Features = CandidateFeatures(out.Candidate, out.Streamlines, parameters, local);
       InteriorIntensity(evaluator, out.Candidate.Center, out.Features);
       SurroundingFeatures(
-        evaluator, image, result.Lumen.Mask, parameters.Lumen.AirThreshold, out.Candidate, local, out.Features);
+        evaluator, work, lumenMask, parameters.Lumen.AirThreshold, out.Candidate, local, out.Features);
       if (parameters.CompareTerminations)
       {
         CurvatureLineTracerParameters other = local;

@@ -12,7 +12,7 @@ set(LinesOfCurvatureGTests
 CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureGTests}")
 
 # Lumen segmentation and polyp candidate pre-detection: its own driver.
-set(LinesOfCurvatureCandidatesGTests itkPolypCandidateGTest.cxx)
+set(LinesOfCurvatureCandidatesGTests itkPolypCandidateGTest.cxx itkElectronicCleansingGTest.cxx)
 CreateGoogleTestDriver(LinesOfCurvatureCandidates "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureCandidatesGTests}")
 # Candidate evaluation on the phantoms of seeds 1-10 (sensitivity, false candidates per scan): run by hand.
 add_executable(itkCandidateEvaluation itkCandidateEvaluation.cxx)
@@ -44,6 +44,8 @@ endif()
 # Benchmark programs: built with the tests, run by hand (they measure, they do not assert).
 add_executable(itkPrincipalCurvatureBenchmark itkPrincipalCurvatureBenchmark.cxx)
 target_link_libraries(itkPrincipalCurvatureBenchmark ${LinesOfCurvature-Test_LIBRARIES})
+add_executable(itkElectronicCleansingBenchmark itkElectronicCleansingBenchmark.cxx)
+target_link_libraries(itkElectronicCleansingBenchmark ${LinesOfCurvature-Test_LIBRARIES})
 add_executable(itkStreamlineBenchmark itkStreamlineBenchmark.cxx)
 target_link_libraries(itkStreamlineBenchmark ${LinesOfCurvature-Test_LIBRARIES})
 
