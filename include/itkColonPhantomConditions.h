@@ -91,6 +91,11 @@ struct PhantomPolypConditions
   double                StalkLength{ 0 };              ///< pedunculated: 0.5..1.5 head radii, mm; otherwise 0
   double                StalkRadius{ 0 };              ///< pedunculated: 1.2 mm .. 0.45 head radius; otherwise 0
   double                FlatHeight{ 0 };               ///< flat: elevation 1.5..3 mm; otherwise 0
+  /** A thin coat of oral contrast over the polyp's top (stratum fluid): its outer CoatThickness (0.3..1.5 mm; 0 =
+   * none) at CoatHU (300..1000) within CoatHalfAngle (0.8..2.0 rad) of the wall's normal. */
+  double CoatHU{ 0 };
+  double CoatThickness{ 0 };
+  double CoatHalfAngle{ 0 };
 };
 
 /** The drawn attributes of one piece of stool. */
@@ -175,7 +180,11 @@ struct ColonPhantomConditions
   double ValveLength{ 20.0 };     ///< its extent around the circumference, 14..28 mm
   double ValveHeight{ 7.0 };      ///< how far it stands into the lumen, 4..10 mm
   double FluidDepth{ 0.0 };       ///< tagged fluid pooled on the dependent wall, 3..15 mm; 0 = none
-  double FluidHU{ 500.0 };        ///< 300..900 HU
+  double FluidHU{ 500.0 };        ///< 300..900 HU (stratum fluid: 300..1000)
+  /** A stretch of the colon filled with tagged fluid from wall to wall (as behind a collapsed stretch), its middle at
+   * FilledCentre (fraction of the centreline's length) and FilledLength long (20..50 mm; 0 = none). */
+  double FilledLength{ 0.0 };
+  double FilledCentre{ 0.5 };
 };
 
 /** One named stratum of the randomized family. */
@@ -185,8 +194,9 @@ struct PhantomStratum
   std::string Description; ///< one line
 };
 
-/** The named strata, in the order `polyp-cad phantom --list-strata` prints them ("any" last: it draws one of
- * the others from the seed). */
+/** The named strata, in the order `polyp-cad phantom --list-strata` prints them: "any" draws one of those before
+ * it from the seed; "fluid" (tagged fluid pools for the electronic cleansing) comes after it and is never drawn by
+ * "any", so that the scans of every other stratum stay what they were. */
 LinesOfCurvature_EXPORT const std::vector<PhantomStratum> &
                               PhantomStrata();
 

@@ -370,6 +370,12 @@ private:
   SceneValueAt(const std::array<double, 3> & p, bool nearColon, std::size_t hint) const;
   double
   FluidLevelFromDepth(double depth) const;
+  /** Whether a point lies under the fluid: below the level, or in the filled stretch. */
+  bool
+  FluidAt(const std::array<double, 3> & p) const;
+  /** "under", "at", "above" the fluid (by its base and top), or "dry" in a scan without fluid. */
+  std::string
+  FluidPosition(const PhantomPolyp & polyp) const;
   std::string
   SceneTruthJson() const;
 
@@ -393,6 +399,7 @@ private:
   std::vector<double>                m_NoiseKernelX, m_NoiseKernelY;
   std::uint64_t                      m_NoiseSeed{ 0 };
   double                             m_FluidLevel{ 1e300 };
+  double                             m_FilledArc{ 0.0 }; ///< arc length of the filled stretch's middle
   std::array<double, 9>              m_Direction{ { 1, 0, 0, 0, 1, 0, 0, 0, 1 } };
   double                             m_Gravity{ 1.0 };
   double                             m_HalfExtent[3]{ 0, 0, 0 }; // of the scanned box along LPS x, y, z

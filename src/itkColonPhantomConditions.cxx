@@ -48,7 +48,11 @@ const StratumRule Rules[] = {
   { "narrow-lumen", "lumen radius 12..16 mm with a collapsed stretch of 5..10 mm" },
   { "tagged", "much tagged or coated stool and tagged fluid" },
   { "any", "one of the strata above, drawn from the seed" },
+  { "fluid",
+    "tagged fluid pools 5..25 mm deep at 300..1000 HU, a stretch filled in half, coated polyps, tagged stool" },
 };
+/** How many strata "any" draws from: those before it. */
+constexpr std::size_t AnyCount = 13;
 
 /** Draws a from the list with the given weights. */
 template <typename T>
@@ -107,6 +111,9 @@ VisitPolyp(PhantomPolypConditions & p, Visitor & v)
   v("stalk_length_mm", p.StalkLength);
   v("stalk_radius_mm", p.StalkRadius);
   v("flat_height_mm", p.FlatHeight);
+  v("coat_hu", p.CoatHU);
+  v("coat_thickness_mm", p.CoatThickness);
+  v("coat_half_angle_rad", p.CoatHalfAngle);
 }
 
 template <typename Visitor>
@@ -176,6 +183,8 @@ VisitConditions(ColonPhantomConditions & c, Visitor & v)
   v("valve_height_mm", c.ValveHeight);
   v("fluid_depth_mm", c.FluidDepth);
   v("fluid_hu", c.FluidHU);
+  v("filled_length_mm", c.FilledLength);
+  v("filled_centre", c.FilledCentre);
 }
 
 const char *
@@ -321,6 +330,15 @@ struct Reader
   void
   operator()(const char * name, double & v) const
   {
+    // Members added with the stratum fluid: absent from the truth files of earlier scans (their value 0 there).
+    static const char * const added[] = {
+      "coat_hu", "coat_thickness_mm", "coat_half_angle_rad", "filled_length_mm", "filled_centre"
+    };
+    if (!In.Has(name) &&
+        std::any_of(std::begin(added), std::end(added), [name](const char * a) { return std::string(a) == name; }))
+    {
+      return;
+    }
     v = Member(name).AsNumber(Where(name));
   }
   void
@@ -544,7 +562,7 @@ DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, doubl
   PortableRandom random(seed ^ 0x436F6E646974ULL);
   if (stratum == "any")
   {
-    const auto count = sizeof(Rules) / sizeof(Rules[0]) - 1;
+    const auto count = AnyCount;
     stratum = Rules[std::min<std::size_t>(count - 1, static_cast<std::size_t>(random.Uniform() * count))].Name;
   }
   const auto is = [&stratum](const char * name) { return stratum == name; };
@@ -777,6 +795,31 @@ DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, doubl
   const bool fluid = random.Uniform() < (tagged ? 0.8 : 0.3);
   c.FluidDepth = fluid ? random.Uniform(3.0, 15.0) : 0.0;
   c.FluidHU = random.Uniform(300.0, 900.0);
+  if (is("fluid"))
+  {
+    // Drawn after everything else, so that the rest of the scan is that of the same seed's standard draws.
+    c.FluidDepth = random.Uniform(5.0, 25.0);
+    c.FluidHU = random.Uniform(300.0, 1000.0);
+    c.FilledLength = random.Uniform() < 0.5 ? random.Uniform(20.0, 50.0) : 0.0;
+    c.FilledCentre = random.Uniform(0.25, 0.75);
+    for (auto & p : c.Polyps)
+    {
+      if (random.Uniform() < 0.3)
+      {
+        p.CoatHU = random.Uniform(300.0, 1000.0);
+        p.CoatThickness = random.Uniform(0.3, 1.5);
+        p.CoatHalfAngle = random.Uniform(0.8, 2.0);
+      }
+    }
+    for (auto & st : c.Stool)
+    {
+      if (st.Composition == StoolComposition::Untagged && random.Uniform() < 0.5)
+      {
+        st.Composition = StoolComposition::Tagged;
+        st.HU = random.Uniform(300.0, 1000.0);
+      }
+    }
+  }
   CheckPhantomConditions(c);
   return c;
 }
@@ -850,7 +893,19 @@ CheckPhantomConditions(const ColonPhantomConditions & c)
     }
   }
   range("tube", c.TubeHU, 0.0, 400.0);
-  range("fluid depth", c.FluidDepth, 0.0, 20.0);
+  range("fluid depth", c.FluidDepth, 0.0, 25.0);
+  range("fluid", c.FluidHU, 300.0, 1000.0);
+  range("filled stretch", c.FilledLength, 0.0, 60.0);
+  range("filled stretch centre", c.FilledCentre, 0.0, 1.0);
+  for (const auto & p : c.Polyps)
+  {
+    range("polyp coat thickness", p.CoatThickness, 0.0, 2.0);
+    if (p.CoatThickness > 0.0)
+    {
+      range("polyp coat", p.CoatHU, 300.0, 1000.0);
+      range("polyp coat half angle", p.CoatHalfAngle, 0.1, 3.2);
+    }
+  }
 }
 
 JsonValue

@@ -416,6 +416,37 @@ ColonPhantomModel::ColonPhantomModel(const ColonPhantomConditions & c)
   {
     m_FluidLevel = FluidLevelFromDepth(c.FluidDepth);
   }
+  m_FilledArc = c.FilledCentre * m_Arc.back();
+}
+
+bool
+ColonPhantomModel::FluidAt(const std::array<double, 3> & p) const
+{
+  if (m_FluidLevel < 1e299 && m_Gravity * (p[1] - m_FluidLevel) > 0.0)
+  {
+    return true;
+  }
+  if (m_Scene->Conditions.FilledLength > 0.0)
+  {
+    double            distance = 0.0;
+    const std::size_t i = NearestSegmentBruteForce(p, &distance);
+    return std::abs(m_Arc[i] - m_FilledArc) < 0.5 * m_Scene->Conditions.FilledLength;
+  }
+  return false;
+}
+
+std::string
+ColonPhantomModel::FluidPosition(const PhantomPolyp & q) const
+{
+  if (m_FluidLevel > 1e299 && m_Scene->Conditions.FilledLength <= 0.0)
+  {
+    return "dry";
+  }
+  // Its base on the wall and its top: both under the fluid, both above it, or the level between them.
+  const bool base = FluidAt(q.Base);
+  const bool top = FluidAt(
+    { { q.Base[0] + q.Height * q.Axis[0], q.Base[1] + q.Height * q.Axis[1], q.Base[2] + q.Height * q.Axis[2] } });
+  return base && top ? "under" : !base && !top ? "above" : "at";
 }
 
 double
@@ -727,6 +758,15 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
       {
         continue;
       }
+      if (q.CoatThickness > 0.0)
+      {
+        // A thin coat of contrast over the top: the polyp's outer CoatThickness within the half angle of the normal.
+        layer.CoatHU = q.CoatHU;
+        layer.CoatThickness = q.CoatThickness;
+        layer.CoatCos = std::cos(q.CoatHalfAngle);
+        layer.CoatAxis = axis;
+        layer.CoatCentre = polyp.HeadCentre;
+      }
       sc.Add(layer);
       sc.Occupied.push_back({ polyp.Centre, extent });
       polyp.Id = static_cast<int>(m_Polyps.size()) + 1;
@@ -1023,6 +1063,15 @@ ColonPhantomModel::SceneValueAt(const std::array<double, 3> & p, bool nearColon,
           v += lumen * sc.Edge(d, { 0, 1, 0 }) * (c.FluidHU - v);
         }
       }
+      if (c.FilledLength > 0.0)
+      {
+        // The filled stretch: fluid from wall to wall, its ends across the colon.
+        const double d = std::abs(t.S - m_FilledArc) - 0.5 * c.FilledLength;
+        if (d < sc.Reach)
+        {
+          v += lumen * sc.Edge(d, m_Tangent[i]) * (c.FluidHU - v);
+        }
+      }
       clip = t.R - radius - 0.5 * c.WallThickness;
     }
   }
@@ -1122,8 +1171,8 @@ ColonPhantomModel::SceneTruthJson() const
          ", \"head_centre\": " + Triple(q.HeadCentre) + ", \"hu\": " + Number(q.HU) +
          ", \"protrusion\": " + Number(d.Protrusion) + ", \"neck_fillet_mm\": " + Number(d.NeckFillet) +
          ", \"axis_ratio\": " + Number(d.AxisRatio) + ", \"lobes\": " + std::to_string(d.Lobes) +
-         ", \"condition\": " + std::to_string(q.Condition) +
-         ", \"submerged\": " + (m_Gravity * (q.Centre[1] - m_FluidLevel) > 0.0 ? "true" : "false") + "}";
+         ", \"condition\": " + std::to_string(q.Condition) + ", \"coat_mm\": " + Number(d.CoatThickness) +
+         ", \"submerged\": " + (FluidAt(q.Centre) ? "true" : "false") + ", \"fluid\": \"" + FluidPosition(q) + "\"}";
   }
   s += "\n  ],\n  \"fluid_level_y\": " + (c.FluidDepth > 0.0 ? Number(m_FluidLevel) : std::string("null")) +
        ",\n  \"fluid_hu\": " + Number(c.FluidHU) + ",\n  \"mimics\": [";

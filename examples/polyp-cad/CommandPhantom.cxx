@@ -51,6 +51,10 @@ RunPhantom(const std::vector<std::string> & arguments)
   cli.AddOption(
     "max-voxels", "MILLIONS", "voxel budget of a randomized scan (1..100; a smaller one shortens it)", "30");
   cli.AddFlag("list-strata", "print the strata of the randomized family, one a line, and exit");
+  cli.AddFlag("dry", "with --randomize: the same scan without its tagged fluid (pools and filled stretch)");
+  cli.AddFlag("untagged",
+              "with --randomize: the same scan without any oral contrast (no fluid; tagged and coated stool and "
+              "coated polyps plain)");
   AddMemoryOption(cli);
   if (!cli.Parse(arguments))
   {
@@ -121,9 +125,38 @@ RunPhantom(const std::vector<std::string> & arguments)
   source->SetNoiseSigma(noise);
   source->SetNoiseCorrelation(correlation);
   source->SetFluidDepth(fluid);
+  for (const char * flag : { "dry", "untagged" })
+  {
+    if (cli.Has(flag) && !randomize)
+    {
+      throw UsageError(std::string("--") + flag + " needs --randomize");
+    }
+  }
   if (randomize)
   {
-    source->SetConditions(DrawPhantomConditions(static_cast<std::uint64_t>(seed), stratum, budget * 1e6));
+    auto conditions = DrawPhantomConditions(static_cast<std::uint64_t>(seed), stratum, budget * 1e6);
+    if (cli.Has("dry") || cli.Has("untagged"))
+    {
+      conditions.FluidDepth = 0.0;
+      conditions.FilledLength = 0.0;
+    }
+    if (cli.Has("untagged"))
+    {
+      for (auto & st : conditions.Stool)
+      {
+        if (st.Composition != StoolComposition::Untagged)
+        {
+          st.Composition = StoolComposition::Untagged;
+          st.HU = 0.0;
+          st.CoatHU = st.CoatThickness = st.CoatHalfAngle = 0.0;
+        }
+      }
+      for (auto & polyp : conditions.Polyps)
+      {
+        polyp.CoatHU = polyp.CoatThickness = polyp.CoatHalfAngle = 0.0;
+      }
+    }
+    source->SetConditions(conditions);
   }
 
   // The folder's parents are made now; the folder itself appears whole at the end.
