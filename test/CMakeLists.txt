@@ -71,6 +71,11 @@ if(TARGET polyp-cad)
   endif()
 endif()
 if(TARGET polyp-cad)
+  # Electronic cleansing of tagged fluid and stool (detect, candidates, phantom --stratum fluid --dry).
+  itk_add_test(NAME polypCadCleansingCli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cleansing.sh $<TARGET_FILE:polyp-cad> ${CMAKE_CURRENT_BINARY_DIR}/cli-cleansing)
+endif()
+if(TARGET polyp-cad)
   itk_add_test(NAME polypCadCurvatureCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/curvature.sh $<TARGET_FILE:polyp-cad>
       $<TARGET_FILE:itkMakeTestVolume> ${CMAKE_CURRENT_BINARY_DIR}/cli-curvature)

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 // polyp-cad candidates: lumen segmentation and polyp candidate pre-detection (paper §6.1).
+#include "itkElectronicCleansing.h"
 #include "Commands.h"
 #include "itkCTVolumeChecks.h"
 #include "itkColonLumenSegmentation.h"
@@ -49,6 +50,11 @@ RunCandidates(const std::vector<std::string> & arguments)
   cli.AddOption("iso", "HU", "iso-value of the colon wall", "-650");
   cli.AddOption("air", "HU", "lumen: voxels below this are air", "-800");
   cli.AddFlag("tagged-fluid", "lumen: include tagged fluid (above 200 HU) pooled under the air");
+  cli.AddOption("cleansing",
+                "off|auto|on",
+                "electronic cleansing of tagged fluid and stool touching the lumen (auto: when there is any; on: "
+                "the same, and say so when there is none)",
+                "auto");
   cli.AddOption("seed-si", "SI", "seeds: shape index at least", Text(defaults.SeedShapeIndex));
   cli.AddOption("min-cv", "1/MM", "seeds: curvedness at least", Text(defaults.MinimumSeedCurvedness));
   cli.AddOption("max-cv", "1/MM", "seeds: curvedness at most", Text(defaults.MaximumSeedCurvedness));
@@ -93,6 +99,7 @@ RunCandidates(const std::vector<std::string> & arguments)
     throw UsageError("--air must lie below --iso (the lumen is the air inside the wall's iso-surface)");
   }
 
+  const CleansingMode cleansingMode = CleansingModeFromName(cli.GetChoice("cleansing", { "off", "auto", "on" }));
   CheckOutputs(cli, { "out" });
   const auto              start = std::chrono::steady_clock::now();
   const auto              image = ReadVolume(cli);
@@ -111,16 +118,43 @@ RunCandidates(const std::vector<std::string> & arguments)
     std::cerr << "polyp-cad candidates: warning: no colon lumen: " << DescribeMissingLumen(lumen, lumenParameters)
               << "; no candidates" << std::endl;
   }
+  // Electronic cleansing: the candidates are found on the cleansed volume and its grown lumen.
+  CTImageType::ConstPointer        work = image;
+  LumenMaskImageType::ConstPointer workLumen = lumen.Mask;
+  double                           cleansedML = 0.0;
+  if (cleansingMode != CleansingMode::Off && lumen.LumenVoxels > 0)
+  {
+    ElectronicCleansingParameters cleansing;
+    cleansing.LumenAirThreshold = lumenParameters.AirThreshold;
+    const auto cleansed = CleanseTaggedMaterial(image, lumen.Mask, cleansing);
+    if (cli.Has("verbose"))
+    {
+      std::cerr << DescribeCleansing(cleansed);
+    }
+    if (cleansed.AnyCleansed())
+    {
+      work = cleansed.Image;
+      workLumen = cleansed.Lumen;
+      cleansedML = cleansed.CleansedVolumeMM3 / 1000.0;
+    }
+    else if (cleansingMode == CleansingMode::On)
+    {
+      std::cerr << "polyp-cad candidates: warning: cleansing on, but no tagged material touches the lumen: nothing "
+                   "cleansed"
+                << std::endl;
+    }
+  }
   const auto segmented = std::chrono::steady_clock::now();
 
   auto detector = itk::PolypCandidateDetector<CTImageType>::New();
-  detector->SetInput(image);
-  detector->SetLumenMask(lumen.Mask);
+  detector->SetInput(work);
+  detector->SetLumenMask(workLumen);
   detector->SetSigma(sigma);
   detector->SetIsoValue(iso);
   detector->SetRegionParameters(regions);
   detector->Update();
   lumen.Mask = nullptr;
+  workLumen = nullptr;
   auto candidates = detector->GetCandidates();
   if (input.DenseVoxels > 0)
   {
@@ -132,7 +166,9 @@ RunCandidates(const std::vector<std::string> & arguments)
   auto       seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   std::cerr << "polyp-cad candidates: " << candidates.size() << " candidates -> " << out << " ("
             << detector->GetNumberOfBandVoxels() << " wall voxels; read " << seconds(start, read) << " s, lumen "
-            << seconds(read, segmented) << " s, candidates " << seconds(segmented, done) << " s)" << std::endl;
+            << seconds(read, segmented) << " s, candidates " << seconds(segmented, done) << " s"
+            << (cleansedML > 0.0 ? "; cleansed " + Text(cleansedML) + " mL of tagged material" : std::string()) << ")"
+            << std::endl;
   return 0;
 }
 

@@ -22,6 +22,7 @@
 #include "itkPolypCadPipeline.h"
 #include "itkStreamlineWriters.h"
 
+#include <iomanip>
 #include <unistd.h>
 
 #include <chrono>
@@ -142,6 +143,11 @@ AddDetectOptions(CommandLine & cli)
                 "1/MM",
                 "both principal curvatures of a hyperbolic point must be at least this far from 0",
                 "0.01");
+  cli.AddOption("cleansing",
+                "off|auto|on",
+                "electronic cleansing of tagged fluid and stool touching the lumen (auto: when there is any; on: "
+                "the same, and say so when there is none)",
+                "auto");
   cli.AddFlag("quiet", "no progress on standard error");
   AddRenderOption(cli);
 }
@@ -229,6 +235,7 @@ ReadDetectOptions(const CommandLine & cli)
   }
   // The operating point: a threshold given, the model's threshold for a budget of false marks, or the model's own.
   settings.OperatingPoint = ApplyOperatingPoint(parameters, point);
+  parameters.Cleansing = CleansingModeFromName(cli.GetChoice("cleansing", { "off", "auto", "on" }));
   settings.Quiet = cli.Has("quiet");
   settings.Render = ReadRenderOption(cli);
   return settings;
@@ -281,6 +288,22 @@ RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::str
   if (settings.Verbose)
   {
     std::cerr << cad->GetLumenDecisions();
+    if (result.CleansingRan)
+    {
+      std::cerr << DescribeCleansing(result.Cleansing);
+    }
+  }
+  if (result.CleansingRan && result.Cleansing.AnyCleansed())
+  {
+    std::cerr << task << ": cleansed " << std::fixed << std::setprecision(1)
+              << result.Cleansing.CleansedVolumeMM3 / 1000.0 << " mL of tagged material touching the lumen"
+              << std::endl;
+    std::cerr.unsetf(std::ios::floatfield);
+  }
+  else if (settings.Parameters.Cleansing == CleansingMode::On && result.CleansingRan)
+  {
+    std::cerr << task << ": warning: cleansing on, but no tagged material touches the lumen: nothing cleansed"
+              << std::endl;
   }
   return result;
 }
@@ -418,8 +441,25 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   }
   lumen.Set("channel_cuts", cuts);
   summary.Set("lumen", lumen);
+  // Electronic cleansing: what was turned from tagged material into air.
+  JsonValue cleansing = JsonValue::MakeObject();
+  cleansing.Set("mode", JsonValue::MakeString(CleansingModeName(parameters.Cleansing)));
+  cleansing.Set("ran", JsonValue::MakeBoolean(result.CleansingRan));
+  std::size_t bodiesCleansed = 0;
+  for (const auto & b : result.Cleansing.Bodies)
+  {
+    bodiesCleansed += b.Cleansed ? 1 : 0;
+  }
+  cleansing.Set("cleansed_volume_ml", Number(result.Cleansing.CleansedVolumeMM3 / 1000.0));
+  cleansing.Set("cleansed_voxels", Number(static_cast<double>(result.Cleansing.CleansedVoxels)));
+  cleansing.Set("tagged_bodies", Number(static_cast<double>(result.Cleansing.Bodies.size())));
+  cleansing.Set("tagged_bodies_cleansed", Number(static_cast<double>(bodiesCleansed)));
+  cleansing.Set("blur_sigma_mm", Number(result.Cleansing.BlurSigma));
+  cleansing.Set("lumen_air_hu", Number(result.Cleansing.LumenAirHU));
+  summary.Set("cleansing", cleansing);
   JsonValue seconds = JsonValue::MakeObject();
   seconds.Set("lumen", Number(result.Timings.Lumen));
+  seconds.Set("cleansing", Number(result.Timings.Cleansing));
   seconds.Set("candidates", Number(result.Timings.Candidates));
   seconds.Set("streamlines_and_features", Number(result.Timings.Streamlines));
   seconds.Set("total", Number(result.Timings.Total));
@@ -427,7 +467,9 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   WriteTextFileAtomically(folder.File("summary.json"), summary.Write());
   if (settings.Render != "none")
   {
-    RenderDetectCandidates(folder, result, image, parameters, settings.Render == "all");
+    // The renderings show the surface the CAD analysed: the cleansed one where tagged material was cleansed.
+    const CTImageType * shown = result.Cleansing.AnyCleansed() ? result.Cleansing.Image.GetPointer() : image;
+    RenderDetectCandidates(folder, result, shown, parameters, settings.Render == "all");
   }
 }
 

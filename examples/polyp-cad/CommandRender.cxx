@@ -13,6 +13,7 @@
 #include "Commands.h"
 #include "RenderPatch.h"
 #include "itkCurvatureStreamlineSource.h"
+#include "itkElectronicCleansing.h"
 #include "itkPolypCandidateFeatureCalculator.h"
 #include "itkStreamlineWriters.h"
 
@@ -44,6 +45,11 @@ RunRender(const std::vector<std::string> & arguments)
   cli.AddOption("integrator", "euler|rk2|rk4", "integration scheme", "euler");
   AddTerminationOption(cli);
   cli.AddOption("interpolation", "linear|cubic", "interpolation between voxels", "linear");
+  cli.AddOption("cleansing",
+                "off|auto|on",
+                "show the surface after electronic cleansing of tagged material touching the lumen (as detect "
+                "analyses it)",
+                "auto");
   cli.AddOption("surface", "SURFACE.vtp", "also write the patch's iso-surface as VTK XML polydata");
   cli.AddOption("lines", "LINES.vtp", "also write the drawn streamlines as VTK XML polydata");
   AddForceOption(cli, "replace existing --out, --surface and --lines files");
@@ -78,8 +84,30 @@ RunRender(const std::vector<std::string> & arguments)
                        "'");
     }
   }
+  const auto cleansingMode =
+    itk::LinesOfCurvature::CleansingModeFromName(cli.GetChoice("cleansing", { "off", "auto", "on" }));
   CheckOutputs(cli, { "out", "surface", "lines" });
-  const auto image = ReadVolume(cli);
+  CTImageType::ConstPointer image = ReadVolume(cli);
+  if (cleansingMode != itk::LinesOfCurvature::CleansingMode::Off)
+  {
+    // The surface detect analyses: tagged material touching the lumen cleansed (a volume without a lumen, such as
+    // an analytic test shape, is shown as it is).
+    const auto lumen = itk::LinesOfCurvature::SegmentColonLumen(image);
+    if (lumen.LumenVoxels > 0)
+    {
+      const auto cleansed = itk::LinesOfCurvature::CleanseTaggedMaterial(image, lumen.Mask);
+      if (cleansed.AnyCleansed())
+      {
+        image = cleansed.Image;
+      }
+      else if (cleansingMode == itk::LinesOfCurvature::CleansingMode::On)
+      {
+        std::cerr << "polyp-cad render: warning: cleansing on, but no tagged material touches the lumen: nothing "
+                     "cleansed"
+                  << std::endl;
+      }
+    }
+  }
 
   // The lines, traced exactly as `polyp-cad streamlines` traces them (the selection needs the e1 family).
   auto source = SourceType::New();
