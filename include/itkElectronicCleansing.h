@@ -79,6 +79,11 @@ struct ElectronicCleansingParameters
    * thin wall may show a few steep voxels with the lumen beyond, a pool or a ball on the wall shows mostly such.
    * Default 0.2; in [0, 1]. */
   double MinimumContactFraction{ 0.2 };
+  /** A piece of the cleansed zone above this value (the wall's iso-value) that touches neither tissue the cleansing
+   * left alone nor the zone's edge, and has at most MaximumResidueVoxels voxels, is residue of the contrast and
+   * becomes air.  Defaults -650 HU and 2000 voxels. */
+  double        ResidueHU{ -650.0 };
+  unsigned long MaximumResidueVoxels{ 2000 };
   /** The lumen's air threshold (the segmentation's AirThreshold): cleansed voxels below it join the lumen mask.
    * Default -800. */
   double LumenAirThreshold{ -800.0 };
@@ -111,6 +116,8 @@ struct ElectronicCleansingResult
   std::vector<CleansedBody> Bodies;
   /** Voxels whose contrast fraction is above one half, and their volume: what was cleansed. */
   unsigned long CleansedVoxels{ 0 };
+  /** Voxels of residue (ElectronicCleansingParameters::ResidueHU) turned to air. */
+  unsigned long ResidueVoxels{ 0 };
   double        CleansedVolumeMM3{ 0.0 };
   /** The blur measured on the lumen's wall (mm), the one used, and the median air of the lumen (HU). */
   double MeasuredBlurSigma{ 0.0 };

@@ -186,6 +186,10 @@ Validate(const ElectronicCleansingParameters & p)
   {
     bad("the minimum contact", p.MinimumContactVoxels, ">= 1 voxel");
   }
+  if (!std::isfinite(p.ResidueHU))
+  {
+    bad("the residue threshold", p.ResidueHU, "finite");
+  }
   if (!std::isfinite(p.LumenAirThreshold))
   {
     bad("the lumen's air threshold", p.LumenAirThreshold, "finite");
@@ -330,7 +334,7 @@ CleanseTaggedMaterial(const ImageType *                     image,
     box.Begin[d] = std::max(0L, lo[d] - m);
     box.Size[d] = std::min(N[d] - 1, hi[d] + m) - box.Begin[d] + 1;
   }
-  CheckMemoryBudget(26.0 * static_cast<double>(box.Count()) + 5.0 * static_cast<double>(region.GetNumberOfPixels()),
+  CheckMemoryBudget(28.0 * static_cast<double>(box.Count()) + 5.0 * static_cast<double>(region.GetNumberOfPixels()),
                     "electronic cleansing");
   const ImageType::Pointer smoothedImage = SmoothedBox(image, box, p.PresmoothingSigma);
   const float *            S = smoothedImage->GetBufferPointer();
@@ -774,6 +778,51 @@ CleanseTaggedMaterial(const ImageType *                     image,
   travelled = {};
   report(0.6);
 
+  // Near the air side of the air-contrast band (within one blur width): where the level met the wall, voxels mix all
+  // three materials and their own value under-states the contrast; there the contrast fraction is at least the region's
+  // blur.
+  std::vector<std::uint8_t> nearBand(count, 0);
+  {
+    for (size_t o = 0; o < count; ++o)
+    {
+      // the band's air side (below (c + a) / 2): a tissue-contrast voxel taken for the band never lies there
+      nearBand[o] = (flags[o] & Band) && !(flags[o] & Region) ? 1 : 0;
+    }
+    std::vector<std::uint8_t> tmp(count, 0);
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const long r = static_cast<long>(std::ceil(total / sp[d]));
+      const long L = B[d];
+      for (size_t o = 0; o < count; ++o)
+      {
+        long c3[3];
+        boxIndex(o, c3[0], c3[1], c3[2]);
+        if (c3[d] != 0)
+        {
+          continue; // one pass per line along axis d, from its first voxel
+        }
+        long running = 0;
+        for (long x = 0; x < std::min(L, r); ++x)
+        {
+          running += nearBand[o + static_cast<size_t>(x * stride[d])];
+        }
+        for (long x = 0; x < L; ++x)
+        {
+          if (x + r < L)
+          {
+            running += nearBand[o + static_cast<size_t>((x + r) * stride[d])];
+          }
+          if (x - r - 1 >= 0)
+          {
+            running -= nearBand[o + static_cast<size_t>((x - r - 1) * stride[d])];
+          }
+          tmp[o + static_cast<size_t>(x * stride[d])] = running > 0 ? 1 : 0;
+        }
+      }
+      nearBand.swap(tmp);
+    }
+  }
+
   // 5. Rebuild: f_c = the region blurred by the scanner's blur, v' = v - blur(region (c - a)), capped.
   long rlo[3] = { B[0], B[1], B[2] }, rhi[3] = { -1, -1, -1 };
   for (size_t o = 0; o < count; ++o)
@@ -908,7 +957,8 @@ CleanseTaggedMaterial(const ImageType *                     image,
               continue;
             }
             const size_t o = full(i + blurBox.Begin[0], j + blurBox.Begin[1], k + blurBox.Begin[2]);
-            const double c = a + static_cast<double>(rb[q]) / std::max(blurred, 1e-4); // the local tagging level
+            // the local tagging level (above the air's)
+            const double c = std::max(a + 1.0, a + static_cast<double>(rb[q]) / std::max(blurred, 1e-4));
             // The contrast fraction from the voxel's own (lightly smoothed) value, by the two materials it mixes:
             // air and contrast on the air-contrast transition, tissue and contrast elsewhere (never more than twice
             // the blurred region's, so that bright tissue away from the contrast is left alone).
@@ -920,6 +970,10 @@ CleanseTaggedMaterial(const ImageType *                     image,
               const size_t b = static_cast<size_t>((bk * B[1] + bj) * B[0] + bi);
               const double sv = static_cast<double>(S[b]);
               fc = (flags[b] & Band) ? (sv - a) / (c - a) : std::min((sv - t) / (c - t), 2.0 * blurred);
+              if (nearBand[b] && !(flags[b] & Band))
+              {
+                fc = std::max(fc, blurred);
+              }
               fc = std::min(1.0, std::max(0.0, fc));
             }
             double v = static_cast<double>(out[o]) - fc * (c - a);
@@ -933,10 +987,125 @@ CleanseTaggedMaterial(const ImageType *                     image,
         }
       },
       nullptr);
+
+    // Residue: a small piece above the wall's iso-value left inside the cleansed zone, touching neither the tissue
+    // the cleansing did not change nor the zone's edge (a few voxels where a noisy, unevenly blurred level met the
+    // wall or a fold), is the contrast's, not the patient's: it becomes air.
+    std::vector<std::uint8_t> seen(static_cast<size_t>(Q[0] * Q[1] * Q[2]), 0);
+    std::vector<size_t>       piece, stack;
+    const float               iso = static_cast<float>(p.ResidueHU);
+    for (size_t q0 = 0; q0 < seen.size(); ++q0)
+    {
+      if (seen[q0] || fb[q0] < 1e-4f)
+      {
+        continue;
+      }
+      const long   i0 = static_cast<long>(q0 % static_cast<size_t>(Q[0]));
+      const long   j0 = static_cast<long>((q0 / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1]));
+      const long   k0 = static_cast<long>(q0 / static_cast<size_t>(Q[0] * Q[1]));
+      const size_t o0 = full(i0 + blurBox.Begin[0], j0 + blurBox.Begin[1], k0 + blurBox.Begin[2]);
+      if (out[o0] < iso)
+      {
+        continue;
+      }
+      bool residue = true;
+      piece.clear();
+      stack.assign(1, q0);
+      seen[q0] = 1;
+      while (!stack.empty())
+      {
+        const size_t q = stack.back();
+        stack.pop_back();
+        piece.push_back(q);
+        const long c3[3] = { static_cast<long>(q % static_cast<size_t>(Q[0])),
+                             static_cast<long>((q / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1])),
+                             static_cast<long>(q / static_cast<size_t>(Q[0] * Q[1])) };
+        const long qs[3] = { 1, Q[0], Q[0] * Q[1] };
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          for (const long sgn : { -1L, 1L })
+          {
+            if (c3[d] + sgn < 0 || c3[d] + sgn >= Q[d])
+            {
+              residue = false; // reaches the zone's box
+              continue;
+            }
+            const size_t n = static_cast<size_t>(static_cast<long>(q) + sgn * qs[d]);
+            const size_t on = full(c3[0] + (d == 0 ? sgn : 0) + blurBox.Begin[0],
+                                   c3[1] + (d == 1 ? sgn : 0) + blurBox.Begin[1],
+                                   c3[2] + (d == 2 ? sgn : 0) + blurBox.Begin[2]);
+            if (out[on] < iso)
+            {
+              continue;
+            }
+            if (fb[n] < 1e-4f)
+            {
+              residue = false; // joins tissue the cleansing left alone
+              continue;
+            }
+            if (!seen[n])
+            {
+              seen[n] = 1;
+              stack.push_back(n);
+            }
+          }
+        }
+        if (piece.size() > p.MaximumResidueVoxels)
+        {
+          residue = false;
+        }
+        if (!residue)
+        {
+          // mark the rest of the piece seen without collecting it
+          while (!stack.empty())
+          {
+            const size_t r = stack.back();
+            stack.pop_back();
+            const long rc[3] = { static_cast<long>(r % static_cast<size_t>(Q[0])),
+                                 static_cast<long>((r / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1])),
+                                 static_cast<long>(r / static_cast<size_t>(Q[0] * Q[1])) };
+            for (unsigned int d = 0; d < 3; ++d)
+            {
+              for (const long sgn : { -1L, 1L })
+              {
+                if (rc[d] + sgn < 0 || rc[d] + sgn >= Q[d])
+                {
+                  continue;
+                }
+                const size_t n = static_cast<size_t>(static_cast<long>(r) + sgn * qs[d]);
+                const size_t on = full(rc[0] + (d == 0 ? sgn : 0) + blurBox.Begin[0],
+                                       rc[1] + (d == 1 ? sgn : 0) + blurBox.Begin[1],
+                                       rc[2] + (d == 2 ? sgn : 0) + blurBox.Begin[2]);
+                if (!seen[n] && out[on] >= iso)
+                {
+                  seen[n] = 1;
+                  stack.push_back(n);
+                }
+              }
+            }
+          }
+          break;
+        }
+      }
+      if (residue)
+      {
+        for (const size_t q : piece)
+        {
+          const long   i = static_cast<long>(q % static_cast<size_t>(Q[0]));
+          const long   j = static_cast<long>((q / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1]));
+          const long   k = static_cast<long>(q / static_cast<size_t>(Q[0] * Q[1]));
+          const size_t o = full(i + blurBox.Begin[0], j + blurBox.Begin[1], k + blurBox.Begin[2]);
+          out[o] = static_cast<float>(a);
+          lout[o] = 1;
+        }
+        result.ResidueVoxels += piece.size();
+      }
+    }
   }
   flags = {};
   label = {};
   localLevel = {};
+  nearBand = {};
   result.Image = cleansed;
   result.Lumen = lumenOut;
   result.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -965,9 +1134,9 @@ DescribeCleansing(const ElectronicCleansingResult & result)
     out << "(" << result.Bodies.size() - shown << " more tagged bodies)\n";
   }
   out << "cleansed " << cleansed << " of " << result.Bodies.size() << " tagged bodies, "
-      << result.CleansedVolumeMM3 / 1000.0 << " mL; blur " << std::setprecision(2) << result.BlurSigma
-      << " mm (measured " << result.MeasuredBlurSigma << " mm), lumen air " << std::setprecision(0) << result.LumenAirHU
-      << " HU\n";
+      << result.CleansedVolumeMM3 / 1000.0 << " mL (" << result.ResidueVoxels << " voxels of residue); blur "
+      << std::setprecision(2) << result.BlurSigma << " mm (measured " << result.MeasuredBlurSigma << " mm), lumen air "
+      << std::setprecision(0) << result.LumenAirHU << " HU\n";
   return out.str();
 }
 

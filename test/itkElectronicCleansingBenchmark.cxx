@@ -13,11 +13,12 @@
 // tagged fluid pooled on its dependent wall, or a scan given on the command line (DICOM folder or NRRD).  Times the
 // lumen segmentation once and the cleansing three times with one and with all threads, checks that every run gives
 // the same volume voxel for voxel, and prints the figures.  A measurement, not a test (the bar is 3 s on 2 cores).
-// Usage: itkElectronicCleansingBenchmark [SCAN]
+// Usage: itkElectronicCleansingBenchmark [SCAN [CLEANSED.nrrd]] (the second writes the cleansed volume, to look at)
 #include "itkCTVolumeReader.h"
 #include "itkColonLumenSegmentation.h"
 #include "itkColonPhantomImageSource.h"
 #include "itkElectronicCleansing.h"
+#include "itkImageFileWriter.h"
 #include "itkMultiThreaderBase.h"
 
 #include <algorithm>
@@ -72,6 +73,13 @@ main(int argc, char * argv[])
         {
           first.assign(v, v + n);
           std::cout << loc::DescribeCleansing(result);
+          if (argc > 2)
+          {
+            auto writer = itk::ImageFileWriter<loc::CTImageType>::New();
+            writer->SetInput(result.Image);
+            writer->SetFileName(argv[2]);
+            writer->Update();
+          }
         }
         else
         {
