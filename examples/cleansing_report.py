@@ -8,7 +8,8 @@ A mark detects a polyp when its position lies within the polyp's diameter of the
 Prints: sensitivity for polyps of at least 6 mm by where they lie (under, at, above the fluid), for each run;
 false marks per scan (marks on no polyp) for each run and the rise of the tagged scans over their dry twins; and the
 candidates that lie on the air-fluid level itself (centre within 3 mm of the level's height, on no polyp and no
-mimic), for each run.  Writes the same as JSON with --json FILE.
+mimic, and with no candidate of the dry twin within 5 mm: what the level made, not a fold that happens to lie along
+the waterline), for each run.  Writes the same as JSON with --json FILE.
 """
 import csv
 import json
@@ -65,12 +66,16 @@ def main(argv):
                 if not any(near(m, p["centre"], p["diameter"]) for p in polyps):
                     false_marks[r] += 1
             if level is not None and r != "dry":
+                dry_candidates = load_candidates(os.path.join(root, s, "dry"))
                 for c in load_candidates(os.path.join(root, s, r)):
                     if abs(c[1] - level) > 3.0:
                         continue
                     if any(near(c, p["centre"], p["diameter"]) for p in polyps):
                         continue
                     if any(near(c, m["centre"], 0.5 * m["diameter"] + 3.0) for m in truth["mimics"]):
+                        continue
+                    # the anatomy there (a fold lying along the waterline) gives a candidate in the dry twin too
+                    if any(near(c, d, 5.0) for d in dry_candidates):
                         continue
                     level_candidates[r] += 1
     n = len(used)
@@ -91,7 +96,7 @@ def main(argv):
         report["false_marks_per_scan"][r] = false_marks[r] / n
     print("false marks per scan: " + "; ".join(f"{r} {false_marks[r] / n:.2f}" for r in runs) +
           f"; rise with cleansing on over the dry twins {(false_marks['on'] - false_marks['dry']) / n:+.2f}")
-    print("candidates on the air-fluid level (not a polyp, not a mimic): " +
+    print("candidates made by the air-fluid level (not a polyp, a mimic or one of the dry twin's): " +
           "; ".join(f"{r} {level_candidates[r]}" for r in ("off", "on")))
     if out_json:
         with open(out_json, "w") as f:

@@ -219,31 +219,49 @@ struct Box
   }
 };
 
+// A zero image on `box` of the image's grid.
+ImageType::Pointer
+ZeroImageOn(const ImageType * image, const Box & box)
+{
+  auto img = ImageType::New();
+  img->SetRegions(box.Region());
+  img->SetSpacing(image->GetSpacing());
+  img->SetOrigin(image->GetOrigin());
+  img->SetDirection(image->GetDirection());
+  img->Allocate();
+  img->FillBuffer(0.0f);
+  return img;
+}
+
+// The image smoothed by a Gaussian of `sigma` mm (the recursive filter; deterministic for any thread count), or the
+// image itself when it has fewer than four samples along an axis.
+ImageType::Pointer
+Smoothed(const ImageType::Pointer & img, double sigma)
+{
+  const auto size = img->GetLargestPossibleRegion().GetSize();
+  if (!(sigma > 0.0) || size[0] < 4 || size[1] < 4 || size[2] < 4)
+  {
+    return img;
+  }
+  auto smooth = SmoothingRecursiveGaussianImageFilter<ImageType, ImageType>::New();
+  smooth->SetInput(img);
+  smooth->SetSigma(sigma);
+  smooth->Update();
+  ImageType::Pointer out = smooth->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
 ImageType::Pointer
 SmoothedBox(const ImageType * image, const Box & box, double sigma)
 {
   auto roi = RegionOfInterestImageFilter<ImageType, ImageType>::New();
   roi->SetInput(image);
   roi->SetRegionOfInterest(box.Region());
-  bool canSmooth = sigma > 0.0;
-  for (unsigned int a = 0; a < 3; ++a)
-  {
-    canSmooth = canSmooth && box.Size[a] >= 4; // the recursive filter needs four samples along each axis
-  }
-  if (!canSmooth)
-  {
-    roi->Update();
-    ImageType::Pointer out = roi->GetOutput();
-    out->DisconnectPipeline();
-    return out;
-  }
-  auto smooth = SmoothingRecursiveGaussianImageFilter<ImageType, ImageType>::New();
-  smooth->SetInput(roi->GetOutput());
-  smooth->SetSigma(sigma);
-  smooth->Update();
-  ImageType::Pointer out = smooth->GetOutput();
+  roi->Update();
+  ImageType::Pointer out = roi->GetOutput();
   out->DisconnectPipeline();
-  return out;
+  return Smoothed(out, sigma);
 }
 
 enum Flag : std::uint8_t
@@ -558,17 +576,7 @@ CleanseTaggedMaterial(const ImageType *                     image,
   // and a ball may lie in a pool of another level); where no interior is near, the body's level.
   std::vector<float> localLevel(count, 0.0f);
   {
-    auto makeBox = [&]() {
-      auto img = ImageType::New();
-      img->SetRegions(box.Region());
-      img->SetSpacing(image->GetSpacing());
-      img->SetOrigin(image->GetOrigin());
-      img->SetDirection(image->GetDirection());
-      img->Allocate();
-      img->FillBuffer(0.0f);
-      return img;
-    };
-    ImageType::Pointer sum = makeBox(), weight = makeBox();
+    ImageType::Pointer sum = ZeroImageOn(image, box), weight = ZeroImageOn(image, box);
     float *            sb = sum->GetBufferPointer();
     float *            wb = weight->GetBufferPointer();
     for (size_t o = 0; o < count; ++o)
@@ -579,23 +587,8 @@ CleanseTaggedMaterial(const ImageType *                     image,
         wb[o] = 1.0f;
       }
     }
-    bool canSmooth = true;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      canSmooth = canSmooth && box.Size[d] >= 4;
-    }
-    if (canSmooth)
-    {
-      for (auto * img : { &sum, &weight })
-      {
-        auto smooth = SmoothingRecursiveGaussianImageFilter<ImageType, ImageType>::New();
-        smooth->SetInput(*img);
-        smooth->SetSigma(3.0);
-        smooth->Update();
-        *img = smooth->GetOutput();
-        (*img)->DisconnectPipeline();
-      }
-    }
+    sum = Smoothed(sum, 3.0);
+    weight = Smoothed(weight, 3.0);
     sb = sum->GetBufferPointer();
     wb = weight->GetBufferPointer();
     for (size_t o = 0; o < count; ++o)
@@ -865,18 +858,8 @@ CleanseTaggedMaterial(const ImageType *                     image,
     blurBox.Begin[d] = std::max(0L, box.Begin[d] + rlo[d] - m);
     blurBox.Size[d] = std::min(N[d] - 1, box.Begin[d] + rhi[d] + m) - blurBox.Begin[d] + 1;
   }
-  auto makeImage = [&](const Box & b) {
-    auto img = ImageType::New();
-    img->SetRegions(b.Region());
-    img->SetSpacing(image->GetSpacing());
-    img->SetOrigin(image->GetOrigin());
-    img->SetDirection(image->GetDirection());
-    img->Allocate();
-    img->FillBuffer(0.0f);
-    return img;
-  };
-  auto fraction = makeImage(blurBox);
-  auto removed = makeImage(blurBox);
+  auto fraction = ZeroImageOn(image, blurBox);
+  auto removed = ZeroImageOn(image, blurBox);
   {
     float *    fb = fraction->GetBufferPointer();
     float *    rb = removed->GetBufferPointer();
@@ -900,26 +883,8 @@ CleanseTaggedMaterial(const ImageType *                     image,
           }
         }
   }
-  auto blur = [&](ImageType::Pointer img) {
-    bool canSmooth = true;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      canSmooth = canSmooth && blurBox.Size[d] >= 4;
-    }
-    if (!canSmooth)
-    {
-      return img;
-    }
-    auto smooth = SmoothingRecursiveGaussianImageFilter<ImageType, ImageType>::New();
-    smooth->SetInput(img);
-    smooth->SetSigma(result.BlurSigma);
-    smooth->Update();
-    ImageType::Pointer out = smooth->GetOutput();
-    out->DisconnectPipeline();
-    return out;
-  };
-  fraction = blur(fraction);
-  removed = blur(removed);
+  fraction = Smoothed(fraction, result.BlurSigma);
+  removed = Smoothed(removed, result.BlurSigma);
   report(0.8);
 
   auto cleansed = ImageType::New();

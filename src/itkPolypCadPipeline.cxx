@@ -582,8 +582,9 @@ RunPolypCad(const Image<float, 3> *     image,
   }
   if (image != nullptr)
   {
-    // Measured peak of the whole run (README: 1.5 GB for 512 x 512 x 300): about 20 bytes per voxel.
-    CheckMemoryBudget(20.0 * static_cast<double>(image->GetLargestPossibleRegion().GetNumberOfPixels()), "the CAD run");
+    // Measured peak of the whole run with electronic cleansing (README: 1.7-1.8 GB for 512 x 512 x 300): about 23
+    // bytes per voxel.
+    CheckMemoryBudget(23.0 * static_cast<double>(image->GetLargestPossibleRegion().GetNumberOfPixels()), "the CAD run");
   }
 
   // 0. The input: refused with its cause when the CAD cannot analyse it.
