@@ -800,7 +800,8 @@ Detect(const ImageType *   image,
        double              hyperbolicTolerance,
        unsigned int        threads,
        const std::string & modelJson,
-       bool                withStreamlines)
+       bool                withStreamlines,
+       const std::string & cleansing)
 {
   RequirePositive(sigma, "sigma");
   RequireFinite(iso, "iso");
@@ -834,6 +835,10 @@ Detect(const ImageType *   image,
     }
   }
   parameters.Threads = threads;
+  parameters.Cleansing = Choice<CleansingMode>(
+    cleansing,
+    "cleansing",
+    { { "off", CleansingMode::Off }, { "auto", CleansingMode::Auto }, { "on", CleansingMode::On } });
   // As polyp-cad detect: the tracer's defaults follow the scan's voxel size, the integrator is chosen.
   const auto & sp = image->GetSpacing();
   parameters.Tracer = CurvatureLineTracerParameters::Defaults(std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]));
@@ -903,6 +908,13 @@ Detect(const ImageType *   image,
   out["marks"] = marks;
   out["candidates"] = candidates;
   out["lumen_voxels"] = result.Lumen.LumenVoxels;
+  py::dict cleansed;
+  cleansed["mode"] = CleansingModeName(parameters.Cleansing);
+  cleansed["ran"] = result.CleansingRan;
+  cleansed["cleansed_volume_ml"] = result.Cleansing.CleansedVolumeMM3 / 1000.0;
+  cleansed["cleansed_voxels"] = result.Cleansing.CleansedVoxels;
+  cleansed["blur_sigma_mm"] = result.Cleansing.BlurSigma;
+  out["cleansing"] = cleansed;
   py::list cuts;
   for (const auto & cut : result.Lumen.Cuts)
   {
@@ -914,6 +926,7 @@ Detect(const ImageType *   image,
   out["lumen_channel_cuts"] = cuts;
   py::dict timings;
   timings["lumen"] = result.Timings.Lumen;
+  timings["cleansing"] = result.Timings.Cleansing;
   timings["candidates"] = result.Timings.Candidates;
   timings["streamlines"] = result.Timings.Streamlines;
   timings["total"] = result.Timings.Total;
@@ -1076,7 +1089,8 @@ PYBIND11_MODULE(_linesofcurvature, m)
        double              hyperbolicTolerance,
        unsigned int        threads,
        const std::string & model,
-       bool                withStreamlines) {
+       bool                withStreamlines,
+       const std::string & cleansing) {
       CTImageType::Pointer image;
       {
         py::gil_scoped_release release;
@@ -1096,7 +1110,8 @@ PYBIND11_MODULE(_linesofcurvature, m)
                             hyperbolicTolerance,
                             threads,
                             model,
-                            withStreamlines);
+                            withStreamlines,
+                            cleansing);
       out["source"] = path;
       return out;
     },
@@ -1113,7 +1128,8 @@ PYBIND11_MODULE(_linesofcurvature, m)
     py::arg("hyperbolic_tolerance"),
     py::arg("threads"),
     py::arg("model"),
-    py::arg("streamlines"));
+    py::arg("streamlines"),
+    py::arg("cleansing"));
   m.def(
     "detect_array",
     [](const FloatArray &          voxels,
@@ -1131,7 +1147,8 @@ PYBIND11_MODULE(_linesofcurvature, m)
        double                      hyperbolicTolerance,
        unsigned int                threads,
        const std::string &         model,
-       bool                        withStreamlines) {
+       bool                        withStreamlines,
+       const std::string &         cleansing) {
       const auto image = MakeImage(voxels, spacing, origin, direction);
       py::dict   out = Detect(image,
                             scoring,
@@ -1145,7 +1162,8 @@ PYBIND11_MODULE(_linesofcurvature, m)
                             hyperbolicTolerance,
                             threads,
                             model,
-                            withStreamlines);
+                            withStreamlines,
+                            cleansing);
       out["source"] = "array";
       return out;
     },
@@ -1164,5 +1182,6 @@ PYBIND11_MODULE(_linesofcurvature, m)
     py::arg("hyperbolic_tolerance"),
     py::arg("threads"),
     py::arg("model"),
-    py::arg("streamlines"));
+    py::arg("streamlines"),
+    py::arg("cleansing"));
 }

@@ -392,6 +392,7 @@ def detect(
     model=None,
     series="",
     streamlines=False,
+    cleansing="auto",
     **geometry
 ):
     """The whole CAD run of ``polyp-cad detect`` (paper 6.1): lumen, candidates, lines of curvature,
@@ -405,13 +406,15 @@ def detect(
     paper's scoring: 5.0 rad).  ``termination`` ``"paper"`` or
     ``"closure"`` as for :func:`streamlines`; ``hyperbolic_tolerance`` as for :func:`candidate_features`.
     ``threads`` 0 uses all cores; the
-    result does not depend on it.
+    result does not depend on it.  ``cleansing`` ``"auto"`` (electronic cleansing of tagged fluid and stool touching
+    the lumen, when there is any), ``"off"`` or ``"on"``, as ``detect --cleansing``.
 
     Returns a dict: ``marks`` (list of ``id``, ``position`` (x, y, z) mm, ``diameter_mm``, ``score``),
     ``candidates`` (``id``, ``position``, ``voxels``, ``volume_mm3``, ``extent_mm``, ``features`` dict,
     ``score``, ``mark``, and with ``streamlines=True`` their lines), ``lumen_voxels``, ``lumen_channel_cuts``
     (where the lumen was cut from air reaching outside the body, a rectal catheter's open channel: ``centre_mm``
-    (x, y, z), ``area_mm2``), ``seconds`` per stage,
+    (x, y, z), ``area_mm2``), ``cleansing`` (``mode``, ``ran``, ``cleansed_volume_ml``, ``cleansed_voxels``,
+    ``blur_sigma_mm``), ``seconds`` per stage,
     the DICOM ``patient_id``, ``study_instance_uid``, ``series_instance_uid``, ``scoring``, ``source``."""
     t = float("nan") if threshold is None else float(threshold)
     model_text = ""
@@ -433,6 +436,7 @@ def detect(
         int(threads),
         model_text,
         bool(streamlines),
+        str(cleansing),
     )
     if isinstance(source, (str, bytes)) or hasattr(source, "__fspath__"):
         return _core.detect_path(_os.fsdecode(source), str(series), *options)

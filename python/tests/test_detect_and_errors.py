@@ -125,6 +125,13 @@ class PhantomAndDetect(unittest.TestCase):
         f = loc.candidate_features(c["streamlines"], c["position"])
         for key in ("winding_angle", "mean_radius_mm", "hyperbolic_percentage", "best_streamline"):
             self.assertAlmostEqual(f[key], c["features"][key], places=9)
+        # electronic cleansing: auto by default and reported; off does not run it
+        self.assertEqual(one["cleansing"]["mode"], "auto")
+        self.assertTrue(one["cleansing"]["ran"])
+        self.assertGreaterEqual(one["cleansing"]["cleansed_volume_ml"], 0.0)
+        off = loc.detect(self.volume, cleansing="off")
+        self.assertFalse(off["cleansing"]["ran"])
+        self.assertEqual(off["cleansing"]["cleansed_voxels"], 0)
         features = loc.detect(self.volume, scoring="paper", threshold=4.0)
         self.assertEqual(features["scoring"], "paper")
         self.assertEqual(features["operating_point"], "threshold=4")
@@ -180,6 +187,7 @@ class BadInput(unittest.TestCase):
         self.expect(ValueError, "one value per point", loc.candidate_features, [{"points": np.zeros((2, 3)), "k1": [0.0], "k2": [0.0], "family": "max"}], (0, 0, 0))
         self.expect(ValueError, "0..100", loc.candidate_features, [], (0, 0, 0), minimum_hyperbolic_percentage=120)
         self.expect(ValueError, "scoring", loc.detect, v, scoring="magic")
+        self.expect(ValueError, "cleansing", loc.detect, v, cleansing="always")
         self.expect(ValueError, "size", loc.phantom, size=(4, 64, 64))
 
     def test_library_errors(self):
