@@ -955,21 +955,22 @@ CleanseTaggedMaterial(const ImageType *                     image,
 
     // Residue: a small piece above the wall's iso-value left inside the cleansed zone, touching neither the tissue
     // the cleansing did not change nor the zone's edge (a few voxels where a noisy, unevenly blurred level met the
-    // wall or a fold), is the contrast's, not the patient's: it becomes air.
+    // wall or a fold), is the contrast's, not the patient's: it becomes air.  Each piece above the iso-value is
+    // followed whole (face neighbours within the zone's box); a large one (the wall) is never residue.
+    const long                Qs[3] = { 1, Q[0], Q[0] * Q[1] };
     std::vector<std::uint8_t> seen(static_cast<size_t>(Q[0] * Q[1] * Q[2]), 0);
     std::vector<size_t>       piece, stack;
     const float               iso = static_cast<float>(p.ResidueHU);
+    auto                      at = [&](size_t q, long c[3]) {
+      c[0] = static_cast<long>(q % static_cast<size_t>(Q[0]));
+      c[1] = static_cast<long>((q / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1]));
+      c[2] = static_cast<long>(q / static_cast<size_t>(Q[0] * Q[1]));
+      return full(c[0] + blurBox.Begin[0], c[1] + blurBox.Begin[1], c[2] + blurBox.Begin[2]);
+    };
     for (size_t q0 = 0; q0 < seen.size(); ++q0)
     {
-      if (seen[q0] || fb[q0] < 1e-4f)
-      {
-        continue;
-      }
-      const long   i0 = static_cast<long>(q0 % static_cast<size_t>(Q[0]));
-      const long   j0 = static_cast<long>((q0 / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1]));
-      const long   k0 = static_cast<long>(q0 / static_cast<size_t>(Q[0] * Q[1]));
-      const size_t o0 = full(i0 + blurBox.Begin[0], j0 + blurBox.Begin[1], k0 + blurBox.Begin[2]);
-      if (out[o0] < iso)
+      long c0[3];
+      if (seen[q0] || fb[q0] < 1e-4f || out[at(q0, c0)] < iso)
       {
         continue;
       }
@@ -981,11 +982,12 @@ CleanseTaggedMaterial(const ImageType *                     image,
       {
         const size_t q = stack.back();
         stack.pop_back();
-        piece.push_back(q);
-        const long c3[3] = { static_cast<long>(q % static_cast<size_t>(Q[0])),
-                             static_cast<long>((q / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1])),
-                             static_cast<long>(q / static_cast<size_t>(Q[0] * Q[1])) };
-        const long qs[3] = { 1, Q[0], Q[0] * Q[1] };
+        if (piece.size() <= p.MaximumResidueVoxels)
+        {
+          piece.push_back(q);
+        }
+        long c3[3];
+        at(q, c3);
         for (unsigned int d = 0; d < 3; ++d)
         {
           for (const long sgn : { -1L, 1L })
@@ -995,71 +997,24 @@ CleanseTaggedMaterial(const ImageType *                     image,
               residue = false; // reaches the zone's box
               continue;
             }
-            const size_t n = static_cast<size_t>(static_cast<long>(q) + sgn * qs[d]);
-            const size_t on = full(c3[0] + (d == 0 ? sgn : 0) + blurBox.Begin[0],
-                                   c3[1] + (d == 1 ? sgn : 0) + blurBox.Begin[1],
-                                   c3[2] + (d == 2 ? sgn : 0) + blurBox.Begin[2]);
-            if (out[on] < iso)
+            const size_t n = static_cast<size_t>(static_cast<long>(q) + sgn * Qs[d]);
+            long         cn[3];
+            if (seen[n] || out[at(n, cn)] < iso)
             {
               continue;
             }
-            if (fb[n] < 1e-4f)
-            {
-              residue = false; // joins tissue the cleansing left alone
-              continue;
-            }
-            if (!seen[n])
-            {
-              seen[n] = 1;
-              stack.push_back(n);
-            }
+            residue = residue && fb[n] >= 1e-4f; // else it joins tissue the cleansing left alone
+            seen[n] = 1;
+            stack.push_back(n);
           }
-        }
-        if (piece.size() > p.MaximumResidueVoxels)
-        {
-          residue = false;
-        }
-        if (!residue)
-        {
-          // mark the rest of the piece seen without collecting it
-          while (!stack.empty())
-          {
-            const size_t r = stack.back();
-            stack.pop_back();
-            const long rc[3] = { static_cast<long>(r % static_cast<size_t>(Q[0])),
-                                 static_cast<long>((r / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1])),
-                                 static_cast<long>(r / static_cast<size_t>(Q[0] * Q[1])) };
-            for (unsigned int d = 0; d < 3; ++d)
-            {
-              for (const long sgn : { -1L, 1L })
-              {
-                if (rc[d] + sgn < 0 || rc[d] + sgn >= Q[d])
-                {
-                  continue;
-                }
-                const size_t n = static_cast<size_t>(static_cast<long>(r) + sgn * qs[d]);
-                const size_t on = full(rc[0] + (d == 0 ? sgn : 0) + blurBox.Begin[0],
-                                       rc[1] + (d == 1 ? sgn : 0) + blurBox.Begin[1],
-                                       rc[2] + (d == 2 ? sgn : 0) + blurBox.Begin[2]);
-                if (!seen[n] && out[on] >= iso)
-                {
-                  seen[n] = 1;
-                  stack.push_back(n);
-                }
-              }
-            }
-          }
-          break;
         }
       }
-      if (residue)
+      if (residue && piece.size() <= p.MaximumResidueVoxels)
       {
         for (const size_t q : piece)
         {
-          const long   i = static_cast<long>(q % static_cast<size_t>(Q[0]));
-          const long   j = static_cast<long>((q / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1]));
-          const long   k = static_cast<long>(q / static_cast<size_t>(Q[0] * Q[1]));
-          const size_t o = full(i + blurBox.Begin[0], j + blurBox.Begin[1], k + blurBox.Begin[2]);
+          long         c3[3];
+          const size_t o = at(q, c3);
           out[o] = static_cast<float>(a);
           lout[o] = 1;
         }
