@@ -79,6 +79,9 @@ struct ElectronicCleansingParameters
    * thin wall may show a few steep voxels with the lumen beyond, a pool or a ball on the wall shows mostly such.
    * Default 0.2; in [0, 1]. */
   double MinimumContactFraction{ 0.2 };
+  /** ... or when they are at least this many whatever the fraction (a pool's level, a filled stretch's ends: a large
+   * body also has a large submerged wall, where noise makes some voxels pass for a transition).  Default 100. */
+  unsigned long SureContactVoxels{ 100 };
   /** A piece of the cleansed zone above this value (the wall's iso-value) that touches neither tissue the cleansing
    * left alone nor the zone's edge, and has at most MaximumResidueVoxels voxels, is residue of the contrast and
    * becomes air.  Defaults -650 HU and 2000 voxels. */
@@ -119,9 +122,13 @@ struct ElectronicCleansingResult
   /** Voxels of residue (ElectronicCleansingParameters::ResidueHU) turned to air. */
   unsigned long ResidueVoxels{ 0 };
   double        CleansedVolumeMM3{ 0.0 };
-  /** The blur measured on the lumen's wall (mm), the one used, and the median air of the lumen (HU). */
+  /** The blur measured on the lumen's wall in the slice plane (mm), the one used, and the median air of the lumen
+   * (HU). */
   double MeasuredBlurSigma{ 0.0 };
   double BlurSigma{ 0.0 };
+  /** The same across the slices (image axis 2: the slice thickness widens it). */
+  double MeasuredSliceBlurSigma{ 0.0 };
+  double SliceBlurSigma{ 0.0 };
   double LumenAirHU{ 0.0 };
   double Seconds{ 0.0 };
   bool

@@ -233,19 +233,24 @@ ZeroImageOn(const ImageType * image, const Box & box)
   return img;
 }
 
-// The image smoothed by a Gaussian of `sigma` mm (the recursive filter; deterministic for any thread count), or the
-// image itself when it has fewer than four samples along an axis.
+// The image smoothed by a Gaussian of `sigma` mm in the slice plane and `sliceSigma` (default: the same) across the
+// slices (the recursive filter; deterministic for any thread count), or the image itself when it has fewer than four
+// samples along an axis.
 ImageType::Pointer
-Smoothed(const ImageType::Pointer & img, double sigma)
+Smoothed(const ImageType::Pointer & img, double sigma, double sliceSigma = -1.0)
 {
   const auto size = img->GetLargestPossibleRegion().GetSize();
   if (!(sigma > 0.0) || size[0] < 4 || size[1] < 4 || size[2] < 4)
   {
     return img;
   }
-  auto smooth = SmoothingRecursiveGaussianImageFilter<ImageType, ImageType>::New();
+  using SmoothType = SmoothingRecursiveGaussianImageFilter<ImageType, ImageType>;
+  auto                       smooth = SmoothType::New();
+  SmoothType::SigmaArrayType sigmas;
+  sigmas[0] = sigmas[1] = sigma;
+  sigmas[2] = sliceSigma > 0.0 ? sliceSigma : sigma; // image axis 2: across the slices
   smooth->SetInput(img);
-  smooth->SetSigma(sigma);
+  smooth->SetSigmaArray(sigmas);
   smooth->Update();
   ImageType::Pointer out = smooth->GetOutput();
   out->DisconnectPipeline();
@@ -414,8 +419,15 @@ CleanseTaggedMaterial(const ImageType *                     image,
     return S[static_cast<size_t>(c[0] + c[1] * stride[1] + c[2] * stride[2])] >= p.TaggedThreshold;
   };
   // 1. The blur, measured on the lumen's air-tissue wall: voxels next to the lumen about half way from air to tissue,
-  // where a blurred step of height t - a and total sigma s has the gradient (t - a) phi(Phi^-1(f)) / s.
-  std::vector<float> sigmas;
+  // where a blurred step of height t - a and total sigma s has the gradient (t - a) phi(Phi^-1(f)) / s.  The blur
+  // across the slices (image axis 2) is often wider than in the slice plane: with u the gradient's direction, the
+  // step sees s^2 = s_plane^2 (1 - u_2^2) + s_slice^2 u_2^2; s_plane is the median over voxels whose gradient lies
+  // near the plane, s_slice the median solved from those whose gradient runs along the slices.
+  std::vector<float> inPlane, acrossSlices;
+  auto               sliceComponent = [&](size_t o, double g) {
+    const double g2 = (S[o + static_cast<size_t>(stride[2])] - S[o - static_cast<size_t>(stride[2])]) / (2.0 * sp[2]);
+    return g2 * g2 / (g * g);
+  };
   for (size_t o = 0; o < count; ++o)
   {
     long i, j, k;
@@ -427,16 +439,45 @@ CleanseTaggedMaterial(const ImageType *                     image,
     const double g = gradient(o);
     if (g > 1.0 && lumenDownhill(o, 3.0) && !TaggedUphill(o, i, j, k, g))
     {
-      sigmas.push_back(static_cast<float>((t - a) * step((S[o] - a) / (t - a)) / g));
+      const double sigma = (t - a) * step((S[o] - a) / (t - a)) / g;
+      const double u2 = sliceComponent(o, g);
+      if (u2 < 0.25)
+      {
+        inPlane.push_back(static_cast<float>(sigma));
+      }
+      else if (u2 > 0.64)
+      {
+        acrossSlices.push_back(static_cast<float>(sigma * sigma)); // solved below once s_plane is known
+        acrossSlices.push_back(static_cast<float>(u2));
+      }
     }
   }
-  const double measured =
-    sigmas.size() >= 50 ? Median(sigmas) : std::sqrt(1.0 + p.PresmoothingSigma * p.PresmoothingSigma);
-  sigmas = {};
-  const double total = std::min(3.5, std::max(0.5, measured)); // blur of the smoothed image, as the gradients see it
-  result.MeasuredBlurSigma =
-    std::sqrt(std::max(0.09, total * total - p.PresmoothingSigma * p.PresmoothingSigma)); // the scanner's own
+  const double fallback = std::sqrt(1.0 + p.PresmoothingSigma * p.PresmoothingSigma);
+  const double plane = std::min(3.5, std::max(0.5, inPlane.size() >= 50 ? Median(inPlane) : fallback));
+  double       slice = plane;
+  if (acrossSlices.size() >= 100)
+  {
+    std::vector<float> solved;
+    for (size_t n = 0; n + 1 < acrossSlices.size(); n += 2)
+    {
+      const double s2 = acrossSlices[n], u2 = acrossSlices[n + 1];
+      solved.push_back(static_cast<float>(std::sqrt(std::max(0.0, (s2 - plane * plane * (1.0 - u2)) / u2))));
+    }
+    slice = std::min(5.0, std::max(plane, static_cast<double>(Median(solved))));
+  }
+  inPlane = {};
+  acrossSlices = {};
+  const double total = plane; // the blur of the smoothed image in the slice plane: the scale of every distance
+  // The blur a step sees along its gradient direction.
+  auto blurAlong = [&](size_t o, double g) {
+    const double u2 = g > 0.0 ? std::min(1.0, sliceComponent(o, g)) : 0.0;
+    return std::sqrt(plane * plane * (1.0 - u2) + slice * slice * u2);
+  };
+  const double presmoothing2 = p.PresmoothingSigma * p.PresmoothingSigma;
+  result.MeasuredBlurSigma = std::sqrt(std::max(0.09, plane * plane - presmoothing2)); // the scanner's own
+  result.MeasuredSliceBlurSigma = std::sqrt(std::max(0.09, slice * slice - presmoothing2));
   result.BlurSigma = p.BlurSigma > 0.0 ? p.BlurSigma : result.MeasuredBlurSigma;
+  result.SliceBlurSigma = p.BlurSigma > 0.0 ? p.BlurSigma : result.MeasuredSliceBlurSigma;
   report(0.3);
 
   // 2. Tagged bodies: connected (face) voxels of the smoothed image at or above the threshold, below the dense ceiling.
@@ -608,8 +649,8 @@ CleanseTaggedMaterial(const ImageType *                     image,
   // value lies between the tissue's (plus a margin) and the body's level is a transition voxel when its gradient
   // reaches GradientFraction of an air-contrast step's: a tissue-contrast step at the same value is about half as
   // steep.  The lumen's reach: its mask grown by 2.5 blur widths + 0.5 mm along each axis (a box).
-  auto airContrastGradient = [&](double value, double level) {
-    return (level - a) * step((value - a) / (level - a)) / total;
+  auto airContrastGradient = [&](double value, double level, double blur) {
+    return (level - a) * step((value - a) / (level - a)) / blur;
   };
   // Whether the voxel lies on an air-contrast transition: its gradient reaches the geometric mean of an air-contrast
   // step's and a tissue-contrast step's at its value (and at least half the air-contrast step's), where the two are
@@ -617,13 +658,14 @@ CleanseTaggedMaterial(const ImageType *                     image,
   // voxel descending from such a transition only needs half the air-contrast gradient (there the alternative is the
   // wall's own air-tissue step, about as steep).
   auto onAirContrast = [&](size_t o, double value, double level, bool descending) {
-    const double gA = airContrastGradient(value, level);
     const double g = gradient(o);
+    const double blur = blurAlong(o, g);
+    const double gA = airContrastGradient(value, level, blur);
     if (value <= t)
     {
       return descending && g >= 0.5 * gA;
     }
-    const double gT = (level - t) * step((value - t) / (level - t)) / total;
+    const double gT = (level - t) * step((value - t) / (level - t)) / blur;
     if (gT > p.GradientSeparation * gA)
     {
       return false;
@@ -678,8 +720,9 @@ CleanseTaggedMaterial(const ImageType *                     image,
     if (body.Out.Reason.empty())
     {
       body.Out.Cleansed = body.Out.ContactVoxels >= p.MinimumContactVoxels &&
-                          static_cast<double>(body.Out.ContactVoxels) >=
-                            p.MinimumContactFraction * static_cast<double>(body.Out.TransitionVoxels);
+                          (static_cast<double>(body.Out.ContactVoxels) >=
+                             p.MinimumContactFraction * static_cast<double>(body.Out.TransitionVoxels) ||
+                           body.Out.ContactVoxels >= p.SureContactVoxels);
       body.Out.Reason = body.Out.Cleansed ? "cleansed" : "no contact with the lumen";
     }
   }
@@ -883,8 +926,8 @@ CleanseTaggedMaterial(const ImageType *                     image,
           }
         }
   }
-  fraction = Smoothed(fraction, result.BlurSigma);
-  removed = Smoothed(removed, result.BlurSigma);
+  fraction = Smoothed(fraction, result.BlurSigma, result.SliceBlurSigma);
+  removed = Smoothed(removed, result.BlurSigma, result.SliceBlurSigma);
   report(0.8);
 
   auto cleansed = ImageType::New();
@@ -1055,8 +1098,9 @@ DescribeCleansing(const ElectronicCleansingResult & result)
   }
   out << "cleansed " << cleansed << " of " << result.Bodies.size() << " tagged bodies, "
       << result.CleansedVolumeMM3 / 1000.0 << " mL (" << result.ResidueVoxels << " voxels of residue); blur "
-      << std::setprecision(2) << result.BlurSigma << " mm (measured " << result.MeasuredBlurSigma << " mm), lumen air "
-      << std::setprecision(0) << result.LumenAirHU << " HU\n";
+      << std::setprecision(2) << result.BlurSigma << " mm in the slice plane, " << result.SliceBlurSigma
+      << " mm across the slices (measured " << result.MeasuredBlurSigma << ", " << result.MeasuredSliceBlurSigma
+      << " mm), lumen air " << std::setprecision(0) << result.LumenAirHU << " HU\n";
   return out.str();
 }
 

@@ -81,11 +81,13 @@ ElectronicCleansingImageFilter::PrintSelf(std::ostream & os, Indent indent) cons
      << indent << "MinimumVolume: " << p.MinimumVolume << " mm^3\n"
      << indent << "MinimumContactVoxels: " << p.MinimumContactVoxels << "\n"
      << indent << "MinimumContactFraction: " << p.MinimumContactFraction << "\n"
+     << indent << "SureContactVoxels: " << p.SureContactVoxels << "\n"
      << indent << "ResidueHU: " << p.ResidueHU << " HU\n"
      << indent << "MaximumResidueVoxels: " << p.MaximumResidueVoxels << "\n"
      << indent << "LumenAirThreshold: " << p.LumenAirThreshold << " HU\n"
      << indent << "Report: " << m_Report.Bodies.size() << " tagged bodies, " << m_Report.CleansedVolumeMM3
-     << " mm^3 cleansed, blur " << m_Report.BlurSigma << " mm\n";
+     << " mm^3 cleansed, blur " << m_Report.BlurSigma << " mm (" << m_Report.SliceBlurSigma
+     << " mm across the slices)\n";
 }
 
 } // end namespace itk
