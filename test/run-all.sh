@@ -7,5 +7,7 @@ cd "$top"
 bash examples/install-dependencies.sh
 bash examples/build.sh
 (cd build && ctest --output-on-failure --timeout 600 -j "$(nproc)")
-bash test/sanitizers/run.sh && bash test/fuzz/run.sh # ASan+UBSan suite (build-asan/), libFuzzer (build-fuzz/)
+# Each stage on its own line: under set -e a failure in the first command of an && list would not stop the script.
+bash test/sanitizers/run.sh # ASan+UBSan suite (build-asan/)
+bash test/fuzz/run.sh       # libFuzzer (build-fuzz/)
 bash test/consumer/run.sh

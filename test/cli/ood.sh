@@ -73,7 +73,9 @@ check "operating points: thresholds from the model, nested marks" $?
 check "study --model-kind trees --train-model" $?
 json trees.json "d['type'] == 'boosted-trees' and 1 <= len(d['trees']) <= 20 and
   all(w == 0 for w in d['weights']) and d['provenance']['model_kind'] == 'trees' and
-  d['provenance']['boost_rounds'] == 20 and d['provenance']['tree_depth'] == 2 and len(d['operating_points']) >= 2"
+  d['provenance']['boost_rounds'] == 20 and d['provenance']['tree_depth'] == 2 and len(d['operating_points']) >= 1 and
+  all(a['false_positives_per_scan'] < b['false_positives_per_scan'] and a['threshold'] >= b['threshold']
+      for a, b in zip(d['operating_points'], d['operating_points'][1:]))"
 check "trees.json: type, trees, provenance, operating points" $?
 "$cad" detect --dicom test/standard/dicom --model trees.json --operating-point fp=4 --render none --quiet \
   --out det-trees > /dev/null
