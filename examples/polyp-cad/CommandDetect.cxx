@@ -295,10 +295,10 @@ RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::str
   }
   if (result.CleansingRan && result.Cleansing.AnyCleansed())
   {
-    std::cerr << task << ": cleansed " << std::fixed << std::setprecision(1)
-              << result.Cleansing.CleansedVolumeMM3 / 1000.0 << " mL of tagged material touching the lumen"
-              << std::endl;
-    std::cerr.unsetf(std::ios::floatfield);
+    // Formatted apart, so that standard error keeps its own precision for what follows.
+    std::ostringstream volume;
+    volume << std::fixed << std::setprecision(1) << result.Cleansing.CleansedVolumeMM3 / 1000.0;
+    std::cerr << task << ": cleansed " << volume.str() << " mL of tagged material touching the lumen" << std::endl;
   }
   else if (settings.Parameters.Cleansing == CleansingMode::On && result.CleansingRan)
   {
