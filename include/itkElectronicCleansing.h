@@ -130,6 +130,10 @@ struct ElectronicCleansingResult
   double MeasuredSliceBlurSigma{ 0.0 };
   double SliceBlurSigma{ 0.0 };
   double LumenAirHU{ 0.0 };
+  /** The noise of the lumen's air before cleansing (HU, 1.4826 times the median absolute deviation of the same
+   * samples): the scanner's noise, for measures that would otherwise read it off air the cleansing made (whose
+   * values are a model's, not the scanner's). */
+  double LumenAirNoiseHU{ 0.0 };
   double Seconds{ 0.0 };
   bool
   AnyCleansed() const

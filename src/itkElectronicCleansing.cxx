@@ -318,10 +318,19 @@ CleanseTaggedMaterial(const ImageType *                     image,
   const unsigned char * lumen = mask->GetBufferPointer();
   auto                  full = [&](long i, long j, long k) { return static_cast<size_t>((k * N[1] + j) * N[0] + i); };
 
-  // The lumen's bounding box, and the median of its air.
+  // The lumen's bounding box, the median of its air, and its noise away from the wall (a sample at least 2 mm from
+  // the mask's edge along every axis: nearer, the wall's blur spreads the values too).
   long               lo[3] = { N[0], N[1], N[2] }, hi[3] = { -1, -1, -1 };
-  std::vector<float> air;
+  std::vector<float> air, awayFromWall;
   {
+    long reach[3];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      reach[d] = std::max(1L, static_cast<long>(std::ceil(2.0 / sp[d])));
+    }
+    auto inLumen = [&](long i, long j, long k) {
+      return i >= 0 && j >= 0 && k >= 0 && i < N[0] && j < N[1] && k < N[2] && lumen[full(i, j, k)] != 0;
+    };
     size_t o = 0, n = 0;
     for (long k = 0; k < N[2]; ++k)
       for (long j = 0; j < N[1]; ++j)
@@ -335,6 +344,11 @@ CleanseTaggedMaterial(const ImageType *                     image,
             if (n++ % 7 == 0)
             {
               air.push_back(in[o]);
+              if (inLumen(i - reach[0], j, k) && inLumen(i + reach[0], j, k) && inLumen(i, j - reach[1], k) &&
+                  inLumen(i, j + reach[1], k) && inLumen(i, j, k - reach[2]) && inLumen(i, j, k + reach[2]))
+              {
+                awayFromWall.push_back(in[o]);
+              }
             }
           }
         }
@@ -345,7 +359,17 @@ CleanseTaggedMaterial(const ImageType *                     image,
     return result; // no lumen: nothing touches it
   }
   result.LumenAirHU = Median(air);
+  {
+    auto &       noiseSamples = awayFromWall.size() >= 100 ? awayFromWall : air;
+    const double centre = Median(noiseSamples);
+    for (auto & x : noiseSamples)
+    {
+      x = static_cast<float>(std::abs(static_cast<double>(x) - centre));
+    }
+    result.LumenAirNoiseHU = 1.4826 * Median(noiseSamples);
+  }
   air = {};
+  awayFromWall = {};
   const double a = p.AirHU, t = p.TissueHU;
 
   // The box worked on: the lumen's, grown by what can touch it (contact reach and blur).
@@ -967,16 +991,18 @@ CleanseTaggedMaterial(const ImageType *                     image,
             const size_t o = full(i + blurBox.Begin[0], j + blurBox.Begin[1], k + blurBox.Begin[2]);
             // the local tagging level (above the air's)
             const double c = std::max(a + 1.0, a + static_cast<double>(rb[q]) / std::max(blurred, 1e-4));
-            // The contrast fraction from the voxel's own (lightly smoothed) value, by the two materials it mixes:
-            // air and contrast on the air-contrast transition, tissue and contrast elsewhere (never more than twice
-            // the blurred region's, so that bright tissue away from the contrast is left alone).
+            // The contrast fraction from the voxel's value, by the two materials it mixes: air and contrast on the
+            // air-contrast transition (the lightly smoothed value), tissue and contrast elsewhere (the voxel's own:
+            // a smoothed one is spread wider than the contrast itself and would take tissue away under the
+            // boundary; never more than twice the blurred region's, so that bright tissue away from the contrast is
+            // left alone).
             double     fc = blurred;
             const long bi = i + blurBox.Begin[0] - box.Begin[0], bj = j + blurBox.Begin[1] - box.Begin[1],
                        bk = k + blurBox.Begin[2] - box.Begin[2];
             if (bi >= 0 && bj >= 0 && bk >= 0 && bi < B[0] && bj < B[1] && bk < B[2])
             {
               const size_t b = static_cast<size_t>((bk * B[1] + bj) * B[0] + bi);
-              const double sv = static_cast<double>(S[b]);
+              const double sv = (flags[b] & Band) ? static_cast<double>(S[b]) : static_cast<double>(in[o]);
               fc = (flags[b] & Band) ? (sv - a) / (c - a) : std::min((sv - t) / (c - t), 2.0 * blurred);
               if (nearBand[b] && !(flags[b] & Band))
               {
@@ -1100,7 +1126,8 @@ DescribeCleansing(const ElectronicCleansingResult & result)
       << result.CleansedVolumeMM3 / 1000.0 << " mL (" << result.ResidueVoxels << " voxels of residue); blur "
       << std::setprecision(2) << result.BlurSigma << " mm in the slice plane, " << result.SliceBlurSigma
       << " mm across the slices (measured " << result.MeasuredBlurSigma << ", " << result.MeasuredSliceBlurSigma
-      << " mm), lumen air " << std::setprecision(0) << result.LumenAirHU << " HU\n";
+      << " mm), lumen air " << std::setprecision(0) << result.LumenAirHU << " HU, its noise " << result.LumenAirNoiseHU
+      << " HU\n";
   return out.str();
 }
 

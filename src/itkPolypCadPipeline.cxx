@@ -298,7 +298,10 @@ MeanStd(const std::vector<double> & values, std::size_t minimum, double & mean, 
  * candidate's centre (the centroid of its wall voxels) lies a little under the surface; the wall is sampled on a ring
  * 3 mm beyond the candidate's extent at the same depths under the surface as the interior (the centre's depth plus
  * 0.5-3 mm, median of the samples), the noise in the air 3-6 mm in front of the surface at the centre (standard
- * deviation of the voxels there below -500 HU).  Without enough samples the contrast is 0 and the texture 1.
+ * deviation of the voxels there below -500 HU).  On a cleansed scan (`original` is the scan before cleansing) a voxel
+ * the cleansing changed is no sample of the noise: its value is the cleansing's model of air, not the scanner's (a
+ * polyp under fluid has only such air in front of it); with fewer than 12 samples left the noise is the lumen air's
+ * over the whole scan (`scanNoise`, when positive).  Without enough samples the contrast is 0 and the texture 1.
  * The ring also gives RingFoldMM: with h_k the heights of its 16 points over that plane, the largest
  * min(h_k, h_k+8) - median(h) over the 8 opposite pairs (a fold running through the ring raises two opposite sides;
  * the wall of a tube of radius R raises those along the tube by about rho^2 / (2 R) at ring radius rho).
@@ -308,6 +311,8 @@ MeanStd(const std::vector<double> & values, std::size_t minimum, double & mean, 
 void
 SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
                     const Image<float, 3> *               image,
+                    const Image<float, 3> *               original,
+                    double                                scanNoise,
                     const LumenMaskImageType *            lumen,
                     double                                airThreshold,
                     const PolypCandidate &                candidate,
@@ -411,15 +416,21 @@ SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
     const double b = k == 0 ? 0.0 : 2.0 * std::sin(k * 0.7853981633974483);
     for (double height = 3.0; height <= 6.0 + 1e-9; height += 0.5)
     {
-      const double x = NearestVoxel(image, at(s0, a, b, height));
-      if (std::isfinite(x) && x < -500.0)
+      const auto   q = at(s0, a, b, height);
+      const double x = NearestVoxel(image, q);
+      if (std::isfinite(x) && x < -500.0 && (original == nullptr || NearestVoxel(original, q) == x))
       {
         air.push_back(x);
       }
     }
   }
-  double     airMean = 0.0, noise = 0.0;
-  const bool haveNoise = MeanStd(air, 12, airMean, noise) && noise > 0.0;
+  double airMean = 0.0, noise = 0.0;
+  bool   haveNoise = MeanStd(air, 12, airMean, noise) && noise > 0.0;
+  if (!haveNoise && original != nullptr && scanNoise > 0.0)
+  {
+    noise = scanNoise;
+    haveNoise = true;
+  }
   // The wall around the candidate: a ring beyond its extent, each point moved onto the surface, sampled at the depths
   // of the interior.
   std::vector<double>                wall;
@@ -664,6 +675,7 @@ RunPolypCad(const Image<float, 3> *     image,
 
   // 3. Lines of curvature and features per candidate, in parallel over candidates.
   report("streamlines", 0.3);
+  const bool                    cleansed = work.GetPointer() != image;
   const auto                    t0 = std::chrono::steady_clock::now();
   const VolumeGeometry          geometry = MakeVolumeGeometry(work.GetPointer());
   GaussianDerivativeField       field(work->GetBufferPointer(), geometry, parameters.Sigma);
@@ -699,8 +711,15 @@ RunPolypCad(const Image<float, 3> *     image,
 
       out.Features = CandidateFeatures(out.Candidate, out.Streamlines, parameters, local);
       InteriorIntensity(evaluator, out.Candidate.Center, out.Features);
-      SurroundingFeatures(
-        evaluator, work, lumenMask, parameters.Lumen.AirThreshold, out.Candidate, local, out.Features);
+      SurroundingFeatures(evaluator,
+                          work,
+                          cleansed ? image : nullptr,
+                          cleansed ? result.Cleansing.LumenAirNoiseHU : 0.0,
+                          lumenMask,
+                          parameters.Lumen.AirThreshold,
+                          out.Candidate,
+                          local,
+                          out.Features);
       if (parameters.CompareTerminations)
       {
         CurvatureLineTracerParameters other = local;

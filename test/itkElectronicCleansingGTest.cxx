@@ -359,6 +359,60 @@ TEST(ElectronicCleansing, PolypsUnderAtAndAboveTheLevelKeepTheirShape)
   }
 }
 
+// The features of a polyp under fluid are those of the same polyp in air.  Its interior is not cleansed away (the
+// tissue side of a tissue-contrast boundary takes its contrast fraction from the voxel's own value, not from a
+// smoothed one that would reach deeper than the contrast did): its mean within 20 HU of the dry polyp's.  And the CAD
+// measures the scanner's noise, not the cleansing's air: the polyp has only cleansed air in front of it (values of
+// the cleansing's model, the noise clipped at the air's level), so its noise is the lumen air's over the scan (within
+// 15 % of the scene's noise), and its texture, the interior's spread over that noise, is within 30 % of the dry
+// polyp's.
+TEST(ElectronicCleansing, FeaturesOfAPolypUnderFluidUseTheScannersNoise)
+{
+  TaggedScene wet;
+  wet.Tube = SmallTube();
+  wet.Level = 3.0;
+  SceneBump under;
+  under.Angle = 0.5 * Pi;
+  under.Z = -10.0;
+  under.Diameter = 8.0;
+  wet.Tube.Bumps = { under };
+  TaggedScene dry = wet;
+  dry.Level = 1e9;
+  const auto grid = SceneGrid();
+  const auto wetImage = wet.Render(grid, 5);
+  const auto dryImage = dry.Render(grid, 5);
+  auto       candidateOn = [&](const ImageType * image, loc::CleansingMode mode, double & noise) {
+    loc::PolypCadParameters parameters;
+    parameters.Lumen.MinimumComponentVolume = 500.0;
+    parameters.Cleansing = mode;
+    const auto   result = loc::RunPolypCad(image, parameters);
+    const Point3 c = wet.Tube.BumpCentre(under);
+    for (const auto & candidate : result.Candidates)
+    {
+      const auto & p = candidate.Candidate.Center;
+      if (std::hypot(p[0] - c[0], p[1] - c[1], p[2] - c[2]) < 6.0)
+      {
+        noise = result.Cleansing.LumenAirNoiseHU;
+        return candidate.Features;
+      }
+    }
+    ADD_FAILURE() << "no candidate on the polyp";
+    return loc::PolypCandidateFeatures{};
+  };
+  double     scanNoise = 0.0, unused = 0.0;
+  const auto submerged = candidateOn(wetImage, loc::CleansingMode::On, scanNoise);
+  const auto inAir = candidateOn(dryImage, loc::CleansingMode::Off, unused);
+  std::cout << "noise: under fluid " << submerged.NoiseHU << " HU (the lumen's " << scanNoise << "), in air "
+            << inAir.NoiseHU << " HU; texture " << submerged.InteriorTexture << " and " << inAir.InteriorTexture
+            << "; interior " << submerged.InteriorMeanHU << " +- " << submerged.InteriorStdHU << " and "
+            << inAir.InteriorMeanHU << " +- " << inAir.InteriorStdHU << std::endl;
+  EXPECT_NEAR(scanNoise, wet.Tube.Noise, 0.15 * wet.Tube.Noise);
+  EXPECT_EQ(submerged.NoiseHU, scanNoise);
+  EXPECT_NEAR(inAir.NoiseHU, wet.Tube.Noise, 0.25 * wet.Tube.Noise); // 63 samples in front of it
+  EXPECT_NEAR(submerged.InteriorTexture, inAir.InteriorTexture, 0.3 * inAir.InteriorTexture);
+  EXPECT_NEAR(submerged.InteriorMeanHU, inAir.InteriorMeanHU, 20.0);
+}
+
 // A level with no polyp gives no candidate after cleansing; tagged stool on the wall is cleansed too.
 TEST(ElectronicCleansing, LevelAloneGivesNoCandidateAndTaggedStoolIsCleansed)
 {

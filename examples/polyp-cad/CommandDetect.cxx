@@ -456,6 +456,7 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   cleansing.Set("tagged_bodies_cleansed", Number(static_cast<double>(bodiesCleansed)));
   cleansing.Set("blur_sigma_mm", Number(result.Cleansing.BlurSigma));
   cleansing.Set("lumen_air_hu", Number(result.Cleansing.LumenAirHU));
+  cleansing.Set("lumen_air_noise_hu", Number(result.Cleansing.LumenAirNoiseHU));
   summary.Set("cleansing", cleansing);
   JsonValue seconds = JsonValue::MakeObject();
   seconds.Set("lumen", Number(result.Timings.Lumen));
