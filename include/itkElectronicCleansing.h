@@ -155,12 +155,14 @@ struct ElectronicCleansingResult
  * 2. the half-contrast boundary against tissue lies at (c + t) / 2, against air at (c + a) / 2.  Which one applies
  *    is told by the gradient: an air-contrast step is about twice as steep as a tissue-contrast step at the same
  *    intensity, and the gradient a step has at each intensity follows from the blur, measured on the lumen's own
- *    air-tissue wall.  A voxel between (c + a) / 2 and (c + t) / 2 is contrast when it descends from the body
- *    along steep air-contrast transition voxels, so a wall under fluid is never taken for the fluid's surface;
+ *    air-tissue wall (never taken below half a voxel).  A voxel between (c + a) / 2 and (c + t) / 2 is contrast
+ *    when it descends from the body along steep air-contrast transition voxels, so a wall under fluid is never
+ *    taken for the fluid's surface; a step sharper than the voxels is descended from the region itself;
  * 3. a body is cleansed only when such air-contrast transition voxels bring it next to the lumen (MinimumContact
  *    Voxels): contrast in vessels or bone, behind the wall's tissue, has no air-contrast transition and is left;
- * 4. f_c is the contrast region blurred by the measured blur, v' = v - blur(region (c - a)), and v' is capped at
- *    a + (1 - f_c)(t + 150 - a): what is left of a voxel once its contrast is gone is at most tissue.
+ * 4. f_c is the contrast region blurred by the measured blur, refined by the voxel's own value by the two materials
+ *    it mixes (air and contrast on the band, tissue and contrast elsewhere), v' = v - f_c (c - a), and v' is capped
+ *    at a + (1 - f_c)(t + 150 - a): what is left of a voxel once its contrast is gone is at most tissue.
  * Voxels the contrast region's blur does not reach are left bit for bit.  A thin contrast coat on a polyp that
  * stays below TaggedThreshold after the light smoothing is left (its outer surface stays the polyp's -650 HU
  * surface); a thicker coat is cleansed and the polyp's own tissue surface becomes the wall.

@@ -498,8 +498,10 @@ CleanseTaggedMaterial(const ImageType *                     image,
     return std::sqrt(plane * plane * (1.0 - u2) + slice * slice * u2);
   };
   const double presmoothing2 = p.PresmoothingSigma * p.PresmoothingSigma;
-  result.MeasuredBlurSigma = std::sqrt(std::max(0.09, plane * plane - presmoothing2)); // the scanner's own
-  result.MeasuredSliceBlurSigma = std::sqrt(std::max(0.09, slice * slice - presmoothing2));
+  const double planeFloor = std::max(0.3, 0.5 * std::min(sp[0], sp[1])), sliceFloor = std::max(0.3, 0.5 * sp[2]);
+  result.MeasuredBlurSigma =
+    std::sqrt(std::max(planeFloor * planeFloor, plane * plane - presmoothing2)); // the scanner's own
+  result.MeasuredSliceBlurSigma = std::sqrt(std::max(sliceFloor * sliceFloor, slice * slice - presmoothing2));
   result.BlurSigma = p.BlurSigma > 0.0 ? p.BlurSigma : result.MeasuredBlurSigma;
   result.SliceBlurSigma = p.BlurSigma > 0.0 ? p.BlurSigma : result.MeasuredSliceBlurSigma;
   report(0.3);
@@ -785,56 +787,90 @@ CleanseTaggedMaterial(const ImageType *                     image,
     }
   }
   const double down = 3.0 * total, up = 2.0 * total;
-  while (!queue.empty())
-  {
-    const size_t v = queue.front().first;
-    const Mode   mode = queue.front().second;
-    queue.pop_front();
-    long c3[3];
-    boxIndex(v, c3[0], c3[1], c3[2]);
-    const std::uint32_t id = label[v];
-    const double        c = levelAt(v, id);
-    for (unsigned int d = 0; d < 3; ++d)
+  auto         grow = [&]() {
+    while (!queue.empty())
     {
-      for (const long s : { -1L, 1L })
+      const size_t v = queue.front().first;
+      const Mode   mode = queue.front().second;
+      queue.pop_front();
+      long c3[3];
+      boxIndex(v, c3[0], c3[1], c3[2]);
+      const std::uint32_t id = label[v];
+      const double        c = levelAt(v, id);
+      for (unsigned int d = 0; d < 3; ++d)
       {
-        if (c3[d] + s < 0 || c3[d] + s >= B[d])
+        for (const long s : { -1L, 1L })
         {
-          continue;
-        }
-        const size_t n = static_cast<size_t>(static_cast<long>(v) + s * stride[d]);
-        long         ni, nj, nk;
-        boxIndex(n, ni, nj, nk);
-        if (!interior(ni, nj, nk) || inLumen(ni, nj, nk) || S[n] >= p.DenseCeiling || (label[n] != 0 && label[n] != id))
-        {
-          continue;
-        }
-        const double along = static_cast<double>(travelled[v]) + sp[d];
-        if (mode == Flood)
-        {
-          if (!(flags[n] & Region) && S[n] >= 0.5 * (c + t))
+          if (c3[d] + s < 0 || c3[d] + s >= B[d])
           {
-            flags[n] |= Region;
-            label[n] = id;
-            queue.emplace_back(n, Flood);
+            continue;
           }
-        }
-        else if (!(flags[n] & Band))
-        {
-          const bool ok = mode == Down ? along <= down && S[n] <= S[v] + 20.0f && S[n] >= a + 0.03 * (c - a) &&
-                                           onAirContrast(n, S[n], c, true)
-                                       : along <= up && S[n] >= S[v] - 20.0f && S[n] >= 0.5 * (c + t);
-          if (ok)
+          const size_t n = static_cast<size_t>(static_cast<long>(v) + s * stride[d]);
+          long         ni, nj, nk;
+          boxIndex(n, ni, nj, nk);
+          if (!interior(ni, nj, nk) || inLumen(ni, nj, nk) || S[n] >= p.DenseCeiling ||
+              (label[n] != 0 && label[n] != id))
           {
-            flags[n] |= Band | (S[n] >= 0.5 * (c + a) ? Region : 0);
-            label[n] = id;
-            travelled[n] = static_cast<float>(along);
-            queue.emplace_back(n, mode);
+            continue;
+          }
+          const double along = static_cast<double>(travelled[v]) + sp[d];
+          if (mode == Flood)
+          {
+            if (!(flags[n] & Region) && S[n] >= 0.5 * (c + t))
+            {
+              flags[n] |= Region;
+              label[n] = id;
+              queue.emplace_back(n, Flood);
+            }
+          }
+          else if (!(flags[n] & Band))
+          {
+            const bool ok = mode == Down ? along <= down && S[n] <= S[v] + 20.0f && S[n] >= a + 0.03 * (c - a) &&
+                                             onAirContrast(n, S[n], c, true)
+                                                 : along <= up && S[n] >= S[v] - 20.0f && S[n] >= 0.5 * (c + t);
+            if (ok)
+            {
+              flags[n] |= Band | (S[n] >= 0.5 * (c + a) ? Region : 0);
+              label[n] = id;
+              travelled[n] = static_cast<float>(along);
+              queue.emplace_back(n, mode);
+            }
           }
         }
       }
     }
+  };
+  grow();
+  // A transition sharper than the voxels (a scanner blur under half a voxel) has no voxel between the tissue's value
+  // and the contrast's where the two steps can be told apart, so no transition voxel: there the air side is reached
+  // from the region itself, down from each region voxel with a neighbour below the tissue's value (the same steep
+  // descent is asked of every voxel on the way; a tissue-contrast boundary does not descend below the tissue).
+  for (size_t o = 0; o < count; ++o)
+  {
+    if (!(flags[o] & Region) || (flags[o] & Band))
+    {
+      continue;
+    }
+    long c3[3];
+    boxIndex(o, c3[0], c3[1], c3[2]);
+    bool airSide = false;
+    for (unsigned int d = 0; d < 3 && !airSide; ++d)
+    {
+      for (const long s : { -1L, 1L })
+      {
+        if (c3[d] + s >= 0 && c3[d] + s < B[d])
+        {
+          const size_t n = static_cast<size_t>(static_cast<long>(o) + s * stride[d]);
+          airSide = airSide || (!(flags[n] & (Region | Band)) && S[n] < t);
+        }
+      }
+    }
+    if (airSide)
+    {
+      queue.emplace_back(o, Down);
+    }
   }
+  grow();
   travelled = {};
   report(0.6);
 
@@ -1002,7 +1038,7 @@ CleanseTaggedMaterial(const ImageType *                     image,
             if (bi >= 0 && bj >= 0 && bk >= 0 && bi < B[0] && bj < B[1] && bk < B[2])
             {
               const size_t b = static_cast<size_t>((bk * B[1] + bj) * B[0] + bi);
-              const double sv = (flags[b] & Band) ? static_cast<double>(S[b]) : static_cast<double>(in[o]);
+              const double sv = static_cast<double>(in[o]);
               fc = (flags[b] & Band) ? (sv - a) / (c - a) : std::min((sv - t) / (c - t), 2.0 * blurred);
               if (nearBand[b] && !(flags[b] & Band))
               {

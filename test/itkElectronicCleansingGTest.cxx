@@ -26,6 +26,7 @@
 
 #include "gtest/gtest.h"
 #include "itkCommand.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkMultiThreaderBase.h"
 
 #include <algorithm>
@@ -445,6 +446,54 @@ TEST(ElectronicCleansing, LevelAloneGivesNoCandidateAndTaggedStoolIsCleansed)
   // Where the ball was the cleansed field is air.
   const Field f(result.Image);
   EXPECT_LT(f.Evaluator.Value({ { 0.0, -9.5, 8.0 } }), -800.0);
+}
+
+// A scanner sharper than its voxels (blur 0.25 mm on 0.7 mm voxels), the level at seven heights across a voxel row:
+// the level's step has no voxel between tissue and contrast values, where the two kinds of step could be told apart,
+// yet the voxels it cuts through are cleansed: no voxel within 1.5 mm of the level, 2 mm or more from the wall, stays
+// above -650 HU (before the band was also grown down from the region, 812 voxels at up to -193 HU stayed at one
+// height: a membrane across the lumen, and a ledge where it met the wall).  At one height of the seven the pool is
+// not recognised at all (no transition voxel brings it to the lumen; README, known limits).
+TEST(ElectronicCleansing, SharpLevelLeavesNoLine)
+{
+  int notCleansed = 0;
+  for (const double level : { 5.0, 5.1, 5.2, 5.3, 5.4, 5.5, 5.6 }) // wherever the level cuts a voxel row
+  {
+    TaggedScene wet;
+    wet.Tube = SmallTube();
+    wet.Tube.EdgeWidth = 0.25;
+    wet.Level = level;
+    wet.ContrastHU = 700.0;
+    const auto image = wet.Render(SceneGrid(), 17);
+    const auto lumen = Lumen(image);
+    const auto result = loc::CleanseTaggedMaterial(image, lumen);
+    if (!result.AnyCleansed())
+    {
+      std::cout << "level " << level << " mm: not cleansed" << std::endl;
+      ++notCleansed;
+      continue;
+    }
+    std::size_t checked = 0, left = 0;
+    double      worst = -1000.0;
+    const auto  region = image->GetLargestPossibleRegion();
+    for (itk::ImageRegionConstIteratorWithIndex<ImageType> it(result.Image, region); !it.IsAtEnd(); ++it)
+    {
+      ImageType::PointType q;
+      image->TransformIndexToPhysicalPoint(it.GetIndex(), q);
+      const double r = std::hypot(q[0] - wet.Tube.TubeAxis[0], q[1] - wet.Tube.TubeAxis[1]);
+      if (r < wet.Tube.TubeRadius - 2.0 && std::abs(q[1] - wet.Level) < 1.5 && std::abs(q[2]) < 15.0)
+      {
+        ++checked;
+        left += it.Get() > -650.0f ? 1 : 0;
+        worst = std::max(worst, static_cast<double>(it.Get()));
+      }
+    }
+    std::cout << "level " << level << " mm: " << checked << " voxels about it, " << left << " above -650 HU (highest "
+              << worst << " HU)" << std::endl;
+    EXPECT_GT(checked, 1000u);
+    EXPECT_EQ(left, 0u);
+  }
+  EXPECT_LE(notCleansed, 1);
 }
 
 // A contrast coat over a polyp in air, in a scan with a pool of the same contrast: the coat is too thin for its air
