@@ -1027,19 +1027,19 @@ CleanseTaggedMaterial(const ImageType *                     image,
             const size_t o = full(i + blurBox.Begin[0], j + blurBox.Begin[1], k + blurBox.Begin[2]);
             // the local tagging level (above the air's)
             const double c = std::max(a + 1.0, a + static_cast<double>(rb[q]) / std::max(blurred, 1e-4));
-            // The contrast fraction from the voxel's value, by the two materials it mixes: air and contrast on the
-            // air-contrast transition (the lightly smoothed value), tissue and contrast elsewhere (the voxel's own:
-            // a smoothed one is spread wider than the contrast itself and would take tissue away under the
-            // boundary; never more than twice the blurred region's, so that bright tissue away from the contrast is
-            // left alone).
+            // The contrast fraction from the voxel's own value (not the lightly smoothed one, which is spread wider
+            // than the contrast itself: it would take tissue away under a tissue-contrast boundary and leave a line
+            // along a sharp level), by the two materials it mixes: air and contrast on the air-contrast transition,
+            // tissue and contrast elsewhere (never more than twice the blurred region's, so that bright tissue away
+            // from the contrast is left alone).
             double     fc = blurred;
             const long bi = i + blurBox.Begin[0] - box.Begin[0], bj = j + blurBox.Begin[1] - box.Begin[1],
                        bk = k + blurBox.Begin[2] - box.Begin[2];
             if (bi >= 0 && bj >= 0 && bk >= 0 && bi < B[0] && bj < B[1] && bk < B[2])
             {
               const size_t b = static_cast<size_t>((bk * B[1] + bj) * B[0] + bi);
-              const double sv = static_cast<double>(in[o]);
-              fc = (flags[b] & Band) ? (sv - a) / (c - a) : std::min((sv - t) / (c - t), 2.0 * blurred);
+              const double value = static_cast<double>(in[o]);
+              fc = (flags[b] & Band) ? (value - a) / (c - a) : std::min((value - t) / (c - t), 2.0 * blurred);
               if (nearBand[b] && !(flags[b] & Band))
               {
                 fc = std::max(fc, blurred);
