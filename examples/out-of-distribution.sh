@@ -10,6 +10,9 @@
 # The feature set (FEATURES) and the model (boosted trees of depth 5, 200 rounds; MODEL_OPTIONS) were chosen by
 # leave-one-stratum-out cross-validation on the training cohort alone (README, "How well it detects: scans the model
 # never saw").
+# The first four strata of the list (standard, low-dose, thick-slices, thin-slices) get two more training scans and
+# one more test scan than the others (FIRST_EXTRA_TRAIN, FIRST_EXTRA_TEST): with the defaults this is the cohort the
+# shipped model was trained and tested on (92 and 60 scans).
 # usage: out-of-distribution.sh POLYP_CAD WORKDIR [TRAIN_PER_STRATUM [TEST_PER_STRATUM]]
 set -euo pipefail
 cad=${1:?usage: out-of-distribution.sh POLYP_CAD WORKDIR [TRAIN_PER_STRATUM [TEST_PER_STRATUM]]}
@@ -19,13 +22,21 @@ test_n=${4:-4}
 features=${FEATURES:-winding_angle,mean_radius_mm,hyperbolic_percentage,closed,extent_mm,mean_cv,interior_contrast_hu,interior_texture,protrusion_mm,mean_si,line_mean_k1,line_mean_k2,ring_fold_mm,interior_air_fraction,selected_loops,loop_gap_mm,selected_streamlines,streamlines,volume_mm3}
 mkdir -p "$work"
 i=0
+extra_train=${FIRST_EXTRA_TRAIN:-2}
+extra_test=${FIRST_EXTRA_TEST:-1}
 for s in $("$cad" phantom --list-strata | awk '$1 != "any" { print $1 }'); do
-  for ((k = 0; k < train_n; ++k)); do
+  n_train=$train_n
+  n_test=$test_n
+  if ((i < 4)); then
+    n_train=$((train_n + extra_train))
+    n_test=$((test_n + extra_test))
+  fi
+  for ((k = 0; k < n_train; ++k)); do
     d=$work/train/$s-$((10000 + 100 * i + k))
     [ -f "$d/truth.json" ] || "$cad" phantom --randomize --stratum "$s" --seed $((10000 + 100 * i + k)) \
       --format nrrd --out "$d" > /dev/null
   done
-  for ((k = 0; k < test_n; ++k)); do
+  for ((k = 0; k < n_test; ++k)); do
     d=$work/test/$s-$((20000 + 100 * i + k))
     [ -f "$d/truth.json" ] || "$cad" phantom --randomize --stratum "$s" --seed $((20000 + 100 * i + k)) \
       --format dicom --out "$d" > /dev/null
