@@ -406,9 +406,7 @@ TEST(ElectronicCleansing, FeaturesOfAPolypUnderFluidUseTheScannersNoise)
   std::cout << "noise: under fluid " << submerged.NoiseHU << " HU (the lumen's " << scanNoise << "), in air "
             << inAir.NoiseHU << " HU; texture " << submerged.InteriorTexture << " and " << inAir.InteriorTexture
             << "; interior " << submerged.InteriorMeanHU << " +- " << submerged.InteriorStdHU << " and "
-            << inAir.InteriorMeanHU << " +- " << inAir.InteriorStdHU << "; protrusion " << submerged.ProtrusionMM
-            << " and " << inAir.ProtrusionMM << " extent " << submerged.ExtentMM << " " << inAir.ExtentMM
-            << " contrast " << submerged.InteriorContrastHU << " " << inAir.InteriorContrastHU << std::endl;
+            << inAir.InteriorMeanHU << " +- " << inAir.InteriorStdHU << std::endl;
   EXPECT_NEAR(scanNoise, wet.Tube.Noise, 0.15 * wet.Tube.Noise);
   EXPECT_EQ(submerged.NoiseHU, scanNoise);
   EXPECT_NEAR(inAir.NoiseHU, wet.Tube.Noise, 0.25 * wet.Tube.Noise); // 63 samples in front of it
