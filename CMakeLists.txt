@@ -2,7 +2,9 @@ cmake_minimum_required(VERSION 3.16.3)
 # C is enabled as well as C++: ITK's exported configuration probes C compilers.
 project(LinesOfCurvature VERSION 0.1.0 LANGUAGES C CXX)
 
-set(LinesOfCurvature_LIBRARIES LinesOfCurvature)
+# The module's two libraries (src/CMakeLists.txt) and the folders of its two areas' headers.
+set(LinesOfCurvature_LIBRARIES LinesOfCurvature LinesOfCurvatureCAD)
+set(LinesOfCurvature_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include/Core ${CMAKE_CURRENT_SOURCE_DIR}/include/CAD)
 
 if(NOT ITK_SOURCE_DIR)
   find_package(ITK 5.2 REQUIRED)

@@ -6,23 +6,29 @@
 get_filename_component(MY_CURRENT_DIR "${CMAKE_CURRENT_LIST_FILE}" PATH)
 file(READ "${MY_CURRENT_DIR}/README.md" DOCUMENTATION)
 
+#
+# The module builds two libraries (src/CMakeLists.txt): LinesOfCurvature, the curvature library, and
+# LinesOfCurvatureCAD, the CT-colonography CAD built on it.  DEPENDS are the curvature library's public
+# dependencies, and all that a program using only it links.  PRIVATE_DEPENDS and COMPILE_DEPENDS are the
+# CAD library's (ITKEigen3 is header-only and used by both): DICOM input and output, compression, and the
+# segmentation filters.  No header of either library includes a header of a PRIVATE_DEPENDS module.
 itk_module(LinesOfCurvature
   ENABLE_SHARED
   DEPENDS
     ITKCommon
     ITKImageFeature
+    ITKImageGradient
     ITKImageFilterBase
     ITKSmoothing
     ITKMesh
-    ITKIOImageBase
-    ITKIOGDCM
   PRIVATE_DEPENDS
     ITKEigen3
+    ITKIOImageBase
+    ITKIOGDCM
     ITKGDCM
     ITKDCMTK
     ITKZLIB
   COMPILE_DEPENDS
-    ITKImageGradient
     ITKImageIntensity
     ITKThresholding
     ITKLabelMap

@@ -9,7 +9,7 @@ add_library(PolypCadCli STATIC
   polyp-cad/OutputOptions.cxx
   )
 target_include_directories(PolypCadCli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/polyp-cad)
-target_link_libraries(PolypCadCli PUBLIC LinesOfCurvature)
+target_link_libraries(PolypCadCli PUBLIC LinesOfCurvatureCAD)
 # The version recorded in the manifest of every result folder.
 target_compile_definitions(PolypCadCli PRIVATE POLYP_CAD_VERSION="${LinesOfCurvature_VERSION}")
 
@@ -31,7 +31,7 @@ add_executable(polyp-cad
   polyp-cad/CommandRender.cxx
   polyp-cad/CommandSrRead.cxx
   )
-target_link_libraries(polyp-cad PRIVATE PolypCadCli LinesOfCurvature)
+target_link_libraries(polyp-cad PRIVATE PolypCadCli LinesOfCurvatureCAD)
 # The version written into the structured reports of detect --sr (Software Versions, Algorithm Version).
 target_compile_definitions(polyp-cad PRIVATE POLYP_CAD_VERSION="${LinesOfCurvature_VERSION}")
 target_link_libraries(polyp-cad PRIVATE PolypCadMesh)
@@ -46,7 +46,7 @@ add_library(PolypCadRender STATIC
   polyp-cad/RenderDisplay.cxx
   polyp-cad/RenderReport.cxx
   )
-target_link_libraries(PolypCadRender PUBLIC PolypCadCli LinesOfCurvature PRIVATE ${VTK_LIBRARIES} X11::X11)
+target_link_libraries(PolypCadRender PUBLIC PolypCadCli LinesOfCurvatureCAD PRIVATE ${VTK_LIBRARIES} X11::X11)
 vtk_module_autoinit(TARGETS PolypCadRender MODULES ${VTK_LIBRARIES})
 target_link_libraries(polyp-cad PRIVATE PolypCadRender)
 install(TARGETS polyp-cad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -29,14 +29,14 @@ message(STATUS "linesofcurvature Python package: on (${Python_EXECUTABLE}, pybin
 
 set(LOC_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/linesofcurvature)
 pybind11_add_module(_linesofcurvature MODULE NO_EXTRAS linesofcurvature_module.cxx)
-target_link_libraries(_linesofcurvature PRIVATE LinesOfCurvature)
+target_link_libraries(_linesofcurvature PRIVATE LinesOfCurvatureCAD)
 set_target_properties(_linesofcurvature PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${LOC_PYTHON_PACKAGE_DIR})
 # The pure-Python part is copied beside the compiled module, so the build tree's python/ folder is importable.
 configure_file(linesofcurvature/__init__.py ${LOC_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
 
 set(LinesOfCurvature_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages"
   CACHE STRING "Where the linesofcurvature package is installed, relative to the prefix")
-# Relative RPATH: the installed module finds the installed libLinesOfCurvature whatever the prefix.
+# Relative RPATH: the installed module finds the installed libraries of the module whatever the prefix.
 file(RELATIVE_PATH _loc_rpath /prefix/${LinesOfCurvature_PYTHON_INSTALL_DIR}/linesofcurvature /prefix/${CMAKE_INSTALL_LIBDIR})
 set_target_properties(_linesofcurvature PROPERTIES INSTALL_RPATH "$ORIGIN/${_loc_rpath}")
 install(TARGETS _linesofcurvature LIBRARY DESTINATION ${LinesOfCurvature_PYTHON_INSTALL_DIR}/linesofcurvature)

@@ -20,7 +20,7 @@
 #include "itkImageFileWriter.h"
 #include "itkIsoSurfaceEvaluator.h"
 #include "itkIsolatedProcess.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkAtomicOutputFolder.h"
 #include "itkMemoryBudget.h"
 #include "itkOutputFolderPolicy.h"
 #include "itkPolypStudy.h"

@@ -10,7 +10,7 @@
  *
  *=========================================================================*/
 // The JSON reader/writer, the logistic scoring model and the study's annotation files.
-#include "itkLinesOfCurvatureIO.h"
+#include "itkCsvTable.h"
 #include "itkLinesOfCurvatureJson.h"
 #include "itkLogisticModel.h"
 #include "itkPolypCadPipeline.h"

@@ -18,7 +18,7 @@
 // turned as a rigid body about the origin: 25 degrees about z after 20 degrees about x.
 #include "itkColonPhantomImageSource.h"
 #include "itkDicomSeriesWriter.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkAtomicFileWriter.h"
 #include "itkLinesOfCurvatureJson.h"
 
 #include <cmath>

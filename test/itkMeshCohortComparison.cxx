@@ -15,7 +15,7 @@
 // nothing.
 //   itkMeshCohortComparison PATCHES1.csv [PATCHES2.csv ...]
 #include "itkCohortStatistics.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkCsvTable.h"
 
 #include <cstdio>
 #include <iostream>

@@ -14,7 +14,8 @@
 #include "Commands.h"
 #include "MeshBridge.h"
 #include "itkCurvatureStreamlineSource.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkCsvTable.h"
+#include "itkAtomicFileWriter.h"
 #include "itkPolypCandidateFeatureCalculator.h"
 #include "itkPolypStudy.h"
 

@@ -12,7 +12,8 @@
 // polyp-cad curvature: the §4.2.1 geometry of the iso-surface at given physical points.
 #include "Commands.h"
 #include "itkIsoSurfaceEvaluator.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkCsvTable.h"
+#include "itkAtomicFileWriter.h"
 #include "itkVolumeGeometryFromImage.h"
 
 #include <algorithm>

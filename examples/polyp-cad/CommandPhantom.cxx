@@ -14,7 +14,7 @@
 #include "itkColonPhantomImageSource.h"
 #include "itkDicomSeriesWriter.h"
 #include "itkImageFileWriter.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkAtomicOutputFolder.h"
 #include "itksys/SystemTools.hxx"
 
 #include <chrono>

@@ -13,6 +13,7 @@
 #include "Commands.h"
 #include "DetectSupport.h"
 #include "RenderReport.h"
+#include "itkCsvTable.h"
 #include "itkLinesOfCurvatureJson.h"
 #include "itkLogisticModel.h"
 #include "itkPolypStudy.h"

@@ -15,7 +15,7 @@
 // What `detect` and `study` share: the CAD options, one run on a volume, and the detect output folder.
 #include "CommandLine.h"
 #include "itkCTVolumeReader.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkAtomicOutputFolder.h"
 #include "itkPolypCadPipeline.h"
 
 #include <array>

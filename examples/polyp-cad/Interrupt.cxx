@@ -10,7 +10,7 @@
  *
  *=========================================================================*/
 #include "Interrupt.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkAtomicFileWriter.h"
 
 #include <csignal>
 #include <cstdio>

@@ -12,7 +12,8 @@
 // The output policy on the command line (itkOutputFolderPolicy.h): --force, the checks every command makes
 // on its outputs before it runs, and the manifest record of a result folder.
 #include "Commands.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkAtomicFileWriter.h"
+#include "itkOutputFolderPolicy.h"
 #include "itkMetaDataObject.h"
 #include "itkOutputFolderPolicy.h"
 

@@ -13,7 +13,7 @@
 #include "CommandLine.h"
 #include "itkGaussianDerivativeField.h"
 #include "itkIsoSurfaceEvaluator.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkAtomicFileWriter.h"
 #include "itkVolumeGeometryFromImage.h"
 
 #include <vtkActor.h>

@@ -12,6 +12,7 @@
 #include "RenderReport.h"
 #include "RenderPatch.h"
 #include "itkCohortStatistics.h"
+#include "itkCsvTable.h"
 
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>

@@ -16,7 +16,7 @@
 // scatter, FROC, per-feature ROC) and the index.html report that ties them together.
 #include "CommandLine.h"
 #include "itkCTVolumeReader.h"
-#include "itkLinesOfCurvatureIO.h"
+#include "itkAtomicOutputFolder.h"
 #include "itkPolypCadPipeline.h"
 #include "itkPolypStudy.h"
 

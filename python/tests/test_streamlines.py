@@ -16,7 +16,7 @@ import linesofcurvature as loc  # noqa: E402
 
 
 def csv_of(lines):
-    """The CSV polyp-cad streamlines --csv writes (src/itkStreamlineWriters.cxx), made from the Python arrays."""
+    """The CSV polyp-cad streamlines --csv writes (src/Core/itkStreamlineWriters.cxx), made from the Python arrays."""
     rows = ["line,family,closed,x,y,z,nx,ny,nz,k1,k2\n"]
     for s, line in enumerate(lines):
         for p, n, k1, k2 in zip(line["points"], line["normals"], line["k1"], line["k2"]):

@@ -9,7 +9,8 @@ import re
 import unittest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-INCLUDE = os.path.join(ROOT, "include")
+# The headers of the module's two areas: the curvature library and the CT-colonography CAD.
+INCLUDES = [os.path.join(ROOT, "include", area) for area in ("Core", "CAD")]
 WRAPPING = os.path.join(ROOT, "wrapping")
 
 # Methods the wrapping tests may call that come from ITK's own base classes (ProcessObject, ImageSource,
@@ -17,8 +18,16 @@ WRAPPING = os.path.join(ROOT, "wrapping")
 ITK_BASE_METHODS = {"New", "Update", "SetInput", "GetOutput", "SetOrigin", "SetSpacing", "SetDirection"}
 
 
+def header_path(name):
+    """Where the header `name` is among the areas' include folders (the first folder's name if nowhere)."""
+    for folder in INCLUDES:
+        if os.path.exists(os.path.join(folder, name)):
+            return os.path.join(folder, name)
+    return os.path.join(INCLUDES[0], name)
+
+
 def header_text(name):
-    with open(os.path.join(INCLUDE, name)) as f:
+    with open(header_path(name)) as f:
         return f.read()
 
 
@@ -57,7 +66,7 @@ def top_level_arguments(text):
 
 def declared_methods():
     names = set(ITK_BASE_METHODS)
-    for path in glob.glob(os.path.join(INCLUDE, "*.h")):
+    for path in [p for folder in INCLUDES for p in glob.glob(os.path.join(folder, "*.h"))]:
         text = header_text(os.path.basename(path))
         for macro, name in re.findall(r"itk(Set\w*|Get\w*|Boolean)Macro\(\s*(\w+)", text):
             if macro == "Boolean":
@@ -93,7 +102,7 @@ class WrappingFiles(unittest.TestCase):
                 headers = includes + (["itk%s.h" % name] if auto_include else [])
                 found = None
                 for h in headers:
-                    self.assertTrue(os.path.exists(os.path.join(INCLUDE, h)), "%s: %s includes missing %s" % (wrap, name, h))
+                    self.assertTrue(os.path.exists(header_path(h)), "%s: %s includes missing %s" % (wrap, name, h))
                     found = found or class_declaration(header_text(h), name)
                 self.assertIsNotNone(found, "%s: class %s is not declared in %s" % (os.path.basename(wrap), name, headers))
                 is_template, params, required = found

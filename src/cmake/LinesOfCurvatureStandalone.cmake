@@ -1,8 +1,9 @@
 # Builds the LinesOfCurvature module against an installed ITK that has no
 # ITKModuleExternal.cmake (Debian's ITK 5.2).  itk-module.cmake stays the single list of
 # dependencies: it is read here by a local itk_module() that records its arguments.  The
-# few macros the module's own CMake files call (itk_module_add_library,
-# CreateGoogleTestDriver, itk_add_test) are defined with the meaning ITK gives them.
+# few macros the module's own CMake files call (CreateGoogleTestDriver, itk_add_test) are
+# defined with the meaning ITK gives them, and loc_add_module_library makes each of the
+# module's two libraries (src/CMakeLists.txt).
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -27,6 +28,10 @@ list(REMOVE_ITEM _loc_itk_test_modules ITKGoogleTest)
 set(LinesOfCurvature_ITK_MODULES
   ${LinesOfCurvature_DEPENDS} ${LinesOfCurvature_PRIVATE_DEPENDS} ${LinesOfCurvature_COMPILE_DEPENDS})
 find_package(ITK 5.2 REQUIRED COMPONENTS ${LinesOfCurvature_ITK_MODULES} ${_loc_itk_test_modules})
+# The curvature library links its DEPENDS (and ITK's header-only Eigen) and nothing else; itk_module_config
+# (ITK's ITKModuleAPI.cmake) gives their libraries and include folders with their own dependencies.
+set(LinesOfCurvature_CORE_ITK_MODULES ${LinesOfCurvature_DEPENDS} ITKEigen3)
+itk_module_config(_loc_core ${LinesOfCurvature_CORE_ITK_MODULES})
 include(${ITK_USE_FILE})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -50,22 +55,32 @@ add_compile_options(-Wall -Wextra)
 set(LinesOfCurvature_INSTALL_INCLUDE_DIR ${CMAKE_INSTALL_INCLUDEDIR}/LinesOfCurvature)
 set(LinesOfCurvature_INSTALL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/LinesOfCurvature)
 
-# itk_module_add_library(<module> <sources...>): the module's library, as ITK defines it.
-macro(itk_module_add_library _name)
+# loc_add_module_library(<name> <sources...>): a library of the module, with the export header
+# <name>Export.h (its <name>_EXPORT macro, as ITK's module machinery writes it), the include folders of the
+# areas it uses, installation and export.  The curvature library (LinesOfCurvature) sees include/Core and
+# links the ITK modules of its DEPENDS; the CAD library also sees include/CAD and links every module found.
+macro(loc_add_module_library _name)
   add_library(${_name} ${ARGN})
-  # ${_name}Export.h with the ${_name}_EXPORT macro, as ITK's module machinery writes it.
   include(GenerateExportHeader)
   generate_export_header(${_name} EXPORT_FILE_NAME ${PROJECT_BINARY_DIR}/include/${_name}Export.h
     EXPORT_MACRO_NAME ${_name}_EXPORT)
   install(FILES ${PROJECT_BINARY_DIR}/include/${_name}Export.h DESTINATION ${LinesOfCurvature_INSTALL_INCLUDE_DIR})
   target_include_directories(${_name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include/Core>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${LinesOfCurvature_INSTALL_INCLUDE_DIR}>)
-  target_include_directories(${_name} SYSTEM PUBLIC ${ITK_INCLUDE_DIRS})
-  target_link_libraries(${_name} PUBLIC ${ITK_LIBRARIES})
+  if("${_name}" STREQUAL "LinesOfCurvature")
+    target_include_directories(${_name} SYSTEM PUBLIC ${_loc_core_INCLUDE_DIRS})
+    target_link_libraries(${_name} PUBLIC ${_loc_core_LIBRARIES})
+    set(_loc_export LinesOfCurvatureTargets)
+  else()
+    target_include_directories(${_name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include/CAD>)
+    target_include_directories(${_name} SYSTEM PUBLIC ${ITK_INCLUDE_DIRS})
+    target_link_libraries(${_name} PUBLIC ${ITK_LIBRARIES})
+    set(_loc_export LinesOfCurvatureCADTargets)
+  endif()
   set_target_properties(${_name} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
-  install(TARGETS ${_name} EXPORT LinesOfCurvatureTargets
+  install(TARGETS ${_name} EXPORT ${_loc_export}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -90,13 +105,17 @@ function(itk_add_test)
   add_test(${ARGN})
 endfunction()
 
-set(LinesOfCurvature-Test_LIBRARIES LinesOfCurvature)
+set(LinesOfCurvature-Test_LIBRARIES LinesOfCurvature LinesOfCurvatureCAD)
 
 add_subdirectory(src)
-install(DIRECTORY include/ DESTINATION ${LinesOfCurvature_INSTALL_INCLUDE_DIR}
+# Both areas' headers are installed side by side into one folder, as ITK installs a module's headers.
+install(DIRECTORY include/Core/ include/CAD/ DESTINATION ${LinesOfCurvature_INSTALL_INCLUDE_DIR}
   FILES_MATCHING PATTERN "*.h" PATTERN "*.hxx")
 
+# One export file per library: find_package(LinesOfCurvature COMPONENTS Core) loads only the first.
 install(EXPORT LinesOfCurvatureTargets NAMESPACE LinesOfCurvature::
+  DESTINATION ${LinesOfCurvature_INSTALL_CMAKE_DIR})
+install(EXPORT LinesOfCurvatureCADTargets NAMESPACE LinesOfCurvature::
   DESTINATION ${LinesOfCurvature_INSTALL_CMAKE_DIR})
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/LinesOfCurvatureConfig.cmake.in
   ${PROJECT_BINARY_DIR}/LinesOfCurvatureConfig.cmake

@@ -1,6 +1,8 @@
-// Uses the installed module: the curvature filter on a sphere, and the §4.2.1 math directly.
-#include "itkPrincipalCurvatureImageFilter.h"
-#include "itkImageRegionIteratorWithIndex.h"
+// Uses the installed package whole (test/consumer-core uses the curvature library alone): the cohort
+// statistics of the CAD library on samples whose answers are known, and the curvature library's shape
+// index and curvedness of a sphere of radius 8 mm, through the CAD target that brings it.
+#include "itkCohortStatistics.h"
+#include "itkSurfaceCurvatureMath.h"
 
 #include <cmath>
 #include <iostream>
@@ -8,22 +10,15 @@
 int
 main()
 {
-  using ImageType = itk::Image<float, 3>;
-  auto image = ImageType::New();
-  image->SetRegions(ImageType::RegionType(ImageType::SizeType{ { 32, 32, 32 } }));
-  image->Allocate();
-  for (itk::ImageRegionIteratorWithIndex<ImageType> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
-  {
-    const auto   i = it.GetIndex();
-    const double r =
-      std::sqrt((i[0] - 15.5) * (i[0] - 15.5) + (i[1] - 15.5) * (i[1] - 15.5) + (i[2] - 15.5) * (i[2] - 15.5));
-    it.Set(static_cast<float>(-1000.0 * 0.5 * std::erfc((8.0 - r) / std::sqrt(2.0))));
-  }
-  auto filter = itk::PrincipalCurvatureImageFilter<ImageType>::New();
-  filter->SetInput(image);
-  filter->SetSigma(1.0);
-  filter->Update();
-  const auto k = filter->GetOutput()->GetPixel({ { 24, 16, 16 } }); // 8.5 mm from the centre
-  std::cout << "k1 " << k[0] << " k2 " << k[1] << " (expected about " << 1.0 / 8.5 << ")" << std::endl;
-  return std::abs(k[0] - 1.0 / 8.5) < 0.01 && std::abs(k[1] - 1.0 / 8.5) < 0.01 ? 0 : 1;
+  // Every positive above every negative: AUC 1; the median of 1..5 is 3, its quartiles 2 and 4.
+  const double auc = itk::LinesOfCurvature::RocAuc({ 2.0, 3.0, 4.0 }, { 1.0, 1.5 });
+  const auto   m = itk::LinesOfCurvature::ComputeMedianIQR({ 5.0, 1.0, 4.0, 2.0, 3.0 });
+  std::cout << "AUC " << auc << " median " << m.Median << " (" << m.Q1 << "-" << m.Q3 << ")" << std::endl;
+  const bool   statisticsOk = auc == 1.0 && m.Median == 3.0 && m.Q1 == 2.0 && m.Q3 == 4.0;
+  const double k = 1.0 / 8.0;
+  const double si = itk::LinesOfCurvature::ShapeIndex(k, k);
+  const double cv = itk::LinesOfCurvature::Curvedness(k, k);
+  std::cout << "sphere: shape index " << si << " curvedness " << cv << " /mm" << std::endl;
+  const bool curvatureOk = si == 1.0 && std::abs(cv - k) < 1e-12;
+  return statisticsOk && curvatureOk ? 0 : 1;
 }

@@ -11,7 +11,7 @@
  *=========================================================================*/
 // libFuzzer harness: the points CSV of polyp-cad curvature (ParsePointsCsv) and the CSV number parser.
 // Bad input must be refused with an itk::ExceptionObject; an accepted file gives finite points only.
-#include "itkLinesOfCurvatureIO.h"
+#include "itkCsvTable.h"
 #include "itkMacro.h"
 
 #include <cmath>

@@ -16,7 +16,6 @@
 // command lines: typical inputs.
 #include "itkColonPhantomModel.h"
 #include "itkDicomSeriesWriter.h"
-#include "itkLinesOfCurvatureIO.h"
 #include "itkPolypCadPipeline.h"
 #include "gdcmFileExplicitFilter.h"
 #include "gdcmReader.h"
