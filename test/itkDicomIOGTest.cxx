@@ -11,10 +11,13 @@
  *=========================================================================*/
 // DICOM in and out: the series writer's round trip, a series written by DCMTK's dump2dcm, and every
 // kind of bad folder (several series, non-CT, missing / duplicate slices, non-uniform spacing, gantry
-// tilt, truncated and non-DICOM files) read with a message and a decision, never a crash.
+// tilt, truncated and non-DICOM files) read with a message and a decision, never a crash; each stage of
+// the series reader on its own (DicomSeriesStages.*), and the reader as a pipeline source (CTVolumeReader).
 #include "itkCTVolumeReader.h"
 #include "itkColonPhantomImageSource.h"
 #include "itkCadStructuredReport.h"
+#include "itkDicomFileCheck.h"
+#include "itkDicomSeriesStages.h"
 #include "itkDicomSeriesWriter.h"
 #include "itkGDCMImageIO.h"
 #include "itkImageFileReader.h"
@@ -733,4 +736,351 @@ TEST(CadStructuredReport, PointsScoresAndReferencesComeBackFromBothReports)
   EXPECT_THROW(CheckCadReportSource(PatternVolume(4), "volume"), itk::ExceptionObject);
   EXPECT_THROW(ReadCadStructuredReport(Files(folder)[0]), itk::ExceptionObject);
   EXPECT_THROW(ReadCadStructuredReport(out + "/absent.dcm"), itk::ExceptionObject);
+}
+
+// ---- The series reader's stages, one test each (itkDicomSeriesStages.h) ----
+
+namespace {
+namespace DS = itk::LinesOfCurvature::DicomSeries;
+
+/** A header of `file` in series `uid`: a 4 x 3 slice at `position` (x\\y\\z text) with identity orientation. */
+DS::DicomFileHeader
+Header(const std::string & file,
+       const std::string & uid,
+       const std::string & modality = "CT",
+       const std::string & position = "0\\0\\0",
+       const std::string & orientation = "1\\0\\0\\0\\1\\0")
+{
+  DS::DicomFileHeader h;
+  h.File = file;
+  h.SeriesInstanceUID = uid;
+  h.Modality = modality;
+  h.ImagePositionPatient = position;
+  h.ImageOrientationPatient = orientation;
+  h.Rows = "3";
+  h.Columns = "4";
+  h.PixelSpacing = "1\\1";
+  h.SOPInstanceUID = file + ".uid";
+  return h;
+}
+
+/** A decoded 4 x 3 slice of constant `value` at `along` mm on the z axis, its position shifted by `u` mm along x. */
+DS::DicomSlice
+Slice(const std::string & name, double along, float value, double u = 0.0)
+{
+  DS::DicomSlice s;
+  s.Name = name;
+  s.Position = { u, 0.0, along };
+  s.Orientation = { 1, 0, 0, 0, 1, 0 };
+  s.Rows = 3;
+  s.Columns = 4;
+  s.Along = along;
+  s.SOPInstanceUID = name + ".uid";
+  s.Pixels = itk::Image<float, 2>::New();
+  s.Pixels->SetRegions(itk::Image<float, 2>::SizeType{ { 4, 3 } });
+  s.Pixels->Allocate();
+  s.Pixels->FillBuffer(value);
+  return s;
+}
+
+DS::DicomSliceStack
+Stack(std::vector<DS::DicomSlice> slices)
+{
+  DS::DicomSliceStack stack;
+  stack.SeriesInstanceUID = "1.2.3";
+  stack.Slices = std::move(slices);
+  stack.Row = { 1, 0, 0 };
+  stack.Column = { 0, 1, 0 };
+  stack.Normal = { 0, 0, 1 };
+  return stack;
+}
+
+bool
+AnyContains(const std::vector<std::string> & notes, const std::string & words)
+{
+  return std::any_of(notes.begin(), notes.end(), [&](const std::string & n) { return Contains(n, words); });
+}
+} // namespace
+
+TEST(DicomSeriesStages, ListFindsFilesAtTheTopOrInSubFolders)
+{
+  const std::string top = Scratch("stage-list");
+  itksys::SystemTools::MakeDirectory(top);
+  std::ofstream(top + "/b.dcm") << "b";
+  std::ofstream(top + "/a.dcm") << "a";
+  std::ofstream(top + "/DICOMDIR") << "index";
+  std::vector<std::string> notes;
+  EXPECT_EQ(DS::ListFiles(top, notes), (std::vector<std::string>{ top + "/a.dcm", top + "/b.dcm" }));
+  EXPECT_TRUE(notes.empty());
+
+  // A CD layout: DICOMDIR beside nested folders; hidden entries inside them are not searched.
+  const std::string cd = Scratch("stage-list-cd");
+  itksys::SystemTools::MakeDirectory(cd + "/DICOM/ST1/SE1");
+  itksys::SystemTools::MakeDirectory(cd + "/DICOM/.hidden");
+  std::ofstream(cd + "/DICOMDIR") << "index";
+  std::ofstream(cd + "/DICOM/ST1/SE1/IM1") << "1";
+  std::ofstream(cd + "/DICOM/ST1/SE1/IM2") << "2";
+  std::ofstream(cd + "/DICOM/.hidden/IM3") << "3";
+  notes.clear();
+  const auto files = DS::ListFiles(cd, notes);
+  EXPECT_EQ(files, (std::vector<std::string>{ cd + "/DICOM/ST1/SE1/IM1", cd + "/DICOM/ST1/SE1/IM2" }));
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_TRUE(Contains(notes[0], "a DICOMDIR and no files at the top")) << notes[0];
+
+  const std::string empty = Scratch("stage-list-empty");
+  itksys::SystemTools::MakeDirectory(empty);
+  EXPECT_THROW(DS::ListFiles(empty, notes), itk::ExceptionObject);
+}
+
+TEST(DicomSeriesStages, ScreenKeepsWhatGdcmMayParseAndScanReadsTheirHeaders)
+{
+  const std::string folder = Scratch("stage-screen");
+  WritePattern(folder, {}, 6);
+  auto files = Files(folder);
+  {
+    std::ifstream in(files[2], std::ios::binary);
+    std::string   bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream out(files[2], std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2)); // its pixel data no longer fits
+  }
+  std::ofstream(folder + "/notes.txt") << "not an image\n";
+  files = Files(folder);
+  const auto screened = DS::ScreenFiles(files);
+  EXPECT_EQ(std::count(screened.begin(), screened.end(), files[2]), 0) << "the truncated file is screened out";
+  EXPECT_EQ(std::count(screened.begin(), screened.end(), folder + "/notes.txt"), 0);
+  EXPECT_EQ(screened.size(), 5u);
+  EXPECT_TRUE(std::is_sorted(screened.begin(), screened.end()));
+
+  std::vector<std::string> notes;
+  const auto               headers = DS::ScanHeaders(folder, files, screened, notes);
+  ASSERT_EQ(headers.size(), 5u);
+  EXPECT_TRUE(AnyContains(notes, "not DICOM (notes.txt)"));
+  EXPECT_TRUE(AnyContains(notes, "damaged DICOM file(s) that cannot be parsed"));
+  for (const auto & h : headers)
+  {
+    ASSERT_TRUE(h.Modality && h.Rows && h.Columns && h.PixelSpacing && h.ImagePositionPatient) << h.File;
+    EXPECT_EQ(TrimDicomValue(*h.Modality), "CT");
+    EXPECT_EQ(std::atoi(h.Rows->c_str()), 16);
+    EXPECT_EQ(std::atoi(h.Columns->c_str()), 20);
+    EXPECT_FALSE(h.NumberOfFrames.has_value() && std::atoi(h.NumberOfFrames->c_str()) > 1);
+  }
+  EXPECT_THROW(DS::ScanHeaders(folder, { folder + "/notes.txt" }, {}, notes), itk::ExceptionObject);
+}
+
+TEST(DicomSeriesStages, PickSeriesTakesTheLargestCTSeriesOrTheNamedOne)
+{
+  std::vector<DS::DicomFileHeader> headers;
+  for (int n = 0; n < 3; ++n)
+  {
+    headers.push_back(Header("a" + std::to_string(n), "1.1"));
+  }
+  for (int n = 0; n < 5; ++n)
+  {
+    headers.push_back(Header("b" + std::to_string(n), "1.2"));
+  }
+  headers.back().SamplesPerPixel = "3"; // a colour file among them
+  for (int n = 0; n < 7; ++n)
+  {
+    headers.push_back(Header("c" + std::to_string(n), "1.3", "MR"));
+  }
+  std::vector<std::string> notes;
+  const auto               largest = DS::PickSeries("f", headers, "", notes);
+  EXPECT_EQ(largest.SeriesInstanceUID, "1.2");
+  EXPECT_EQ(largest.Files.size(), 4u) << "the colour file is dropped";
+  EXPECT_TRUE(AnyContains(notes, "3 series; reading 1.2"));
+  EXPECT_TRUE(AnyContains(notes, "1.3 (MR, 7 file(s)) [not CT]"));
+  EXPECT_TRUE(AnyContains(notes, "other than one sample per pixel (b4)"));
+
+  notes.clear();
+  const auto named = DS::PickSeries("f", headers, "1.3", notes);
+  EXPECT_EQ(named.Files.size(), 7u);
+  EXPECT_TRUE(AnyContains(notes, "is not CT; reading it as asked"));
+  EXPECT_THROW(DS::PickSeries("f", headers, "9.9", notes), itk::ExceptionObject);
+  const std::vector<DS::DicomFileHeader> mrOnly(headers.end() - 7, headers.end());
+  EXPECT_THROW(DS::PickSeries("f", mrOnly, "", notes), itk::ExceptionObject);
+
+  DS::DicomSeriesChoice single{ "1.4", { Header("m", "1.4") } };
+  EXPECT_EQ(DS::MultiFrameCount(single), 0);
+  single.Files[0].NumberOfFrames = "40";
+  EXPECT_EQ(DS::MultiFrameCount(single), 40);
+  single.Files.push_back(Header("n", "1.4"));
+  EXPECT_EQ(DS::MultiFrameCount(single), 0) << "two files are not one multi-frame volume";
+}
+
+TEST(DicomSeriesStages, MajorityGeometryDropsOddSlicesAndSortsAlongTheNormal)
+{
+  DS::DicomSeriesChoice choice;
+  choice.SeriesInstanceUID = "1.2";
+  // Columns along -z: the normal (row x column) is +y, so positions sort by y.
+  const std::string o = "1\\0\\0\\0\\0\\-1";
+  choice.Files = { Header("s2", "1.2", "CT", "0\\2\\0", o),
+                   Header("s0", "1.2", "CT", "0\\0\\0", o),
+                   Header("s1", "1.2", "CT", "0\\1\\0", o),
+                   Header("odd", "1.2", "CT", "0\\3\\0"),
+                   Header("nowhere", "1.2", "CT", "", o) };
+  choice.Files[4].ImagePositionPatient.reset();
+  choice.Files[0].GantryDetectorTilt = "-12.5";
+  std::vector<std::string> notes;
+  const auto               stack = DS::MajorityGeometry("f", choice, notes);
+  ASSERT_EQ(stack.Slices.size(), 3u);
+  for (std::size_t n = 0; n < 3; ++n)
+  {
+    EXPECT_EQ(stack.Slices[n].Name, "s" + std::to_string(n));
+    EXPECT_DOUBLE_EQ(stack.Slices[n].Along, static_cast<double>(n));
+  }
+  EXPECT_EQ(stack.Normal, (std::array<double, 3>{ 0, 1, 0 }));
+  EXPECT_DOUBLE_EQ(stack.GantryTiltTag, -12.5);
+  EXPECT_TRUE(AnyContains(notes, "without a usable position, orientation or size (nowhere)"));
+  EXPECT_TRUE(AnyContains(notes, "size or orientation differs from the series (odd)"));
+
+  auto unspaced = choice;
+  unspaced.Files[1].PixelSpacing = "0\\0.7";
+  EXPECT_THROW(DS::MajorityGeometry("f", unspaced, notes), itk::ExceptionObject);
+  auto skew = choice;
+  for (auto & h : skew.Files)
+  {
+    h.ImageOrientationPatient = "1\\0\\0\\1\\1\\0";
+  }
+  EXPECT_THROW(DS::MajorityGeometry("f", skew, notes), itk::ExceptionObject);
+}
+
+TEST(DicomSeriesStages, DecodeReadsThePixelsAndDropsUnreadableSlices)
+{
+  const std::string        folder = Scratch("stage-decode");
+  const auto               original = WritePattern(folder, {}, 5);
+  const auto               files = Files(folder);
+  std::vector<std::string> notes;
+  const auto               headers = DS::ScanHeaders(folder, files, DS::ScreenFiles(files), notes);
+  auto                     stack = DS::MajorityGeometry(folder, DS::PickSeries(folder, headers, "", notes), notes);
+  ASSERT_EQ(stack.Slices.size(), 5u);
+  std::ofstream(files[3], std::ios::binary | std::ios::trunc) << "gone"; // after its header was read
+  DS::DecodeSlices(folder, stack, notes);
+  ASSERT_EQ(stack.Slices.size(), 4u);
+  EXPECT_TRUE(AnyContains(notes, "pixels cannot be read"));
+  // Slice k of the stack holds the pattern's plane k (k < 3) and k + 1 after the lost one.
+  for (std::size_t k = 0; k < 4; ++k)
+  {
+    const long plane = static_cast<long>(k < 3 ? k : k + 1);
+    double     worst = 0.0;
+    for (long j = 0; j < 16; ++j)
+    {
+      for (long i = 0; i < 20; ++i)
+      {
+        const float v = stack.Slices[k].Pixels->GetPixel({ { i, j } });
+        worst = std::max(worst, std::abs(static_cast<double>(v) - Voxel(original, i, j, plane)));
+      }
+    }
+    EXPECT_LE(worst, 1e-3) << k;
+  }
+}
+
+TEST(DicomSeriesStages, DuplicatesSpacingAndTiltAreMeasuredFromThePositions)
+{
+  auto                     stack = Stack({ Slice("p0", 0.0, 0),
+                                           Slice("p1", 1.0, 1),
+                                           Slice("p1b", 1.0, 9),
+                                           Slice("p2", 2.0, 2),
+                                           Slice("p4", 4.0, 4),
+                                           Slice("p5", 5.0, 5) });
+  std::vector<std::string> notes;
+  DS::DropDuplicateSlices(stack, notes);
+  ASSERT_EQ(stack.Slices.size(), 5u);
+  EXPECT_EQ(stack.Slices[1].Name, "p1") << "the first of two at one position is kept";
+  EXPECT_TRUE(AnyContains(notes, "1 duplicate slice(s) at a position already read (p1b)"));
+
+  notes.clear();
+  const auto grid = DS::MeasureSliceSpacing("f", stack, notes);
+  EXPECT_DOUBLE_EQ(grid.Step, 1.0);
+  EXPECT_EQ(grid.Count, 6u);
+  EXPECT_FALSE(grid.Uniform);
+  EXPECT_TRUE(AnyContains(notes, "1 slice(s) missing"));
+  EXPECT_THROW(DS::MeasureSliceSpacing("f", Stack({ Slice("only", 0.0, 0) }), notes), itk::ExceptionObject);
+
+  notes.clear();
+  const auto straight = DS::MeasureTilt(stack, notes);
+  EXPECT_FALSE(straight.Tilted);
+  EXPECT_TRUE(notes.empty());
+  EXPECT_EQ(straight.U, std::vector<double>(5, 0.0));
+  // Positions drifting 0.5 mm along the rows per mm of height: a tilt of atan(0.5).
+  auto       tilted = Stack({ Slice("t0", 0.0, 0, 0.0), Slice("t1", 1.0, 0, 0.5), Slice("t2", 2.0, 0, 1.0) });
+  const auto tilt = DS::MeasureTilt(tilted, notes);
+  EXPECT_TRUE(tilt.Tilted);
+  EXPECT_EQ(tilt.U, (std::vector<double>{ 0.0, 0.5, 1.0 }));
+  EXPECT_EQ(tilt.V, (std::vector<double>{ 0.0, 0.0, 0.0 }));
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_TRUE(Contains(notes[0], "(26.5651 degrees)")) << notes[0];
+}
+
+TEST(DicomSeriesStages, AssembleInterpolatesBetweenSlicesAndUndoesATilt)
+{
+  // Two slices 2 mm apart, 0 and 100 HU, on a 1 mm grid: the plane between them is their mean.
+  auto stack = Stack({ Slice("a", 10.0, 0.0f), Slice("b", 12.0, 100.0f) });
+  stack.Slices[0].Pixels->GetMetaDataDictionary().Set("0010|0010", itk::MetaDataObject<std::string>::New());
+  DS::DicomSliceSpacing grid;
+  grid.Step = 1.0;
+  grid.Count = 3;
+  DS::DicomSliceTilt none;
+  none.U = none.V = { 0.0, 0.0 };
+  auto volume = DS::AssembleVolume(stack, grid, none);
+  ASSERT_EQ(volume->GetLargestPossibleRegion().GetSize(), (CTImageType::SizeType{ { 4, 3, 3 } }));
+  EXPECT_FLOAT_EQ(Voxel(volume, 2, 1, 0), 0.0f);
+  EXPECT_FLOAT_EQ(Voxel(volume, 2, 1, 1), 50.0f);
+  EXPECT_FLOAT_EQ(Voxel(volume, 2, 1, 2), 100.0f);
+  EXPECT_DOUBLE_EQ(volume->GetOrigin()[2], 10.0);
+  EXPECT_DOUBLE_EQ(volume->GetSpacing()[2], 1.0);
+  EXPECT_TRUE(volume->GetMetaDataDictionary().HasKey("0010|0010"));
+  const auto references = VolumeSliceReferences(volume->GetMetaDataDictionary());
+  ASSERT_EQ(references.size(), 2u);
+  EXPECT_EQ(references[1].SOPInstanceUID, "b.uid");
+
+  // The second slice's field is one pixel further along the rows: its column 1 lands on the grid's column 0 ...
+  auto ramp = Stack({ Slice("r0", 0.0, 0.0f), Slice("r1", 1.0, 0.0f, 1.0) });
+  for (long i = 0; i < 4; ++i)
+  {
+    for (long j = 0; j < 3; ++j)
+    {
+      ramp.Slices[1].Pixels->SetPixel({ { i, j } }, static_cast<float>(10 * i));
+    }
+  }
+  DS::DicomSliceTilt shifted;
+  shifted.Tilted = true;
+  shifted.U = { 0.0, 1.0 };
+  shifted.V = { 0.0, 0.0 };
+  grid.Count = 2;
+  volume = DS::AssembleVolume(ramp, grid, shifted);
+  EXPECT_FLOAT_EQ(Voxel(volume, 0, 1, 1), -1024.0f) << "... and the grid's column 0 of it lies outside the scan";
+  EXPECT_FLOAT_EQ(Voxel(volume, 1, 1, 1), 0.0f);
+  EXPECT_FLOAT_EQ(Voxel(volume, 3, 1, 1), 20.0f);
+}
+
+TEST(DicomSeriesStages, CTVolumeReaderIsTheReaderAsAPipelineSource)
+{
+  const std::string folder = Scratch("stage-source");
+  WritePattern(folder, {}, 6);
+  itksys::SystemTools::RemoveFile(Files(folder)[2]); // a missing slice: one decision to report
+  std::string log;
+  const auto  direct = Read(folder, &log);
+  auto        reader = itk::CTVolumeReader::New();
+  reader->SetFileName(folder);
+  reader->Update();
+  const auto * volume = reader->GetOutput();
+  ASSERT_EQ(volume->GetLargestPossibleRegion(), direct->GetLargestPossibleRegion());
+  EXPECT_EQ(volume->GetOrigin(), direct->GetOrigin());
+  EXPECT_EQ(volume->GetSpacing(), direct->GetSpacing());
+  EXPECT_EQ(volume->GetDirection(), direct->GetDirection());
+  for (long k = 0; k < 6; ++k)
+  {
+    EXPECT_EQ(SliceDifference(volume, k, direct, k), 0.0) << k;
+  }
+  ASSERT_FALSE(reader->GetNotes().empty());
+  EXPECT_TRUE(Contains(log, reader->GetNotes().front())) << log;
+  EXPECT_EQ(VolumeSliceReferences(volume->GetMetaDataDictionary()).size(), 5u);
+  std::ostringstream print;
+  reader->Print(print);
+  EXPECT_TRUE(Contains(print.str(), "FileName: " + folder));
+
+  auto missing = itk::CTVolumeReader::New();
+  EXPECT_THROW(missing->Update(), itk::ExceptionObject);
+  missing->SetFileName(folder + "/absent");
+  EXPECT_THROW(missing->Update(), itk::ExceptionObject);
 }

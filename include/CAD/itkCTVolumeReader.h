@@ -14,6 +14,7 @@
 
 #include "LinesOfCurvatureCADExport.h"
 #include "itkImage.h"
+#include "itkImageSource.h"
 
 #include <ostream>
 #include <string>
@@ -92,6 +93,66 @@ LinesOfCurvatureCAD_EXPORT CTImageType::Pointer
                            ReadCTVolume(const std::string & path, const CTReadOptions & options = {});
 
 } // end namespace LinesOfCurvature
+
+/** \class CTVolumeReader
+ * \brief ReadCTVolume as a pipeline source: a DICOM series folder (read stage by stage, itkDicomSeriesStages.h)
+ * or a volume file ITK reads, as an Image<float, 3> in HU and physical LPS mm.
+ *
+ * The whole volume is read when the output's information is asked for after a change (a DICOM series' geometry
+ * is known only once its slices are sorted, deduplicated and checked for tilt); GenerateData hands it on.  The
+ * decisions taken while reading (one line each, without the path) are kept in GetNotes().  Errors are thrown as
+ * ReadCTVolume throws them: one line naming the path.
+ * \ingroup LinesOfCurvature */
+class LinesOfCurvatureCAD_EXPORT CTVolumeReader : public ImageSource<Image<float, 3>>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(CTVolumeReader);
+
+  using Self = CTVolumeReader;
+  using Superclass = ImageSource<Image<float, 3>>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+  using OutputImageType = Image<float, 3>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(CTVolumeReader, ImageSource);
+
+  /** A DICOM series folder or a volume file. */
+  itkSetStringMacro(FileName);
+  itkGetStringMacro(FileName);
+  /** DICOM folders: the series to read; empty picks the CT series with the most slices. */
+  itkSetStringMacro(SeriesInstanceUID);
+  itkGetStringMacro(SeriesInstanceUID);
+  /** DICOM folders: hold GDCM's codec notes off standard error while reading (CTReadOptions::HoldCodecNotes). */
+  itkSetMacro(HoldCodecNotes, bool);
+  itkGetConstMacro(HoldCodecNotes, bool);
+  itkBooleanMacro(HoldCodecNotes);
+
+  /** The decisions of the last read, one line each. */
+  const std::vector<std::string> &
+  GetNotes() const
+  {
+    return m_Notes;
+  }
+
+protected:
+  CTVolumeReader() = default;
+  ~CTVolumeReader() override = default;
+  void
+  GenerateOutputInformation() override;
+  void
+  GenerateData() override;
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  std::string              m_FileName;
+  std::string              m_SeriesInstanceUID;
+  bool                     m_HoldCodecNotes{ true };
+  std::vector<std::string> m_Notes;
+  OutputImageType::Pointer m_Volume; ///< read by GenerateOutputInformation, handed on by GenerateData
+};
+
 } // end namespace itk
 
 #endif

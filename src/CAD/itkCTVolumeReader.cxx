@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkCTVolumeReader.h"
+#include "itkDicomSeriesStages.h"
 
 #include "itkDicomFileCheck.h"
 #include "itkGDCMImageIO.h"
@@ -35,6 +36,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -191,18 +193,6 @@ ReadFile(const std::string & path)
   return ReadFileHere(path);
 }
 
-/** One slice file of a series, from its header. */
-struct SliceFile
-{
-  std::string              Name;
-  std::array<double, 3>    Position{};
-  std::array<double, 6>    Orientation{};
-  unsigned                 Rows{ 0 }, Columns{ 0 };
-  long                     Instance{ 0 };
-  std::string              SOPClassUID, SOPInstanceUID;
-  double                   Along{ 0 }; // position along the slice normal
-  Image<float, 2>::Pointer Pixels;
-};
 
 bool
 ParseNumbers(const char * text, double * values, unsigned count)
@@ -244,6 +234,50 @@ NameList(const std::vector<std::string> & names)
     list += ", ...";
   }
   return list;
+}
+
+/** The header attributes ScanHeaders reads (DicomFileHeader). */
+std::vector<gdcm::Tag>
+ScannedTags()
+{
+  return { gdcm::Tag(0x0020, 0x000e), gdcm::Tag(0x0008, 0x0060), gdcm::Tag(0x0020, 0x0032), gdcm::Tag(0x0020, 0x0037),
+           gdcm::Tag(0x0028, 0x0010), gdcm::Tag(0x0028, 0x0011), gdcm::Tag(0x0020, 0x0013), gdcm::Tag(0x0018, 0x1120),
+           gdcm::Tag(0x0008, 0x103e), gdcm::Tag(0x0028, 0x0008), gdcm::Tag(0x0028, 0x0002), gdcm::Tag(0x0008, 0x0016),
+           gdcm::Tag(0x0008, 0x0018), gdcm::Tag(0x0028, 0x0030) };
+}
+
+/** The attributes of `file` that `scanner` (with ScannedTags) read. */
+DicomSeries::DicomFileHeader
+HeaderOf(const gdcm::Scanner & scanner, const std::string & file)
+{
+  auto value = [&](std::uint16_t group, std::uint16_t element) -> std::optional<std::string> {
+    const char * text = scanner.GetValue(file.c_str(), gdcm::Tag(group, element));
+    return text != nullptr ? std::optional<std::string>(text) : std::nullopt;
+  };
+  DicomSeries::DicomFileHeader h;
+  h.File = file;
+  h.SeriesInstanceUID = value(0x0020, 0x000e);
+  h.Modality = value(0x0008, 0x0060);
+  h.SeriesDescription = value(0x0008, 0x103e);
+  h.ImagePositionPatient = value(0x0020, 0x0032);
+  h.ImageOrientationPatient = value(0x0020, 0x0037);
+  h.Rows = value(0x0028, 0x0010);
+  h.Columns = value(0x0028, 0x0011);
+  h.InstanceNumber = value(0x0020, 0x0013);
+  h.GantryDetectorTilt = value(0x0018, 0x1120);
+  h.NumberOfFrames = value(0x0028, 0x0008);
+  h.SamplesPerPixel = value(0x0028, 0x0002);
+  h.PixelSpacing = value(0x0028, 0x0030);
+  h.SOPClassUID = value(0x0008, 0x0016);
+  h.SOPInstanceUID = value(0x0008, 0x0018);
+  return h;
+}
+
+/** An attribute's text as GDCM's scanner gives it: null when absent. */
+const char *
+V(const std::optional<std::string> & value)
+{
+  return value ? value->c_str() : nullptr;
 }
 
 /** Keeps GDCM's own warnings off the console while the reader reports its own decisions. */
@@ -324,17 +358,14 @@ private:
   int                                    m_Saved{ -1 };
 };
 
-CTImageType::Pointer
-ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::vector<std::string> & notes)
-{
-  std::unique_ptr<GdcmCodecStderrFilter> codecNotes;
-  if (options.HoldCodecNotes)
-  {
-    codecNotes = std::make_unique<GdcmCodecStderrFilter>();
-  }
-  auto      log = [&](const std::string & message) { notes.push_back(message); };
-  QuietGdcm quiet;
+} // namespace
 
+namespace DicomSeries {
+
+std::vector<std::string>
+ListFiles(const std::string & folder, std::vector<std::string> & notes)
+{
+  auto              log = [&notes](const std::string & message) { notes.push_back(message); };
   itksys::Directory directory;
   if (!directory.Load(folder))
   {
@@ -417,18 +448,13 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
                              << (folders.empty() ? "" : ", nor do its sub-folders (searched 6 levels deep)"));
   }
 
-  const gdcm::Tag tSeries(0x0020, 0x000e), tModality(0x0008, 0x0060), tPosition(0x0020, 0x0032),
-    tOrientation(0x0020, 0x0037), tRows(0x0028, 0x0010), tColumns(0x0028, 0x0011), tInstance(0x0020, 0x0013),
-    tTilt(0x0018, 0x1120), tDescription(0x0008, 0x103e), tFrames(0x0028, 0x0008), tPixels(0x7fe0, 0x0010),
-    tSamples(0x0028, 0x0002), tSOPClass(0x0008, 0x0016), tSOPInstance(0x0008, 0x0018), tPixelSpacing(0x0028, 0x0030);
-  const std::vector<gdcm::Tag> tags{ tSeries,  tModality, tPosition,    tOrientation, tRows,
-                                     tColumns, tInstance, tTilt,        tDescription, tFrames,
-                                     tSamples, tSOPClass, tSOPInstance, tPixelSpacing };
-  gdcm::Scanner                scanner;
-  for (const auto & t : tags)
-  {
-    scanner.AddTag(t);
-  }
+  return files;
+}
+
+std::vector<std::string>
+ScreenFiles(const std::vector<std::string> & files)
+{
+  const std::vector<gdcm::Tag> tags = ScannedTags();
   // GDCM allocates each element by its declared length: files whose elements do not fit inside them are
   // not handed to it (they count as damaged or as not DICOM below).
   std::vector<std::string> fitting, walkable;
@@ -456,10 +482,24 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
       walkable.push_back(fitting[k]);
     }
   }
-  scanner.Scan(walkable);
+  return walkable;
+}
 
-  std::vector<std::string>                        notDicom, damaged;
-  std::map<std::string, std::vector<std::string>> bySeries;
+std::vector<DicomFileHeader>
+ScanHeaders(const std::string &              folder,
+            const std::vector<std::string> & files,
+            const std::vector<std::string> & screened,
+            std::vector<std::string> &       notes)
+{
+  auto                         log = [&notes](const std::string & message) { notes.push_back(message); };
+  std::vector<std::string>     notDicom, damaged;
+  std::vector<DicomFileHeader> headers;
+  gdcm::Scanner                scanner;
+  for (const auto & t : ScannedTags())
+  {
+    scanner.AddTag(t);
+  }
+  scanner.Scan(screened);
   for (const auto & f : files)
   {
     if (!scanner.IsKey(f.c_str()))
@@ -471,7 +511,7 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
       (in && std::string(magic + 128, 4) == "DICM" ? damaged : notDicom).push_back(f);
       continue;
     }
-    bySeries[Trimmed(scanner.GetValue(f.c_str(), tSeries))].push_back(f);
+    headers.push_back(HeaderOf(scanner, f));
   }
   if (!notDicom.empty())
   {
@@ -482,36 +522,49 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     log("ignored " + std::to_string(damaged.size()) +
         " damaged DICOM file(s) that cannot be parsed (truncated?: " + NameList(damaged) + ")");
   }
-  if (bySeries.empty())
+  if (headers.empty())
   {
     itkGenericExceptionMacro(<< folder << ": no DICOM files in this folder");
   }
+  return headers;
+}
+
+DicomSeriesChoice
+PickSeries(const std::string &                  folder,
+           const std::vector<DicomFileHeader> & headers,
+           const std::string &                  seriesUID,
+           std::vector<std::string> &           notes)
+{
+  auto log = [&notes](const std::string & message) { notes.push_back(message); };
+  std::map<std::string, std::vector<const DicomFileHeader *>> bySeries;
+  for (const auto & h : headers)
+  {
+    bySeries[Trimmed(V(h.SeriesInstanceUID))].push_back(&h);
+  }
   auto describe = [&](const std::string & uid) {
     const auto &      members = bySeries[uid];
-    const std::string modality = Trimmed(scanner.GetValue(members.front().c_str(), tModality));
-    const std::string description = Trimmed(scanner.GetValue(members.front().c_str(), tDescription));
+    const std::string modality = Trimmed(V(members.front()->Modality));
+    const std::string description = Trimmed(V(members.front()->SeriesDescription));
     return (uid.empty() ? std::string("(no series UID)") : uid) + " (" + (modality.empty() ? "no modality" : modality) +
            ", " + std::to_string(members.size()) + " file(s)" + (description.empty() ? "" : ", '" + description + "'") +
            ")";
   };
-  auto isCT = [&](const std::string & uid) {
-    return Trimmed(scanner.GetValue(bySeries[uid].front().c_str(), tModality)) == "CT";
-  };
+  auto isCT = [&](const std::string & uid) { return Trimmed(V(bySeries[uid].front()->Modality)) == "CT"; };
 
-  std::string chosen;
-  if (!options.SeriesUID.empty())
+  DicomSeriesChoice choice;
+  std::string &     chosen = choice.SeriesInstanceUID;
+  if (!seriesUID.empty())
   {
-    if (bySeries.count(options.SeriesUID) == 0)
+    if (bySeries.count(seriesUID) == 0)
     {
       std::string present;
       for (const auto & s : bySeries)
       {
         present += (present.empty() ? "" : "; ") + describe(s.first);
       }
-      itkGenericExceptionMacro(<< folder << ": no series " << options.SeriesUID
-                               << " here; series present: " << present);
+      itkGenericExceptionMacro(<< folder << ": no series " << seriesUID << " here; series present: " << present);
     }
-    chosen = options.SeriesUID;
+    chosen = seriesUID;
     if (!isCT(chosen))
     {
       log("series " + describe(chosen) + " is not CT; reading it as asked (values are taken as HU)");
@@ -554,12 +607,20 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   }
   // Grayscale files only: GDCM 3.0 asserts (aborts) on a SamplesPerPixel other than 1, 3 or 4 (found by
   // fuzzing), and a CT slice has one sample per pixel.
-  std::vector<std::string> members, colour;
-  for (const auto & f : bySeries[chosen])
+  std::vector<DicomFileHeader> & members = choice.Files;
+  std::vector<std::string>       colour;
+  for (const DicomFileHeader * h : bySeries[chosen])
   {
     double       samples = 1;
-    const char * value = scanner.GetValue(f.c_str(), tSamples);
-    (value == nullptr || (ParseNumbers(value, &samples, 1) && samples == 1) ? members : colour).push_back(f);
+    const char * value = V(h->SamplesPerPixel);
+    if (value == nullptr || (ParseNumbers(value, &samples, 1) && samples == 1))
+    {
+      members.push_back(*h);
+    }
+    else
+    {
+      colour.push_back(h->File);
+    }
   }
   if (!colour.empty())
   {
@@ -570,27 +631,34 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   {
     itkGenericExceptionMacro(<< folder << ": series " << chosen << " holds no grayscale image (SamplesPerPixel 1)");
   }
+  return choice;
+}
 
-  // A single multi-frame file is a volume by itself.
-  if (members.size() == 1)
+long
+MultiFrameCount(const DicomSeriesChoice & choice)
+{
+  double frames = 1;
+  if (choice.Files.size() == 1 && ParseNumbers(V(choice.Files.front().NumberOfFrames), &frames, 1) && frames > 1)
   {
-    double frames = 1;
-    if (ParseNumbers(scanner.GetValue(members.front().c_str(), tFrames), &frames, 1) && frames > 1)
-    {
-      log("series " + chosen + " is one multi-frame file (" + std::to_string(static_cast<long>(frames)) +
-          " frames); reading it as a volume");
-      return ReadFile(members.front());
-    }
+    return static_cast<long>(frames);
   }
+  return 0;
+}
 
+DicomSliceStack
+MajorityGeometry(const std::string & folder, const DicomSeriesChoice & choice, std::vector<std::string> & notes)
+{
+  auto                                 log = [&notes](const std::string & message) { notes.push_back(message); };
+  const std::string &                  chosen = choice.SeriesInstanceUID;
+  const std::vector<DicomFileHeader> & members = choice.Files;
   // The in-plane voxel size: without PixelSpacing a reader would take 1 mm and every mark would land in the wrong
   // place.
   {
     std::size_t missing = 0;
-    for (const auto & f : members)
+    for (const auto & h : members)
     {
       double       spacing[2] = { 0.0, 0.0 };
-      const char * value = scanner.GetValue(f.c_str(), tPixelSpacing);
+      const char * value = V(h.PixelSpacing);
       missing +=
         (value == nullptr || !ParseNumbers(value, spacing, 2) || !(spacing[0] > 0.0) || !(spacing[1] > 0.0)) ? 1 : 0;
     }
@@ -603,32 +671,33 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   }
 
   // Headers: position, orientation, size.
-  std::vector<SliceFile>   slices;
-  std::vector<std::string> unplaced;
-  double                   tiltTag = 0.0;
-  for (const auto & f : members)
+  DicomSliceStack           stack;
+  std::vector<DicomSlice> & slices = stack.Slices;
+  std::vector<std::string>  unplaced;
+  double &                  tiltTag = stack.GantryTiltTag;
+  stack.SeriesInstanceUID = chosen;
+  for (const auto & h : members)
   {
-    SliceFile s;
-    s.Name = f;
+    DicomSlice s;
+    s.Name = h.File;
     double rows = 0, columns = 0, instance = 0;
-    if (!ParseNumbers(scanner.GetValue(f.c_str(), tPosition), s.Position.data(), 3) ||
-        !ParseNumbers(scanner.GetValue(f.c_str(), tOrientation), s.Orientation.data(), 6) ||
-        !ParseNumbers(scanner.GetValue(f.c_str(), tRows), &rows, 1) ||
-        !ParseNumbers(scanner.GetValue(f.c_str(), tColumns), &columns, 1) || rows < 1 || columns < 1)
+    if (!ParseNumbers(V(h.ImagePositionPatient), s.Position.data(), 3) ||
+        !ParseNumbers(V(h.ImageOrientationPatient), s.Orientation.data(), 6) || !ParseNumbers(V(h.Rows), &rows, 1) ||
+        !ParseNumbers(V(h.Columns), &columns, 1) || rows < 1 || columns < 1)
     {
-      unplaced.push_back(f);
+      unplaced.push_back(h.File);
       continue;
     }
     s.Rows = static_cast<unsigned>(rows);
     s.Columns = static_cast<unsigned>(columns);
-    if (ParseNumbers(scanner.GetValue(f.c_str(), tInstance), &instance, 1))
+    if (ParseNumbers(V(h.InstanceNumber), &instance, 1))
     {
       s.Instance = static_cast<long>(instance);
     }
-    s.SOPClassUID = Trimmed(scanner.GetValue(f.c_str(), tSOPClass));
-    s.SOPInstanceUID = Trimmed(scanner.GetValue(f.c_str(), tSOPInstance));
+    s.SOPClassUID = Trimmed(V(h.SOPClassUID));
+    s.SOPInstanceUID = Trimmed(V(h.SOPInstanceUID));
     double tilt = 0;
-    if (ParseNumbers(scanner.GetValue(f.c_str(), tTilt), &tilt, 1) && std::abs(tilt) > std::abs(tiltTag))
+    if (ParseNumbers(V(h.GantryDetectorTilt), &tilt, 1) && std::abs(tilt) > std::abs(tiltTag))
     {
       tiltTag = tilt;
     }
@@ -647,7 +716,7 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   // The majority geometry (size and orientation); others are dropped.
   {
     std::map<std::string, std::size_t> votes;
-    auto                               key = [](const SliceFile & s) {
+    auto                               key = [](const DicomSlice & s) {
       char buffer[256];
       std::snprintf(buffer,
                     sizeof(buffer),
@@ -670,7 +739,7 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
                         return a.second < b.second;
                       })->first;
     std::vector<std::string> odd;
-    std::vector<SliceFile>   kept;
+    std::vector<DicomSlice>  kept;
     for (auto & s : slices)
     {
       (key(s) == best ? kept.push_back(s) : odd.push_back(s.Name));
@@ -682,9 +751,11 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     }
     slices.swap(kept);
   }
-  std::array<double, 3> row{ slices[0].Orientation[0], slices[0].Orientation[1], slices[0].Orientation[2] };
-  std::array<double, 3> column{ slices[0].Orientation[3], slices[0].Orientation[4], slices[0].Orientation[5] };
-  auto                  normalize = [](std::array<double, 3> & v) {
+  std::array<double, 3> & row = stack.Row;
+  std::array<double, 3> & column = stack.Column;
+  row = { slices[0].Orientation[0], slices[0].Orientation[1], slices[0].Orientation[2] };
+  column = { slices[0].Orientation[3], slices[0].Orientation[4], slices[0].Orientation[5] };
+  auto normalize = [](std::array<double, 3> & v) {
     const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (n > 0)
     {
@@ -701,17 +772,25 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     itkGenericExceptionMacro(<< folder << ": ImageOrientationPatient of series " << chosen
                              << " is not two orthogonal unit vectors");
   }
-  const std::array<double, 3> normal{ row[1] * column[2] - row[2] * column[1],
-                                      row[2] * column[0] - row[0] * column[2],
-                                      row[0] * column[1] - row[1] * column[0] };
+  std::array<double, 3> & normal = stack.Normal;
+  normal = { row[1] * column[2] - row[2] * column[1],
+             row[2] * column[0] - row[0] * column[2],
+             row[0] * column[1] - row[1] * column[0] };
   for (auto & s : slices)
   {
     s.Along = s.Position[0] * normal[0] + s.Position[1] * normal[1] + s.Position[2] * normal[2];
   }
-  std::stable_sort(slices.begin(), slices.end(), [](const SliceFile & a, const SliceFile & b) {
+  std::stable_sort(slices.begin(), slices.end(), [](const DicomSlice & a, const DicomSlice & b) {
     return a.Along < b.Along || (a.Along == b.Along && a.Instance < b.Instance);
   });
+  return stack;
+}
 
+void
+DecodeSlices(const std::string & folder, DicomSliceStack & stack, std::vector<std::string> & notes)
+{
+  auto                      log = [&notes](const std::string & message) { notes.push_back(message); };
+  std::vector<DicomSlice> & slices = stack.Slices;
   // Pixels (HU through the rescale tags); unreadable slices are dropped.  Held twice at the end: the
   // slices as read (float) and the assembled volume.
   CheckMemoryBudget(2.0 * sizeof(float) * static_cast<double>(slices.size()) * slices[0].Rows * slices[0].Columns,
@@ -721,9 +800,9 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   // aborts on is dropped like an unreadable one.  The first good slice is read here too, for its spacing
   // and DICOM attributes.
   const std::size_t slicePixels = static_cast<std::size_t>(slices[0].Rows) * slices[0].Columns;
-  SharedMemoryBlock decoded(slices.size() * slicePixels * sizeof(float));
-  auto * const      decodedPixels = static_cast<float *>(decoded.Data());
-  auto              readSlice = [](const std::string & name, unsigned columns, unsigned rows) {
+  stack.PixelStore = std::make_shared<SharedMemoryBlock>(slices.size() * slicePixels * sizeof(float));
+  auto * const decodedPixels = static_cast<float *>(stack.PixelStore->Data());
+  auto         readSlice = [](const std::string & name, unsigned columns, unsigned rows) {
     auto reader = ImageFileReader<Image<float, 2>>::New();
     reader->SetImageIO(GDCMImageIO::New());
     reader->SetFileName(name);
@@ -743,7 +822,7 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   });
   {
     std::vector<std::string> broken, aborted;
-    std::vector<SliceFile>   kept;
+    std::vector<DicomSlice>  kept;
     for (std::size_t k = 0; k < slices.size(); ++k)
     {
       auto & s = slices[k];
@@ -784,10 +863,17 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     }
     slices.swap(kept);
   }
+}
+
+void
+DropDuplicateSlices(DicomSliceStack & stack, std::vector<std::string> & notes)
+{
+  auto                      log = [&notes](const std::string & message) { notes.push_back(message); };
+  std::vector<DicomSlice> & slices = stack.Slices;
   // Duplicates: slices at the same position; the first (lowest InstanceNumber, then name) is kept.
   {
     std::vector<std::string> duplicates;
-    std::vector<SliceFile>   kept;
+    std::vector<DicomSlice>  kept;
     for (auto & s : slices)
     {
       if (!kept.empty() && std::abs(s.Along - kept.back().Along) < 1e-3)
@@ -804,9 +890,16 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     }
     slices.swap(kept);
   }
+}
+
+DicomSliceSpacing
+MeasureSliceSpacing(const std::string & folder, const DicomSliceStack & stack, std::vector<std::string> & notes)
+{
+  auto                            log = [&notes](const std::string & message) { notes.push_back(message); };
+  const std::vector<DicomSlice> & slices = stack.Slices;
   if (slices.size() < 2)
   {
-    itkGenericExceptionMacro(<< folder << ": series " << chosen << " has " << slices.size()
+    itkGenericExceptionMacro(<< folder << ": series " << stack.SeriesInstanceUID << " has " << slices.size()
                              << " usable slice(s); a volume needs at least 2");
   }
 
@@ -854,9 +947,24 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     itkGenericExceptionMacro(<< folder << ": slice positions span " << count << " steps of " << dz
                              << " mm; not a volume");
   }
+  DicomSliceSpacing result;
+  result.Step = dz;
+  result.Count = count;
+  result.Uniform = uniform;
+  return result;
+}
 
+DicomSliceTilt
+MeasureTilt(const DicomSliceStack & stack, std::vector<std::string> & notes)
+{
+  auto                            log = [&notes](const std::string & message) { notes.push_back(message); };
+  const std::vector<DicomSlice> & slices = stack.Slices;
+  const std::array<double, 3> &   row = stack.Row;
+  const std::array<double, 3> &   column = stack.Column;
+  const double                    tiltTag = stack.GantryTiltTag;
   // In-plane drift of the positions from slice to slice: a gantry tilt (or a sheared stack).
   const auto &        first = slices.front();
+  DicomSliceTilt      result;
   std::vector<double> u(slices.size()), v(slices.size());
   double              drift = 0.0;
   for (std::size_t n = 0; n < slices.size(); ++n)
@@ -872,6 +980,7 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
   }
   const auto spacing2 = first.Pixels->GetSpacing();
   const bool tilted = drift > 0.05 * std::min(spacing2[0], spacing2[1]);
+  result.Tilted = tilted;
   if (tilted || std::abs(tiltTag) > 1e-3)
   {
     const double       span = slices.back().Along - first.Along;
@@ -889,7 +998,33 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     }
     log(message.str());
   }
+  if (tilted)
+  {
+    result.U = std::move(u);
+    result.V = std::move(v);
+  }
+  else
+  {
+    result.U.assign(slices.size(), 0.0);
+    result.V.assign(slices.size(), 0.0);
+  }
+  return result;
+}
 
+CTImageType::Pointer
+AssembleVolume(DicomSliceStack & stack, const DicomSliceSpacing & grid, const DicomSliceTilt & tilt)
+{
+  std::vector<DicomSlice> &     slices = stack.Slices;
+  const std::array<double, 3> & row = stack.Row;
+  const std::array<double, 3> & column = stack.Column;
+  const std::array<double, 3> & normal = stack.Normal;
+  const DicomSlice &            first = slices.front();
+  const auto                    spacing2 = first.Pixels->GetSpacing();
+  const double                  dz = grid.Step;
+  const unsigned                count = grid.Count;
+  const bool                    tilted = tilt.Tilted;
+  const std::vector<double> &   u = tilt.U;
+  const std::vector<double> &   v = tilt.V;
   // Assemble the volume.
   auto                  image = CTImageType::New();
   CTImageType::SizeType size{ { first.Columns, first.Rows, count } };
@@ -946,11 +1081,6 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     };
     return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
   };
-  if (!tilted)
-  {
-    std::fill(u.begin(), u.end(), 0.0);
-    std::fill(v.begin(), v.end(), 0.0);
-  }
   std::size_t a = 0;
   for (unsigned k = 0; k < count; ++k)
   {
@@ -997,6 +1127,39 @@ ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::
     }
   }
   return image;
+}
+
+} // end namespace DicomSeries
+
+namespace {
+CTImageType::Pointer
+ReadDicomFolder(const std::string & folder, const CTReadOptions & options, std::vector<std::string> & notes)
+{
+  using namespace DicomSeries;
+  std::unique_ptr<GdcmCodecStderrFilter> codecNotes;
+  if (options.HoldCodecNotes)
+  {
+    codecNotes = std::make_unique<GdcmCodecStderrFilter>();
+  }
+  QuietGdcm quiet;
+
+  const std::vector<std::string>     files = ListFiles(folder, notes);
+  const std::vector<std::string>     screened = ScreenFiles(files);
+  const std::vector<DicomFileHeader> headers = ScanHeaders(folder, files, screened, notes);
+  const DicomSeriesChoice            choice = PickSeries(folder, headers, options.SeriesUID, notes);
+  if (const long frames = MultiFrameCount(choice))
+  {
+    // A single multi-frame file is a volume by itself.
+    notes.push_back("series " + choice.SeriesInstanceUID + " is one multi-frame file (" + std::to_string(frames) +
+                    " frames); reading it as a volume");
+    return ReadFile(choice.Files.front().File);
+  }
+  DicomSliceStack stack = MajorityGeometry(folder, choice, notes);
+  DecodeSlices(folder, stack, notes);
+  DropDuplicateSlices(stack, notes);
+  const DicomSliceSpacing spacing = MeasureSliceSpacing(folder, stack, notes);
+  const DicomSliceTilt    tilt = MeasureTilt(stack, notes);
+  return AssembleVolume(stack, spacing, tilt);
 }
 } // namespace
 
@@ -1093,4 +1256,57 @@ ReadCTVolume(const std::string & path, const CTReadOptions & options)
 }
 
 } // end namespace LinesOfCurvature
+
+void
+CTVolumeReader::GenerateOutputInformation()
+{
+  if (m_FileName.empty())
+  {
+    itkExceptionMacro(<< "no file or DICOM folder to read (SetFileName)");
+  }
+  // Called by the pipeline when this reader was modified since its output's information was last made.
+  {
+    std::ostringstream              log;
+    LinesOfCurvature::CTReadOptions options;
+    options.SeriesUID = m_SeriesInstanceUID;
+    options.HoldCodecNotes = m_HoldCodecNotes;
+    options.Log = &log;
+    m_Notes.clear();
+    m_Volume = LinesOfCurvature::ReadCTVolume(m_FileName, options);
+    // ReadCTVolume writes each note after the path and ": ".
+    const std::string  prefix = m_FileName + ": ";
+    std::istringstream lines(log.str());
+    for (std::string line; std::getline(lines, line);)
+    {
+      m_Notes.push_back(line.compare(0, prefix.size(), prefix) == 0 ? line.substr(prefix.size()) : line);
+    }
+  }
+  OutputImageType * output = this->GetOutput();
+  output->CopyInformation(m_Volume);
+  output->SetLargestPossibleRegion(m_Volume->GetLargestPossibleRegion());
+  output->SetMetaDataDictionary(m_Volume->GetMetaDataDictionary());
+}
+
+void
+CTVolumeReader::GenerateData()
+{
+  OutputImageType * output = this->GetOutput();
+  output->SetBufferedRegion(m_Volume->GetBufferedRegion());
+  output->SetPixelContainer(m_Volume->GetPixelContainer());
+  output->SetMetaDataDictionary(m_Volume->GetMetaDataDictionary());
+  m_Volume = nullptr; // the output owns the pixels now; a later read starts afresh
+  this->UpdateProgress(1.0f);
+}
+
+void
+CTVolumeReader::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "FileName: " << m_FileName << std::endl;
+  os << indent << "SeriesInstanceUID: " << m_SeriesInstanceUID << std::endl;
+  os << indent << "HoldCodecNotes: " << (m_HoldCodecNotes ? "On" : "Off") << std::endl;
+  os << indent << "Notes: " << m_Notes.size() << std::endl;
+  os << indent << "Volume: " << (m_Volume.IsNull() ? "none held" : "read, not yet handed on") << std::endl;
+}
+
 } // end namespace itk
