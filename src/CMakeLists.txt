@@ -92,6 +92,10 @@ configure_file(CAD/itkDefaultPolypModel.h.in ${CMAKE_CURRENT_BINARY_DIR}/itkDefa
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/CAD/itkDefaultPolypModel.json)
 target_include_directories(LinesOfCurvatureCAD PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/CAD)
 
+# The JSON reader (itkLinesOfCurvatureJson.cxx) parses with nlohmann/json (Debian's nlohmann-json3-dev, header-only).
+find_package(nlohmann_json 3.2 REQUIRED)
+target_link_libraries(LinesOfCurvatureCAD PRIVATE nlohmann_json::nlohmann_json)
+
 # DICOM structured reports (itkCadStructuredReport.cxx) are written and read with DCMTK's dcmsr and dcmdata, the
 # system DCMTK that ITK's ITKDCMTK module (itk-module.cmake) is built against.
 find_package(DCMTK REQUIRED NO_MODULE)

@@ -27,9 +27,11 @@ namespace LinesOfCurvature {
  * \brief A parsed JSON value (RFC 8259): null, boolean, number, string, array or object.
  *
  * The module reads and writes small JSON files of its own (truth.json, marks.json, summary.json, the
- * scoring model): this is the reader, strict and bounded (nesting depth <= 64, text <= 64 MiB), with
- * accessors that throw itk::ExceptionObject naming the file and the member when a value is missing or of
- * the wrong type.  Object members keep their order. */
+ * scoring model).  ParseJson reads with nlohmann/json's strict parser and adds the module's bounds (nesting
+ * depth <= 64, text <= 64 MiB, finite numbers); the accessors throw itk::ExceptionObject naming the file and
+ * the member when a value is missing or of the wrong type.  Object members keep their order.  Write is the
+ * module's own: its layout (arrays of numbers on one line, the shortest number text that reads back the same
+ * double) is what every result file the module has written looks like. */
 class LinesOfCurvatureCAD_EXPORT JsonValue
 {
 public:

@@ -12,6 +12,8 @@
 #include "itkLinesOfCurvatureJson.h"
 #include "itkMacro.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -319,8 +321,10 @@ JsonValue::Write(bool indent) const
   return out.str();
 }
 
-/** Recursive-descent parser with positions for messages. */
-class JsonParser
+/** The reader: nlohmann/json's parser (strict RFC 8259, UTF-8 checked) driven through its SAX interface, which
+ * builds the JsonValue directly (object members in file order, a repeated name kept twice: Get returns the
+ * first) and adds the limits the module's files need: nesting depth <= 64, text <= 64 MiB, finite numbers. */
+class JsonParser : public nlohmann::json_sax<nlohmann::json>
 {
 public:
   JsonParser(const std::string & text, const std::string & source)
@@ -335,20 +339,155 @@ public:
     {
       Fail("larger than 64 MiB");
     }
-    SkipSpace();
-    JsonValue v = ParseValue(0);
-    SkipSpace();
-    if (m_Position != m_Text.size())
+    if (!nlohmann::json::sax_parse(m_Text, this, nlohmann::json::input_format_t::json, true))
     {
-      Fail("unexpected text after the value");
+      Fail(m_Error);
     }
-    return v;
+    return std::move(m_Root);
+  }
+
+  bool
+  null() override
+  {
+    return Add(JsonValue());
+  }
+  bool
+  boolean(bool value) override
+  {
+    return Add(JsonValue::MakeBoolean(value));
+  }
+  bool
+  number_integer(number_integer_t value) override
+  {
+    return Add(JsonValue::MakeNumber(static_cast<double>(value)));
+  }
+  bool
+  number_unsigned(number_unsigned_t value) override
+  {
+    return Add(JsonValue::MakeNumber(static_cast<double>(value)));
+  }
+  bool
+  number_float(number_float_t value, const string_t &) override
+  {
+    if (!std::isfinite(value))
+    {
+      return Stop("number out of range");
+    }
+    return Add(JsonValue::MakeNumber(value));
+  }
+  bool
+  string(string_t & value) override
+  {
+    return Add(JsonValue::MakeString(std::move(value)));
+  }
+  bool
+  binary(binary_t &) override
+  {
+    return Stop("binary values are not JSON text"); // only the binary formats have them
+  }
+  bool
+  start_object(std::size_t) override
+  {
+    return Open(JsonValue::MakeObject());
+  }
+  bool
+  key(string_t & name) override
+  {
+    m_Keys.back() = std::move(name);
+    return true;
+  }
+  bool
+  end_object() override
+  {
+    return Close();
+  }
+  bool
+  start_array(std::size_t) override
+  {
+    return Open(JsonValue::MakeArray());
+  }
+  bool
+  end_array() override
+  {
+    return Close();
+  }
+  bool
+  parse_error(std::size_t position, const std::string &, const nlohmann::detail::exception & error) override
+  {
+    // nlohmann's text is "[json.exception.KIND.N] parse error at line L, column C: what" (or "[...] what"): keep
+    // "what" and name the place by the parser's position (the character it stopped at).
+    std::string text = error.what();
+    if (text.compare(0, 16, "[json.exception.") == 0 && text.find("] ") != std::string::npos)
+    {
+      text.erase(0, text.find("] ") + 2);
+    }
+    if (text.compare(0, 11, "parse error") == 0 && text.find(": ") != std::string::npos)
+    {
+      text.erase(0, text.find(": ") + 2);
+    }
+    m_Error = text;
+    m_Position = position > 0 ? position - 1 : 0;
+    m_HasPosition = true;
+    return false;
   }
 
 private:
+  /** Values are built bottom-up: each open container on m_Open (with the member name last read in m_Keys), added
+   * to its parent when it closes. */
+  bool
+  Add(JsonValue value)
+  {
+    if (m_Open.size() > 64)
+    {
+      return Stop("nested deeper than 64 levels");
+    }
+    if (m_Open.empty())
+    {
+      m_Root = std::move(value);
+    }
+    else if (m_Open.back().IsArray())
+    {
+      m_Open.back().m_Array.push_back(std::move(value));
+    }
+    else
+    {
+      m_Open.back().m_Object.emplace_back(std::move(m_Keys.back()), std::move(value));
+    }
+    return true;
+  }
+  bool
+  Open(JsonValue container)
+  {
+    if (m_Open.size() > 64)
+    {
+      return Stop("nested deeper than 64 levels");
+    }
+    m_Open.push_back(std::move(container));
+    m_Keys.emplace_back();
+    return true;
+  }
+  bool
+  Close()
+  {
+    JsonValue done = std::move(m_Open.back());
+    m_Open.pop_back();
+    m_Keys.pop_back();
+    return Add(std::move(done));
+  }
+  bool
+  Stop(const std::string & what)
+  {
+    m_Error = what;
+    return false;
+  }
+
   [[noreturn]] void
   Fail(const std::string & what) const
   {
+    if (!m_HasPosition)
+    {
+      itkGenericExceptionMacro(<< m_Source << ": invalid JSON: " << what);
+    }
     std::size_t line = 1, column = 1;
     for (std::size_t i = 0; i < m_Position && i < m_Text.size(); ++i)
     {
@@ -365,339 +504,14 @@ private:
     itkGenericExceptionMacro(<< m_Source << ":" << line << ":" << column << ": invalid JSON: " << what);
   }
 
-  void
-  SkipSpace()
-  {
-    while (m_Position < m_Text.size() && (m_Text[m_Position] == ' ' || m_Text[m_Position] == '\t' ||
-                                          m_Text[m_Position] == '\n' || m_Text[m_Position] == '\r'))
-    {
-      ++m_Position;
-    }
-  }
-
-  bool
-  Consume(const char * word)
-  {
-    const std::size_t n = std::strlen(word);
-    if (m_Text.compare(m_Position, n, word) == 0)
-    {
-      m_Position += n;
-      return true;
-    }
-    return false;
-  }
-
-  JsonValue
-  ParseValue(int depth)
-  {
-    if (depth > 64)
-    {
-      Fail("nested deeper than 64 levels");
-    }
-    if (m_Position >= m_Text.size())
-    {
-      Fail("unexpected end of text");
-    }
-    const char c = m_Text[m_Position];
-    if (c == '{')
-    {
-      return ParseObject(depth);
-    }
-    if (c == '[')
-    {
-      return ParseArray(depth);
-    }
-    if (c == '"')
-    {
-      return JsonValue::MakeString(ParseString());
-    }
-    if (Consume("true"))
-    {
-      return JsonValue::MakeBoolean(true);
-    }
-    if (Consume("false"))
-    {
-      return JsonValue::MakeBoolean(false);
-    }
-    if (Consume("null"))
-    {
-      return JsonValue();
-    }
-    if (c == '-' || (c >= '0' && c <= '9'))
-    {
-      return ParseNumber();
-    }
-    Fail(std::string("unexpected character '") + c + "'");
-  }
-
-  JsonValue
-  ParseNumber()
-  {
-    const std::size_t start = m_Position;
-    if (m_Text[m_Position] == '-')
-    {
-      ++m_Position;
-    }
-    auto digits = [this]() {
-      const std::size_t s = m_Position;
-      while (m_Position < m_Text.size() && m_Text[m_Position] >= '0' && m_Text[m_Position] <= '9')
-      {
-        ++m_Position;
-      }
-      return m_Position - s;
-    };
-    if (m_Position < m_Text.size() && m_Text[m_Position] == '0')
-    {
-      ++m_Position;
-    }
-    else if (digits() == 0)
-    {
-      Fail("bad number");
-    }
-    if (m_Position < m_Text.size() && m_Text[m_Position] == '.')
-    {
-      ++m_Position;
-      if (digits() == 0)
-      {
-        Fail("bad number: no digits after '.'");
-      }
-    }
-    if (m_Position < m_Text.size() && (m_Text[m_Position] == 'e' || m_Text[m_Position] == 'E'))
-    {
-      ++m_Position;
-      if (m_Position < m_Text.size() && (m_Text[m_Position] == '+' || m_Text[m_Position] == '-'))
-      {
-        ++m_Position;
-      }
-      if (digits() == 0)
-      {
-        Fail("bad number: no exponent digits");
-      }
-    }
-    const std::string text = m_Text.substr(start, m_Position - start);
-    errno = 0;
-    const double v = std::strtod(text.c_str(), nullptr);
-    if (!std::isfinite(v))
-    {
-      Fail("number out of range");
-    }
-    return JsonValue::MakeNumber(v);
-  }
-
-  std::string
-  ParseString()
-  {
-    ++m_Position; // opening quote
-    std::string out;
-    while (true)
-    {
-      if (m_Position >= m_Text.size())
-      {
-        Fail("unterminated string");
-      }
-      const unsigned char c = static_cast<unsigned char>(m_Text[m_Position++]);
-      if (c == '"')
-      {
-        return out;
-      }
-      if (c < 0x20)
-      {
-        Fail("control character in a string");
-      }
-      if (c != '\\')
-      {
-        out.push_back(static_cast<char>(c));
-        continue;
-      }
-      if (m_Position >= m_Text.size())
-      {
-        Fail("unterminated escape");
-      }
-      const char e = m_Text[m_Position++];
-      switch (e)
-      {
-        case '"':
-        case '\\':
-        case '/':
-          out.push_back(e);
-          break;
-        case 'b':
-          out.push_back('\b');
-          break;
-        case 'f':
-          out.push_back('\f');
-          break;
-        case 'n':
-          out.push_back('\n');
-          break;
-        case 'r':
-          out.push_back('\r');
-          break;
-        case 't':
-          out.push_back('\t');
-          break;
-        case 'u': {
-          unsigned long code = ParseHex4();
-          if (code >= 0xD800 && code <= 0xDBFF)
-          {
-            if (!Consume("\\u"))
-            {
-              Fail("unpaired surrogate");
-            }
-            const unsigned long low = ParseHex4();
-            if (low < 0xDC00 || low > 0xDFFF)
-            {
-              Fail("bad surrogate pair");
-            }
-            code = 0x10000 + ((code - 0xD800) << 10) + (low - 0xDC00);
-          }
-          else if (code >= 0xDC00 && code <= 0xDFFF)
-          {
-            Fail("unpaired surrogate");
-          }
-          AppendUtf8(out, code);
-          break;
-        }
-        default:
-          Fail(std::string("bad escape '\\") + e + "'");
-      }
-    }
-  }
-
-  unsigned long
-  ParseHex4()
-  {
-    if (m_Position + 4 > m_Text.size())
-    {
-      Fail("short \\u escape");
-    }
-    unsigned long v = 0;
-    for (int i = 0; i < 4; ++i)
-    {
-      const char c = m_Text[m_Position++];
-      v <<= 4;
-      if (c >= '0' && c <= '9')
-        v |= static_cast<unsigned long>(c - '0');
-      else if (c >= 'a' && c <= 'f')
-        v |= static_cast<unsigned long>(c - 'a' + 10);
-      else if (c >= 'A' && c <= 'F')
-        v |= static_cast<unsigned long>(c - 'A' + 10);
-      else
-        Fail("bad hex digit in \\u escape");
-    }
-    return v;
-  }
-
-  static void
-  AppendUtf8(std::string & out, unsigned long code)
-  {
-    if (code < 0x80)
-    {
-      out.push_back(static_cast<char>(code));
-    }
-    else if (code < 0x800)
-    {
-      out.push_back(static_cast<char>(0xC0 | (code >> 6)));
-      out.push_back(static_cast<char>(0x80 | (code & 0x3F)));
-    }
-    else if (code < 0x10000)
-    {
-      out.push_back(static_cast<char>(0xE0 | (code >> 12)));
-      out.push_back(static_cast<char>(0x80 | ((code >> 6) & 0x3F)));
-      out.push_back(static_cast<char>(0x80 | (code & 0x3F)));
-    }
-    else
-    {
-      out.push_back(static_cast<char>(0xF0 | (code >> 18)));
-      out.push_back(static_cast<char>(0x80 | ((code >> 12) & 0x3F)));
-      out.push_back(static_cast<char>(0x80 | ((code >> 6) & 0x3F)));
-      out.push_back(static_cast<char>(0x80 | (code & 0x3F)));
-    }
-  }
-
-  JsonValue
-  ParseArray(int depth)
-  {
-    ++m_Position;
-    JsonValue a = JsonValue::MakeArray();
-    SkipSpace();
-    if (m_Position < m_Text.size() && m_Text[m_Position] == ']')
-    {
-      ++m_Position;
-      return a;
-    }
-    while (true)
-    {
-      SkipSpace();
-      a.m_Array.push_back(ParseValue(depth + 1));
-      SkipSpace();
-      if (m_Position >= m_Text.size())
-      {
-        Fail("unterminated array");
-      }
-      if (m_Text[m_Position] == ',')
-      {
-        ++m_Position;
-        continue;
-      }
-      if (m_Text[m_Position] == ']')
-      {
-        ++m_Position;
-        return a;
-      }
-      Fail("expected ',' or ']' in an array");
-    }
-  }
-
-  JsonValue
-  ParseObject(int depth)
-  {
-    ++m_Position;
-    JsonValue o = JsonValue::MakeObject();
-    SkipSpace();
-    if (m_Position < m_Text.size() && m_Text[m_Position] == '}')
-    {
-      ++m_Position;
-      return o;
-    }
-    while (true)
-    {
-      SkipSpace();
-      if (m_Position >= m_Text.size() || m_Text[m_Position] != '"')
-      {
-        Fail("expected a member name in quotes");
-      }
-      std::string key = ParseString();
-      SkipSpace();
-      if (m_Position >= m_Text.size() || m_Text[m_Position] != ':')
-      {
-        Fail("expected ':' after a member name");
-      }
-      ++m_Position;
-      SkipSpace();
-      o.m_Object.emplace_back(std::move(key), ParseValue(depth + 1));
-      SkipSpace();
-      if (m_Position >= m_Text.size())
-      {
-        Fail("unterminated object");
-      }
-      if (m_Text[m_Position] == ',')
-      {
-        ++m_Position;
-        continue;
-      }
-      if (m_Text[m_Position] == '}')
-      {
-        ++m_Position;
-        return o;
-      }
-      Fail("expected ',' or '}' in an object");
-    }
-  }
-
-  const std::string & m_Text;
-  const std::string & m_Source;
-  std::size_t         m_Position{ 0 };
+  const std::string &      m_Text;
+  const std::string &      m_Source;
+  JsonValue                m_Root;
+  std::vector<JsonValue>   m_Open;
+  std::vector<std::string> m_Keys;
+  std::string              m_Error;
+  std::size_t              m_Position{ 0 };
+  bool                     m_HasPosition{ false };
 };
 
 JsonValue
