@@ -11,6 +11,7 @@
  *=========================================================================*/
 #include "itkCurvatureLineTracer.h"
 #include "itkLineSelfApproach.h"
+#include "itkStreamlineSeedingEngine.h"
 #include "itkMacro.h"
 
 #include <algorithm>
@@ -233,169 +234,248 @@ ReasonFromStatus(GeometryStatus status)
   }
 }
 
-/** A queued candidate seed: not yet projected. */
-struct Candidate
-{
-  Point  P;
-  double Search;
-  bool   Initial;
-  bool   Fallback; ///< on a ring about an initial seed
-  /** d_v at the point the candidate was generated from (0 for initial and fallback candidates). */
-  double ParentSpacing;
-};
-
-/** State of one family's run. */
-class FamilyRun
+/** The implicit iso-surface as StreamlineSeedingEngine sees it: candidates are points near the surface, projected
+ * onto it (§4.2.2); lines are integrated along the family's direction and projected back after every step. */
+class ImplicitSurface
 {
 public:
-  FamilyRun(const CurvatureLineTracer & tracer, const IsoSurfaceEvaluator & evaluator, StreamlineFamily family)
+  using Place = Point;
+  using Sample = SurfaceGeometry;
+  using Engine = StreamlineSeedingEngine<ImplicitSurface>;
+
+  ImplicitSurface(const CurvatureLineTracer & tracer, const IsoSurfaceEvaluator & evaluator, StreamlineFamily family)
       : m_Tracer(tracer)
       , m_Evaluator(evaluator)
       , m_P(tracer.GetParameters())
       , m_Family(family)
-      , m_Grid(m_P.Seeding == SeedingMode::EvenlySpaced ? m_P.EvenSpacing : m_P.MaximumSpacing)
   {}
 
   CurvatureLineTracer::FamilyResult
   Run(const std::vector<Point> & initialSeeds)
   {
     CurvatureLineTracer::FamilyResult result;
-    auto &                            summary = result.Summary;
-    summary.Traced = true;
+    Engine                            engine(*this, m_P, m_Family);
+    std::vector<Engine::Candidate>    initial;
     for (const auto & s : initialSeeds)
     {
-      m_Queue.push_back({ s, m_P.InitialSeedSearch, true, false, 0.0 });
+      initial.push_back({ s, m_P.InitialSeedSearch, true, false, 0.0 });
     }
-    bool                 initialProjected = false;
-    StreamlineStopReason lastDegenerate = StreamlineStopReason::None;
-    while (!m_Queue.empty() || !m_Fallback.empty())
-    {
-      if (result.Streamlines.size() >= m_P.MaximumStreamlines)
-      {
-        summary.ReachedMaximumStreamlines = true;
-        break;
-      }
-      // The ring candidates about the initial seeds are taken only when no other candidate is left.
-      std::deque<Candidate> & from = m_Queue.empty() ? m_Fallback : m_Queue;
-      const Candidate         c = from.front();
-      from.pop_front();
-      ++summary.SeedsTried;
-      if (!m_Evaluator.IsInside(c.P))
-      {
-        ++summary.SeedsRejected;
-        continue;
-      }
-      if (c.ParentSpacing > 0.0)
-      {
-        // Cheap pre-test before projecting: a candidate that lies within half its parent's spacing of
-        // another streamline (it landed on a neighbouring line) cannot become valid.
-        const double reach = 0.5 * (1.0 - m_P.SeparationTolerance) * c.ParentSpacing;
-        if (m_Grid.Query(c.P, reach, LinePointGrid::NoLine, 0.0, 0.0).Other < reach)
-        {
-          ++summary.SeedsRejected;
-          continue;
-        }
-      }
-      auto projected = m_Evaluator.Project(c.P, m_P.IsoValue, m_P.ProjectionStep, c.Search);
-      if (!projected.Success && c.Initial && !c.Fallback)
-      {
-        // The march along the gradient can miss the surface from an initial seed inside a protrusion (from
-        // the centre of a pedunculated polyp's head the gradient leads down the stalk into the wall): take
-        // the nearest surface point in any direction instead.
-        projected = m_Evaluator.NearestSurfacePoint(c.P, m_P.IsoValue, m_P.ProjectionStep, c.Search);
-      }
-      if (!projected.Success)
-      {
-        ++summary.SeedsRejected;
-        continue;
-      }
-      initialProjected = initialProjected || c.Initial;
-      const Point seed = projected.Point;
-      if (c.Initial && !c.Fallback)
-      {
-        QueueRings(seed);
-      }
-      if (!InPatch(seed))
-      {
-        ++summary.SeedsRejected;
-        continue;
-      }
-      const SurfaceGeometry g = m_Evaluator.Evaluate(seed);
-      if (!m_Tracer.HasDirections(g))
-      {
-        ++summary.SeedsDegenerate;
-        lastDegenerate = ReasonFromStatus(g.Status == GeometryStatus::Valid ? GeometryStatus::Umbilic : g.Status);
-        ++summary.StopCounts[static_cast<unsigned int>(lastDegenerate)];
-        continue;
-      }
-      const double dv = m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, g));
-      const auto   near = m_Grid.Query(seed, dv, LinePointGrid::NoLine, 0.0, 0.0);
-      if (near.Other < (1.0 - m_P.SeparationTolerance) * dv)
-      {
-        ++summary.SeedsRejected;
-        continue;
-      }
-      Streamline line = TraceOne(seed, g, static_cast<unsigned int>(result.Streamlines.size()));
-      if (line.Points.size() < 2)
-      {
-        // Nothing but the seed: not a streamline.  Its point is taken out of the grid again.
-        m_Grid.RemoveLast();
-        ++summary.SeedsRejected;
-        CountStops(summary, line);
-        continue;
-      }
-      CountStops(summary, line);
-      result.Streamlines.push_back(std::move(line));
-    }
+    result.Streamlines = engine.Run(initial, result.Summary);
     if (result.Streamlines.empty())
     {
       if (initialSeeds.empty())
       {
-        summary.EmptyReason = "no seed given";
+        result.Summary.EmptyReason = "no seed given";
       }
-      else if (!initialProjected)
+      else if (!m_InitialProjected)
       {
         std::ostringstream m;
         m << "no iso-surface (" << m_P.IsoValue << ") within " << m_P.InitialSeedSearch << " mm of the seed";
-        summary.EmptyReason = m.str();
-      }
-      else if (lastDegenerate != StreamlineStopReason::None)
-      {
-        summary.EmptyReason = std::string("the seed lies at a degenerate point (") +
-                              StreamlineStopReasonName(lastDegenerate) + "): no principal direction";
+        result.Summary.EmptyReason = m.str();
       }
       else
       {
-        summary.EmptyReason = "no streamline longer than its seed";
+        result.Summary.EmptyReason = engine.EmptyReasonAfterSeeding();
       }
     }
     return result;
   }
 
-private:
-  static void
-  CountStops(StreamlineFamilySummary & summary, const Streamline & line)
+  Engine::Prepared
+  Prepare(Engine & engine, const Engine::Candidate & c)
   {
-    for (const StreamlineStopReason r : { line.BackwardStop, line.ForwardStop })
+    Engine::Prepared out;
+    if (!m_Evaluator.IsInside(c.Where))
     {
-      if (r != StreamlineStopReason::None)
+      return out;
+    }
+    if (c.ParentSpacing > 0.0)
+    {
+      // Cheap pre-test before projecting: a candidate that lies within half its parent's spacing of
+      // another streamline (it landed on a neighbouring line) cannot become valid.
+      if (engine.NearAnyLine(c.Where, 0.5 * (1.0 - m_P.SeparationTolerance) * c.ParentSpacing))
       {
-        ++summary.StopCounts[static_cast<unsigned int>(r)];
+        return out;
       }
     }
+    auto projected = m_Evaluator.Project(c.Where, m_P.IsoValue, m_P.ProjectionStep, c.Search);
+    if (!projected.Success && c.Initial && !c.Fallback)
+    {
+      // The march along the gradient can miss the surface from an initial seed inside a protrusion (from
+      // the centre of a pedunculated polyp's head the gradient leads down the stalk into the wall): take
+      // the nearest surface point in any direction instead.
+      projected = m_Evaluator.NearestSurfacePoint(c.Where, m_P.IsoValue, m_P.ProjectionStep, c.Search);
+    }
+    if (!projected.Success)
+    {
+      return out;
+    }
+    m_InitialProjected = m_InitialProjected || c.Initial;
+    const Point seed = projected.Point;
+    if (c.Initial && !c.Fallback)
+    {
+      QueueRings(engine, seed);
+    }
+    if (!InPatch(seed))
+    {
+      return out;
+    }
+    const SurfaceGeometry g = m_Evaluator.Evaluate(seed);
+    if (!m_Tracer.HasDirections(g))
+    {
+      out.Result = Engine::Prepared::Outcome::Degenerate;
+      out.Degeneracy = ReasonFromStatus(g.Status == GeometryStatus::Valid ? GeometryStatus::Umbilic : g.Status);
+      return out;
+    }
+    out.Result = Engine::Prepared::Outcome::Ready;
+    out.Start = seed;
+    out.Geometry = g;
+    return out;
   }
 
+  Point
+  Position(const Place & p) const
+  {
+    return p;
+  }
+  Point
+  SeedDirection(const SurfaceGeometry & g) const
+  {
+    return ToPoint(m_Family == StreamlineFamily::Maximum ? g.E1 : g.E2);
+  }
+  double
+  ValidationDistance(const SurfaceGeometry & g) const
+  {
+    return m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, g));
+  }
+  StreamlinePoint
+  MakePoint(const Point & p, const SurfaceGeometry & g) const
+  {
+    StreamlinePoint s;
+    s.Position = p;
+    s.Normal = ToPoint(g.Normal);
+    s.K1 = g.K1;
+    s.K2 = g.K2;
+    return s;
+  }
+
+  /** Queues the pair of candidate seeds at +-d_s across the line at p (direction t, geometry g). */
+  void
+  QueueSeeds(Engine & engine, const Point & p, const Point & t, const SurfaceGeometry & g) const
+  {
+    const double k = CurvatureLineTracer::ControllingCurvature(m_Family, g);
+    const double ds = m_Tracer.SeedSpacing(k);
+    const double dv = m_Tracer.ValidationDistance(k);
+    // V1 = T x g and V2 = g x T (§4.2.3); g = -|g| N, so T x g is parallel to N x T.
+    Point        v = Cross(ToPoint(g.Normal), t);
+    const double n = Norm(v);
+    if (!(n > 0.0))
+    {
+      return;
+    }
+    v = { { v[0] / n, v[1] / n, v[2] / n } };
+    engine.QueueCandidate({ Add(p, v, ds), m_P.ProjectionSearch, false, false, dv });
+    engine.QueueCandidate({ Add(p, v, -ds), m_P.ProjectionSearch, false, false, dv });
+  }
+
+  /** Traces one half from the seed along t0 (sign +1 forward, -1 backward); `self` applies the termination rule
+   * to the line's own earlier points. */
+  Engine::Half
+  TraceHalf(Engine &                engine,
+            const Point &           seed,
+            const SurfaceGeometry & seedGeometry,
+            const Point &           t0,
+            double                  sign,
+            unsigned int            line,
+            LineSelfApproach &      self) const
+  {
+    Engine::Half    half;
+    Point           p = seed;
+    SurfaceGeometry g = seedGeometry;
+    Point           t = t0;
+    double          arc = 0.0;
+    for (unsigned int step = 0;; ++step)
+    {
+      if (step >= m_P.MaximumStepsPerHalf)
+      {
+        half.Stop = StreamlineStopReason::MaximumSteps;
+        break;
+      }
+      const double         L = m_Tracer.StepLength(CurvatureLineTracer::TracedCurvature(m_Family, g));
+      StreamlineStopReason reason = StreamlineStopReason::None;
+      Point                q;
+      if (!Integrate(p, t, L, q, reason))
+      {
+        half.Stop = reason;
+        break;
+      }
+      if (!m_Evaluator.IsInside(q))
+      {
+        half.Stop = StreamlineStopReason::LeftImage;
+        break;
+      }
+      const auto projected = m_Evaluator.Project(q, m_P.IsoValue, m_P.ProjectionStep, m_P.ProjectionSearch);
+      if (!projected.Success)
+      {
+        half.Stop = projected.Status == GeometryStatus::Outside ? StreamlineStopReason::LeftImage
+                    : projected.Status == GeometryStatus::Flat  ? StreamlineStopReason::Flat
+                                                                : StreamlineStopReason::ProjectionFailed;
+        break;
+      }
+      q = projected.Point;
+      if (!InPatch(q))
+      {
+        half.Stop = StreamlineStopReason::LeftPatch;
+        break;
+      }
+      const Point  chord = Sub(q, p);
+      const double length = Norm(chord);
+      if (length > 3.0 * L)
+      {
+        // The projection jumped to another sheet of the surface.
+        half.Stop = StreamlineStopReason::ProjectionFailed;
+        break;
+      }
+      if (!(Dot(chord, t) > 0.25 * L))
+      {
+        half.Stop = StreamlineStopReason::Stalled;
+        break;
+      }
+      const SurfaceGeometry gq = m_Evaluator.Evaluate(q);
+      if (!m_Tracer.HasDirections(gq))
+      {
+        half.Stop = ReasonFromStatus(gq.Status == GeometryStatus::Valid ? GeometryStatus::Umbilic : gq.Status);
+        break;
+      }
+      const double arcQ = arc + sign * length;
+      half.Stop = engine.AcceptStep(p, q, ValidationDistance(gq), line, arcQ, self);
+      if (half.Stop != StreamlineStopReason::None)
+      {
+        break;
+      }
+      const Point tq = Direction(gq, { { chord[0] / length, chord[1] / length, chord[2] / length } });
+      half.Points.push_back(MakePoint(q, gq));
+      engine.AddPoint(q, line, arcQ);
+      QueueSeeds(engine, q, tq, gq);
+      p = q;
+      g = gq;
+      t = tq;
+      arc = arcQ;
+    }
+    return half;
+  }
+
+private:
   bool
   InPatch(const Point & p) const
   {
     return !m_P.UsePatch || Norm(Sub(p, m_P.PatchCenter)) <= m_P.PatchRadius;
   }
 
-  /** Fallback candidates on rings about an initial seed: radii MaximumSpacing, 2 MaximumSpacing, ... up
-   * to the patch radius or 8 MaximumSpacing, whichever is less, about MaximumSpacing apart along each ring, in the
-   * plane normal to the gradient there. */
+  /** Fallback candidates on the engine's rings about an initial seed, in the plane normal to the gradient there;
+   * each ring point is searched for at most about its ring radius off the surface. */
   void
-  QueueRings(const Point & seed)
+  QueueRings(Engine & engine, const Point & seed) const
   {
     SurfaceDerivatives d;
     if (!m_Evaluator.Derivatives(seed, d) || !(d.Gradient.GetNorm() > 0.0))
@@ -412,23 +492,13 @@ private:
     u = { { u[0] / un, u[1] / un, u[2] / un } };
     const Point  v = Cross(n, u);
     const double step = m_P.MaximumSpacing;
-    // The fallback is for the neighbourhood of the seed (a nearly umbilic cap); farther out the ordinary
-    // seeding takes over.  Each ring point is searched for at most about its ring radius off the surface.
-    const double reach = std::min(8.0 * step, m_P.UsePatch ? m_P.PatchRadius : 8.0 * step);
-    const double pi = 3.14159265358979323846;
-    for (unsigned int ring = 1; ring * step <= reach; ++ring)
-    {
-      const unsigned int count = std::max(8u, static_cast<unsigned int>(std::ceil(2.0 * pi * ring)));
-      for (unsigned int i = 0; i < count; ++i)
-      {
-        const double a = 2.0 * pi * (i + 0.5 * (ring % 2)) / count;
-        const Point  offset = { { std::cos(a) * u[0] + std::sin(a) * v[0],
-                                  std::cos(a) * u[1] + std::sin(a) * v[1],
-                                  std::cos(a) * u[2] + std::sin(a) * v[2] } };
-        const double search = std::min(m_P.InitialSeedSearch, std::max(m_P.ProjectionSearch, ring * step));
-        m_Fallback.push_back({ Add(seed, offset, ring * step), search, true, true, 0.0 });
-      }
-    }
+    engine.ForEachRingPoint([&](unsigned int ring, double a) {
+      const Point  offset = { { std::cos(a) * u[0] + std::sin(a) * v[0],
+                                std::cos(a) * u[1] + std::sin(a) * v[1],
+                                std::cos(a) * u[2] + std::sin(a) * v[2] } };
+      const double search = std::min(m_P.InitialSeedSearch, std::max(m_P.ProjectionSearch, ring * step));
+      engine.QueueFallback({ Add(seed, offset, ring * step), search, true, true, 0.0 });
+    });
   }
 
   /** The family's direction at a geometry, oriented to agree with `previous`. */
@@ -494,186 +564,19 @@ private:
     return false;
   }
 
-  StreamlinePoint
-  MakePoint(const Point & p, const SurfaceGeometry & g) const
-  {
-    StreamlinePoint s;
-    s.Position = p;
-    s.Normal = ToPoint(g.Normal);
-    s.K1 = g.K1;
-    s.K2 = g.K2;
-    return s;
-  }
-
-  /** Queues the pair of candidate seeds at +-d_s across the line at p (direction t, geometry g). */
-  void
-  QueueSeeds(const Point & p, const Point & t, const SurfaceGeometry & g)
-  {
-    const double k = CurvatureLineTracer::ControllingCurvature(m_Family, g);
-    const double ds = m_Tracer.SeedSpacing(k);
-    const double dv = m_Tracer.ValidationDistance(k);
-    // V1 = T x g and V2 = g x T (§4.2.3); g = -|g| N, so T x g is parallel to N x T.
-    Point        v = Cross(ToPoint(g.Normal), t);
-    const double n = Norm(v);
-    if (!(n > 0.0))
-    {
-      return;
-    }
-    v = { { v[0] / n, v[1] / n, v[2] / n } };
-    m_Queue.push_back({ Add(p, v, ds), m_P.ProjectionSearch, false, false, dv });
-    m_Queue.push_back({ Add(p, v, -ds), m_P.ProjectionSearch, false, false, dv });
-  }
-
-  struct Half
-  {
-    std::vector<StreamlinePoint> Points; // without the seed
-    StreamlineStopReason         Stop{ StreamlineStopReason::None };
-  };
-
-  /** Traces one half from the seed along t0 (sign +1 forward, -1 backward); `self` applies the termination rule
-   * to the line's own earlier points. */
-  Half
-  TraceHalf(const Point &           seed,
-            const SurfaceGeometry & seedGeometry,
-            const Point &           t0,
-            double                  sign,
-            unsigned int            line,
-            LineSelfApproach &      self)
-  {
-    Half            half;
-    Point           p = seed;
-    SurfaceGeometry g = seedGeometry;
-    Point           t = t0;
-    double          arc = 0.0;
-    for (unsigned int step = 0;; ++step)
-    {
-      if (step >= m_P.MaximumStepsPerHalf)
-      {
-        half.Stop = StreamlineStopReason::MaximumSteps;
-        break;
-      }
-      const double         L = m_Tracer.StepLength(CurvatureLineTracer::TracedCurvature(m_Family, g));
-      StreamlineStopReason reason = StreamlineStopReason::None;
-      Point                q;
-      if (!Integrate(p, t, L, q, reason))
-      {
-        half.Stop = reason;
-        break;
-      }
-      if (!m_Evaluator.IsInside(q))
-      {
-        half.Stop = StreamlineStopReason::LeftImage;
-        break;
-      }
-      const auto projected = m_Evaluator.Project(q, m_P.IsoValue, m_P.ProjectionStep, m_P.ProjectionSearch);
-      if (!projected.Success)
-      {
-        half.Stop = projected.Status == GeometryStatus::Outside ? StreamlineStopReason::LeftImage
-                    : projected.Status == GeometryStatus::Flat  ? StreamlineStopReason::Flat
-                                                                : StreamlineStopReason::ProjectionFailed;
-        break;
-      }
-      q = projected.Point;
-      if (!InPatch(q))
-      {
-        half.Stop = StreamlineStopReason::LeftPatch;
-        break;
-      }
-      const Point  chord = Sub(q, p);
-      const double length = Norm(chord);
-      if (length > 3.0 * L)
-      {
-        // The projection jumped to another sheet of the surface.
-        half.Stop = StreamlineStopReason::ProjectionFailed;
-        break;
-      }
-      if (!(Dot(chord, t) > 0.25 * L))
-      {
-        half.Stop = StreamlineStopReason::Stalled;
-        break;
-      }
-      const SurfaceGeometry gq = m_Evaluator.Evaluate(q);
-      if (!m_Tracer.HasDirections(gq))
-      {
-        half.Stop = ReasonFromStatus(gq.Status == GeometryStatus::Valid ? GeometryStatus::Umbilic : gq.Status);
-        break;
-      }
-      const double dv = m_Tracer.ValidationDistance(CurvatureLineTracer::ControllingCurvature(m_Family, gq));
-      const double arcQ = arc + sign * length;
-      const auto   near = m_Grid.Query(q, self.QueryRadius(dv), line, arcQ, LineSelfApproach::MinimumArc(dv));
-      if (near.Other < (1.0 - m_P.SeparationTolerance) * dv)
-      {
-        half.Stop = StreamlineStopReason::TooClose;
-        break;
-      }
-      half.Stop = self.Step(p, q, near, dv);
-      if (half.Stop != StreamlineStopReason::None)
-      {
-        break;
-      }
-      const Point tq = Direction(gq, { { chord[0] / length, chord[1] / length, chord[2] / length } });
-      half.Points.push_back(MakePoint(q, gq));
-      m_Grid.Insert(q, line, arcQ);
-      QueueSeeds(q, tq, gq);
-      p = q;
-      g = gq;
-      t = tq;
-      arc = arcQ;
-    }
-    return half;
-  }
-
-  Streamline
-  TraceOne(const Point & seed, const SurfaceGeometry & g, unsigned int line)
-  {
-    Streamline s;
-    s.Family = m_Family;
-    s.Seed = seed;
-    const Point e = ToPoint(m_Family == StreamlineFamily::Maximum ? g.E1 : g.E2);
-    const Point minusE = { { -e[0], -e[1], -e[2] } };
-    m_Grid.Insert(seed, line, 0.0);
-    const std::size_t queued = m_Queue.size();
-    QueueSeeds(seed, e, g);
-    LineSelfApproach forwardSelf(m_P, seed, e, true);
-    LineSelfApproach backwardSelf(m_P, seed, minusE, false);
-    Half             forward = TraceHalf(seed, g, e, 1.0, line, forwardSelf);
-    Half             backward;
-    if (!forwardSelf.ClosedThroughSeed())
-    {
-      backward = TraceHalf(seed, g, minusE, -1.0, line, backwardSelf);
-    }
-    s.ForwardStop = forward.Stop;
-    s.BackwardStop = backward.Stop;
-    if (forward.Points.empty() && backward.Points.empty())
-    {
-      m_Queue.resize(queued); // the seed's own candidates go with it
-      s.Points.push_back(MakePoint(seed, g));
-      return s;
-    }
-    s.Points.reserve(forward.Points.size() + backward.Points.size() + 1);
-    s.Points.assign(backward.Points.rbegin(), backward.Points.rend());
-    s.SeedIndex = s.Points.size();
-    s.Points.push_back(MakePoint(seed, g));
-    s.Points.insert(s.Points.end(), forward.Points.begin(), forward.Points.end());
-    LineSelfApproach::Finish(m_P, forwardSelf, backwardSelf, s);
-    return s;
-  }
-
   const CurvatureLineTracer &           m_Tracer;
   const IsoSurfaceEvaluator &           m_Evaluator;
   const CurvatureLineTracerParameters & m_P;
   StreamlineFamily                      m_Family;
-  LinePointGrid                         m_Grid;
-  std::deque<Candidate>                 m_Queue;
-  std::deque<Candidate>                 m_Fallback;
+  bool                                  m_InitialProjected{ false };
 };
 } // namespace
 
 CurvatureLineTracer::FamilyResult
 CurvatureLineTracer::TraceFamily(StreamlineFamily family, const std::vector<PointType> & initialSeeds) const
 {
-  FamilyRun run(*this, m_Evaluator, family);
-  return run.Run(initialSeeds);
+  ImplicitSurface surface(*this, m_Evaluator, family);
+  return surface.Run(initialSeeds);
 }
 
 std::vector<std::vector<CurvatureLineTracer::FamilyResult>>

@@ -11,6 +11,7 @@
  *=========================================================================*/
 #include "itkMeshCurvatureLineTracer.h"
 #include "itkLineSelfApproach.h"
+#include "itkStreamlineSeedingEngine.h"
 #include "itkMacro.h"
 #include "itk_eigen.h"
 #include ITK_EIGEN(Dense)
@@ -255,116 +256,213 @@ struct PointSample
   StreamlineStopReason Failure{ StreamlineStopReason::None };
 };
 
-class MeshFamilyRun
+/** A triangle mesh as StreamlineSeedingEngine sees it: candidates are located points of the mesh; lines walk
+ * over its triangles along the family's direction blended from the vertices' NVV estimates (§4.1). */
+class MeshSurface
 {
 public:
-  MeshFamilyRun(const TriangleSurfaceMesh &           mesh,
-                const std::vector<SurfaceGeometry> &  curvature,
-                const CurvatureLineTracerParameters & p,
-                StreamlineFamily                      family)
+  using Place = MeshLocation;
+  using Sample = PointSample;
+  using Engine = StreamlineSeedingEngine<MeshSurface>;
+
+  MeshSurface(const TriangleSurfaceMesh &           mesh,
+              const std::vector<SurfaceGeometry> &  curvature,
+              const CurvatureLineTracerParameters & p,
+              StreamlineFamily                      family)
       : m_Mesh(mesh)
       , m_Curvature(curvature)
       , m_P(p)
       , m_Family(family)
       , m_Walker(mesh)
-      , m_Index(p.Seeding == SeedingMode::EvenlySpaced ? p.EvenSpacing : p.MaximumSpacing)
   {}
 
   MeshCurvatureLineTracer::FamilyResult
   Run(const std::vector<MeshLocation> & seeds, bool anySeedGiven)
   {
     MeshCurvatureLineTracer::FamilyResult result;
-    auto &                                summary = result.Summary;
-    summary.Traced = true;
+    m_MeshStops = &result.MeshStops;
+    Engine                         engine(*this, m_P, m_Family);
+    std::vector<Engine::Candidate> initial;
     for (const auto & s : seeds)
     {
-      m_Queue.push_back({ s, 0.0, true });
+      initial.push_back({ s, 0.0, true, false, 0.0 });
     }
-    bool                 ringsQueued = false;
-    StreamlineStopReason lastDegenerate = StreamlineStopReason::None;
-    while (!m_Queue.empty() || !m_Fallback.empty())
-    {
-      if (result.Streamlines.size() >= m_P.MaximumStreamlines)
-      {
-        summary.ReachedMaximumStreamlines = true;
-        break;
-      }
-      std::deque<Candidate> & source = m_Queue.empty() ? m_Fallback : m_Queue;
-      const Candidate         c = source.front();
-      source.pop_front();
-      ++summary.SeedsTried;
-      if (c.Initial && !ringsQueued)
-      {
-        QueueRings(c.Location);
-        ringsQueued = true;
-      }
-      const Vec3 seed = m_Walker.Position(c.Location);
-      if (!InPatch(seed))
-      {
-        ++summary.SeedsRejected;
-        continue;
-      }
-      const PointSample g = Sample(c.Location, Vec3::Zero());
-      if (g.Failure != StreamlineStopReason::None)
-      {
-        ++summary.SeedsDegenerate;
-        lastDegenerate = g.Failure;
-        ++summary.StopCounts[static_cast<unsigned int>(g.Failure)];
-        continue;
-      }
-      const double dv = Validation(Controlling(g));
-      if (m_Index.Query(A(seed), dv, LinePointGrid::NoLine, 0.0, 0.0).Other < (1.0 - m_P.SeparationTolerance) * dv)
-      {
-        ++summary.SeedsRejected;
-        continue;
-      }
-      Streamline line = TraceOne(c.Location, g, static_cast<unsigned int>(result.Streamlines.size()), result.MeshStops);
-      Count(summary, line);
-      if (line.Points.size() < 2)
-      {
-        m_Index.RemoveLast();
-        ++summary.SeedsRejected;
-        continue;
-      }
-      result.Streamlines.push_back(std::move(line));
-    }
+    result.Streamlines = engine.Run(initial, result.Summary);
+    m_MeshStops = nullptr;
     if (result.Streamlines.empty())
     {
       if (m_Mesh.IsEmpty())
       {
-        summary.EmptyReason = "no surface: the mesh of the patch is empty";
+        result.Summary.EmptyReason = "no surface: the mesh of the patch is empty";
       }
       else if (!anySeedGiven)
       {
-        summary.EmptyReason = "no seed given";
+        result.Summary.EmptyReason = "no seed given";
       }
       else if (seeds.empty())
       {
         std::ostringstream m;
         m << "no mesh surface within " << m_P.InitialSeedSearch << " mm of the seed";
-        summary.EmptyReason = m.str();
-      }
-      else if (lastDegenerate != StreamlineStopReason::None)
-      {
-        summary.EmptyReason = std::string("the seed lies at a degenerate point (") +
-                              StreamlineStopReasonName(lastDegenerate) + "): no principal direction";
+        result.Summary.EmptyReason = m.str();
       }
       else
       {
-        summary.EmptyReason = "no streamline longer than its seed";
+        result.Summary.EmptyReason = engine.EmptyReasonAfterSeeding();
       }
     }
     return result;
   }
 
-private:
-  struct Candidate
+  Engine::Prepared
+  Prepare(Engine & engine, const Engine::Candidate & c)
   {
-    MeshLocation Location;
-    double       ParentSpacing;
-    bool         Initial;
-  };
+    Engine::Prepared out;
+    if (c.Initial && !m_RingsQueued)
+    {
+      QueueRings(engine, c.Where);
+      m_RingsQueued = true;
+    }
+    if (!InPatch(m_Walker.Position(c.Where)))
+    {
+      return out;
+    }
+    const PointSample g = SampleAt(c.Where, Vec3::Zero());
+    if (g.Failure != StreamlineStopReason::None)
+    {
+      out.Result = Engine::Prepared::Outcome::Degenerate;
+      out.Degeneracy = g.Failure;
+      return out;
+    }
+    out.Result = Engine::Prepared::Outcome::Ready;
+    out.Start = c.Where;
+    out.Geometry = g;
+    return out;
+  }
 
+  Engine::Point
+  Position(const MeshLocation & l) const
+  {
+    return A(m_Walker.Position(l));
+  }
+  Engine::Point
+  SeedDirection(const PointSample & g) const
+  {
+    return A(g.Direction);
+  }
+  double
+  ValidationDistance(const PointSample & g) const
+  {
+    return Validation(Controlling(g));
+  }
+  StreamlinePoint
+  MakePoint(const MeshLocation & l, const PointSample & g) const
+  {
+    return MakePointAt(m_Walker.Position(l), g);
+  }
+
+  /** Two candidates d_s away on either side of the line, walked over the mesh along +-(N x T). */
+  void
+  QueueSeeds(Engine & engine, const MeshLocation & l, const Engine::Point & direction, const PointSample & g) const
+  {
+    const double k = Controlling(g);
+    const double ds = Spacing(k);
+    const double dv = Validation(k);
+    const Vec3   side = V(m_Mesh.GetTriangleNormal(static_cast<std::size_t>(l.Triangle))).cross(V(direction));
+    for (const double sign : { 1.0, -1.0 })
+    {
+      MeshLocation to = l;
+      Vec3         d = sign * side;
+      if (m_Walker.Walk(to, d, ds, false) == WalkEnd::Inside)
+      {
+        engine.QueueCandidate({ to, 0.0, false, false, dv });
+      }
+    }
+  }
+
+  Engine::Half
+  TraceHalf(Engine &              engine,
+            const MeshLocation &  start,
+            const PointSample &   startSample,
+            const Engine::Point & t0,
+            double                sign,
+            unsigned int          line,
+            LineSelfApproach &    self) const
+  {
+    Engine::Half     half;
+    MeshStopCounts & meshStops = *m_MeshStops;
+    MeshLocation     l = start;
+    Vec3             p = m_Walker.Position(start);
+    Vec3             t = V(t0);
+    double           k = Traced(startSample);
+    double           arc = 0.0;
+    for (unsigned int step = 0;; ++step)
+    {
+      if (step >= m_P.MaximumStepsPerHalf)
+      {
+        half.Stop = StreamlineStopReason::MaximumSteps;
+        break;
+      }
+      MeshLocation  next = l;
+      Vec3          d = t;
+      const WalkEnd end = m_Walker.Walk(next, d, StepFormulas::StepLength(k, m_P.EpsilonL, m_P.MaximumStep), true);
+      if (end == WalkEnd::Boundary || end == WalkEnd::NonManifold)
+      {
+        if (!InPatch(m_Walker.Position(next)))
+        {
+          half.Stop = StreamlineStopReason::LeftPatch;
+        }
+        else
+        {
+          half.Stop = StreamlineStopReason::ProjectionFailed;
+          ++(end == WalkEnd::Boundary ? meshStops.BoundaryEdges : meshStops.NonManifoldEdges);
+        }
+        break;
+      }
+      if (end == WalkEnd::Degenerate || end == WalkEnd::Stalled)
+      {
+        half.Stop = end == WalkEnd::Degenerate ? StreamlineStopReason::Flat : StreamlineStopReason::Stalled;
+        meshStops.DegenerateTriangles += end == WalkEnd::Degenerate ? 1 : 0;
+        break;
+      }
+      const Vec3 q = m_Walker.Position(next);
+      if (!InPatch(q))
+      {
+        half.Stop = StreamlineStopReason::LeftPatch;
+        break;
+      }
+      const Vec3   chord = q - p;
+      const double length = chord.norm();
+      if (!(chord.dot(t) > 0.0))
+      {
+        half.Stop = StreamlineStopReason::Stalled;
+        break;
+      }
+      const PointSample g = SampleAt(next, chord / length);
+      if (g.Failure != StreamlineStopReason::None)
+      {
+        half.Stop = g.Failure;
+        meshStops.DegenerateTriangles += g.Failure == StreamlineStopReason::Flat ? 1 : 0;
+        break;
+      }
+      const double arcQ = arc + sign * length;
+      half.Stop = engine.AcceptStep(A(p), A(q), ValidationDistance(g), line, arcQ, self);
+      if (half.Stop != StreamlineStopReason::None)
+      {
+        break;
+      }
+      half.Points.push_back(MakePointAt(q, g));
+      engine.AddPoint(A(q), line, arcQ);
+      QueueSeeds(engine, next, A(g.Direction), g);
+      l = next;
+      p = q;
+      t = g.Direction;
+      k = Traced(g);
+      arc = arcQ;
+    }
+    return half;
+  }
+
+private:
   /** The curvature across the line (spacing, §4.2.3) and along it (step length, Fig. 5). */
   double
   Controlling(const PointSample & g) const
@@ -394,22 +492,10 @@ private:
   {
     return !m_P.UsePatch || (p - V(m_P.PatchCenter)).norm() <= m_P.PatchRadius;
   }
-  static void
-  Count(StreamlineFamilySummary & summary, const Streamline & line)
-  {
-    for (const StreamlineStopReason r : { line.BackwardStop, line.ForwardStop })
-    {
-      if (r != StreamlineStopReason::None)
-      {
-        ++summary.StopCounts[static_cast<unsigned int>(r)];
-      }
-    }
-  }
-
   /** k1, k2, normal and the family's direction (flipped per corner to agree with `reference`, or with the
    * first usable corner when reference is zero) blended at l. */
   PointSample
-  Sample(const MeshLocation & l, const Vec3 & reference) const
+  SampleAt(const MeshLocation & l, const Vec3 & reference) const
   {
     PointSample  s;
     const auto   t = static_cast<std::size_t>(l.Triangle);
@@ -457,7 +543,7 @@ private:
   }
 
   StreamlinePoint
-  MakePoint(const Vec3 & p, const PointSample & g) const
+  MakePointAt(const Vec3 & p, const PointSample & g) const
   {
     StreamlinePoint s;
     s.Position = A(p);
@@ -467,178 +553,22 @@ private:
     return s;
   }
 
-  /** Two candidates d_s away on either side of the line, walked over the mesh along +-(N x T). */
+  /** Fallback candidates on the engine's rings about the first initial seed, walked over the mesh. */
   void
-  QueueSeeds(const MeshLocation & l, const Vec3 & t, const PointSample & g)
-  {
-    const double k = Controlling(g);
-    const double ds = Spacing(k);
-    const double dv = Validation(k);
-    const Vec3   side = V(m_Mesh.GetTriangleNormal(static_cast<std::size_t>(l.Triangle))).cross(t);
-    for (const double sign : { 1.0, -1.0 })
-    {
-      MeshLocation to = l;
-      Vec3         d = sign * side;
-      if (m_Walker.Walk(to, d, ds, false) == WalkEnd::Inside)
-      {
-        m_Queue.push_back({ to, dv, false });
-      }
-    }
-  }
-
-  /** Ring candidates about the first initial seed (used when the queue runs empty). */
-  void
-  QueueRings(const MeshLocation & l)
+  QueueRings(Engine & engine, const MeshLocation & l) const
   {
     const Vec3   n = V(m_Mesh.GetTriangleNormal(static_cast<std::size_t>(l.Triangle)));
     const Vec3   u = n.cross(std::abs(n[0]) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).normalized();
     const Vec3   w = n.cross(u);
     const double step = m_P.MaximumSpacing;
-    const double reach = std::min(8.0 * step, m_P.UsePatch ? m_P.PatchRadius : 8.0 * step);
-    const double pi = 3.14159265358979323846;
-    for (unsigned int ring = 1; ring * step <= reach; ++ring)
-    {
-      const unsigned int count = std::max(8u, static_cast<unsigned int>(std::ceil(2.0 * pi * ring)));
-      for (unsigned int i = 0; i < count; ++i)
+    engine.ForEachRingPoint([&](unsigned int ring, double a) {
+      MeshLocation to = l;
+      Vec3         d = std::cos(a) * u + std::sin(a) * w;
+      if (m_Walker.Walk(to, d, ring * step, false) == WalkEnd::Inside)
       {
-        const double a = 2.0 * pi * (i + 0.5 * (ring % 2)) / count;
-        MeshLocation to = l;
-        Vec3         d = std::cos(a) * u + std::sin(a) * w;
-        if (m_Walker.Walk(to, d, ring * step, false) == WalkEnd::Inside)
-        {
-          m_Fallback.push_back({ to, 0.0, false });
-        }
+        engine.QueueFallback({ to, 0.0, false, false, 0.0 });
       }
-    }
-  }
-
-  struct Half
-  {
-    std::vector<StreamlinePoint> Points;
-    StreamlineStopReason         Stop{ StreamlineStopReason::None };
-  };
-
-  Half
-  TraceHalf(const MeshLocation & start,
-            const PointSample &  startSample,
-            const Vec3 &         t0,
-            double               sign,
-            unsigned int         line,
-            LineSelfApproach &   self,
-            MeshStopCounts &     meshStops)
-  {
-    Half         half;
-    MeshLocation l = start;
-    Vec3         p = m_Walker.Position(start);
-    Vec3         t = t0;
-    double       k = Traced(startSample);
-    double       arc = 0.0;
-    for (unsigned int step = 0;; ++step)
-    {
-      if (step >= m_P.MaximumStepsPerHalf)
-      {
-        half.Stop = StreamlineStopReason::MaximumSteps;
-        break;
-      }
-      MeshLocation  next = l;
-      Vec3          d = t;
-      const WalkEnd end = m_Walker.Walk(next, d, StepFormulas::StepLength(k, m_P.EpsilonL, m_P.MaximumStep), true);
-      if (end == WalkEnd::Boundary || end == WalkEnd::NonManifold)
-      {
-        if (!InPatch(m_Walker.Position(next)))
-        {
-          half.Stop = StreamlineStopReason::LeftPatch;
-        }
-        else
-        {
-          half.Stop = StreamlineStopReason::ProjectionFailed;
-          ++(end == WalkEnd::Boundary ? meshStops.BoundaryEdges : meshStops.NonManifoldEdges);
-        }
-        break;
-      }
-      if (end == WalkEnd::Degenerate || end == WalkEnd::Stalled)
-      {
-        half.Stop = end == WalkEnd::Degenerate ? StreamlineStopReason::Flat : StreamlineStopReason::Stalled;
-        meshStops.DegenerateTriangles += end == WalkEnd::Degenerate ? 1 : 0;
-        break;
-      }
-      const Vec3 q = m_Walker.Position(next);
-      if (!InPatch(q))
-      {
-        half.Stop = StreamlineStopReason::LeftPatch;
-        break;
-      }
-      const Vec3   chord = q - p;
-      const double length = chord.norm();
-      if (!(chord.dot(t) > 0.0))
-      {
-        half.Stop = StreamlineStopReason::Stalled;
-        break;
-      }
-      const PointSample g = Sample(next, chord / length);
-      if (g.Failure != StreamlineStopReason::None)
-      {
-        half.Stop = g.Failure;
-        meshStops.DegenerateTriangles += g.Failure == StreamlineStopReason::Flat ? 1 : 0;
-        break;
-      }
-      const double dv = Validation(Controlling(g));
-      const double arcQ = arc + sign * length;
-      const auto   near = m_Index.Query(A(q), self.QueryRadius(dv), line, arcQ, LineSelfApproach::MinimumArc(dv));
-      if (near.Other < (1.0 - m_P.SeparationTolerance) * dv)
-      {
-        half.Stop = StreamlineStopReason::TooClose;
-        break;
-      }
-      half.Stop = self.Step(A(p), A(q), near, dv);
-      if (half.Stop != StreamlineStopReason::None)
-      {
-        break;
-      }
-      half.Points.push_back(MakePoint(q, g));
-      m_Index.Insert(A(q), line, arcQ);
-      QueueSeeds(next, g.Direction, g);
-      l = next;
-      p = q;
-      t = g.Direction;
-      k = Traced(g);
-      arc = arcQ;
-    }
-    return half;
-  }
-
-  Streamline
-  TraceOne(const MeshLocation & start, const PointSample & g, unsigned int line, MeshStopCounts & meshStops)
-  {
-    Streamline s;
-    s.Family = m_Family;
-    const Vec3 seed = m_Walker.Position(start);
-    s.Seed = A(seed);
-    m_Index.Insert(A(seed), line, 0.0);
-    const std::size_t queued = m_Queue.size();
-    QueueSeeds(start, g.Direction, g);
-    LineSelfApproach forwardSelf(m_P, A(seed), A(g.Direction), true);
-    LineSelfApproach backwardSelf(m_P, A(seed), A(-g.Direction), false);
-    Half             forward = TraceHalf(start, g, g.Direction, 1.0, line, forwardSelf, meshStops);
-    Half             backward;
-    if (!forwardSelf.ClosedThroughSeed())
-    {
-      backward = TraceHalf(start, g, -g.Direction, -1.0, line, backwardSelf, meshStops);
-    }
-    s.ForwardStop = forward.Stop;
-    s.BackwardStop = backward.Stop;
-    if (forward.Points.empty() && backward.Points.empty())
-    {
-      m_Queue.resize(queued);
-      s.Points.push_back(MakePoint(seed, g));
-      return s;
-    }
-    s.Points.assign(backward.Points.rbegin(), backward.Points.rend());
-    s.SeedIndex = s.Points.size();
-    s.Points.push_back(MakePoint(seed, g));
-    s.Points.insert(s.Points.end(), forward.Points.begin(), forward.Points.end());
-    LineSelfApproach::Finish(m_P, forwardSelf, backwardSelf, s);
-    return s;
+    });
   }
 
   const TriangleSurfaceMesh &           m_Mesh;
@@ -646,9 +576,8 @@ private:
   const CurvatureLineTracerParameters & m_P;
   StreamlineFamily                      m_Family;
   MeshWalker                            m_Walker;
-  LinePointGrid                         m_Index;
-  std::deque<Candidate>                 m_Queue;
-  std::deque<Candidate>                 m_Fallback;
+  MeshStopCounts *                      m_MeshStops{ nullptr }; ///< the running family's, while Run runs
+  bool                                  m_RingsQueued{ false };
 };
 } // namespace
 
@@ -720,8 +649,8 @@ MeshCurvatureLineTracer::TraceFamily(StreamlineFamily family, const std::vector<
       located.push_back(l);
     }
   }
-  MeshFamilyRun run(m_Mesh, m_Curvature, m_Parameters, family);
-  return run.Run(located, !initialSeeds.empty());
+  MeshSurface surface(m_Mesh, m_Curvature, m_Parameters, family);
+  return surface.Run(located, !initialSeeds.empty());
 }
 
 } // end namespace LinesOfCurvature
