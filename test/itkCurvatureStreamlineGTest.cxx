@@ -20,6 +20,8 @@
 #include "itkStreamlineWriters.h"
 #include "itkVolumeGeometryFromImage.h"
 
+#include "itkCommand.h"
+
 #include "gtest/gtest.h"
 
 #include <cmath>
@@ -832,8 +834,47 @@ TEST(CurvatureStreamlineSource, BadInput)
   EXPECT_FALSE(onFlat->GetOutput()->GetSummary(StreamlineFamily::Minimum).EmptyReason.empty());
   std::cout << "flat image: " << onFlat->GetOutput()->GetSummary(StreamlineFamily::Minimum).EmptyReason << std::endl;
 
-  // Neither a centre nor seeds.
+  // Neither a centre nor seeds; no input: refused by VerifyPreconditions with one line, before any work.
   auto none = SourceType::New();
   none->SetInput(flat);
   EXPECT_THROW(none->Update(), itk::ExceptionObject);
+  auto message = [](SourceType * s) {
+    try
+    {
+      s->Update();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      return std::string(e.GetDescription());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(none), "set a patch centre or seed points");
+  EXPECT_EQ(message(SourceType::New()), "no input image");
+  onFlat->SetSigma(0.0);
+  EXPECT_EQ(message(onFlat), "sigma must be > 0 mm (got 0)");
+}
+
+TEST(CurvatureStreamlineSource, ProgressRisesWithEverySeed)
+{
+  const TorusScene   scene;
+  auto               source = TorusPatchSource(scene, SeedingMode::CurvatureControlled);
+  std::vector<float> seen;
+  auto               observer = itk::CStyleCommand::New();
+  observer->SetClientData(&seen);
+  observer->SetCallback([](itk::Object * caller, const itk::EventObject &, void * data) {
+    static_cast<std::vector<float> *>(data)->push_back(static_cast<itk::ProcessObject *>(caller)->GetProgress());
+  });
+  source->AddObserver(itk::ProgressEvent(), observer);
+  source->SetNumberOfWorkUnits(1); // the events come from the thread that called Update
+  source->Update();
+  const auto & summary = source->GetOutput()->GetSummary(StreamlineFamily::Maximum);
+  std::cout << seen.size() << " progress events for " << summary.SeedsTried << " + "
+            << source->GetOutput()->GetSummary(StreamlineFamily::Minimum).SeedsTried << " seeds" << std::endl;
+  ASSERT_GT(seen.size(), 20u) << "one event per seed, not only at the start and the end";
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_FLOAT_EQ(seen.front(), 0.0f);
+  EXPECT_FLOAT_EQ(seen.back(), 1.0f);
+  EXPECT_GT(seen[seen.size() / 2], 0.05f);
+  EXPECT_LT(seen[seen.size() / 2], 0.95f);
 }

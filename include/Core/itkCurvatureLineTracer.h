@@ -18,6 +18,7 @@
 #include "itkStreamlineSet.h"
 
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace itk {
@@ -193,9 +194,15 @@ public:
     return m_Parameters;
   }
 
+  /** Called after every candidate seed taken from the queue, with the number taken so far and the number still
+   * waiting (which grows as lines are traced): a measure of progress, from the tracing thread. */
+  using SeedObserver = std::function<void(unsigned int tried, std::size_t waiting)>;
+
   /** Traces one family with seeding from the initial seeds (each projected onto the surface first). */
   FamilyResult
-  TraceFamily(StreamlineFamily family, const std::vector<PointType> & initialSeeds) const;
+  TraceFamily(StreamlineFamily               family,
+              const std::vector<PointType> & initialSeeds,
+              const SeedObserver &           observer = {}) const;
 
   /** The curvature that controls the spacing of a family's lines (§4.2.3: the curvature across the line): k2
    * for Maximum, k1 for Minimum. */

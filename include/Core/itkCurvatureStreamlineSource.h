@@ -201,6 +201,9 @@ protected:
   void
   GenerateOutputInformation() override
   {} // a streamline set carries no meta-information
+  /** Checks the input and the parameters before any work: one-line errors. */
+  void
+  VerifyPreconditions() ITKv5_CONST override;
   void
   GenerateData() override;
   void
@@ -215,7 +218,7 @@ private:
   {
     std::ostringstream message;
     (message << ... << parts);
-    throw ExceptionObject(__FILE__, __LINE__, message.str(), "CurvatureStreamlineSource::GenerateData");
+    throw ExceptionObject(__FILE__, __LINE__, message.str(), "CurvatureStreamlineSource");
   }
 
   double                 m_IsoValue{ -650.0 };

@@ -73,7 +73,7 @@ CurvatureStreamlineSource<TInputImage>::GenerateInputRequestedRegion()
 
 template <typename TInputImage>
 void
-CurvatureStreamlineSource<TInputImage>::GenerateData()
+CurvatureStreamlineSource<TInputImage>::VerifyPreconditions() ITKv5_CONST
 {
   using namespace LinesOfCurvature;
   const InputImageType * input = this->GetInput();
@@ -81,6 +81,7 @@ CurvatureStreamlineSource<TInputImage>::GenerateData()
   {
     Fail("no input image");
   }
+  Superclass::VerifyPreconditions();
   if (!(m_Radius > 0.0) || !std::isfinite(m_Radius))
   {
     Fail("patch radius must be > 0 mm (got ", m_Radius, ")");
@@ -118,6 +119,15 @@ CurvatureStreamlineSource<TInputImage>::GenerateData()
       Fail("the patch (centre ", m_Center, ", radius ", m_Radius, " mm) lies outside the image");
     }
   }
+}
+
+template <typename TInputImage>
+void
+CurvatureStreamlineSource<TInputImage>::GenerateData()
+{
+  using namespace LinesOfCurvature;
+  const InputImageType * input = this->GetInput(); // checked by VerifyPreconditions
+  const VolumeGeometry   geometry = MakeVolumeGeometry(input);
 
   const double D = geometry.VoxelDiagonal();
   auto         p = CurvatureLineTracerParameters::Defaults(D);
@@ -174,10 +184,26 @@ CurvatureStreamlineSource<TInputImage>::GenerateData()
   }
   std::vector<CurvatureLineTracer::FamilyResult> results(families.size());
   this->UpdateProgress(0.0f);
+  // Progress per seed: a family's share grows with the fraction of its candidates taken so far (of those taken
+  // and those waiting; never back), so the bar moves with every seed and reaches the family's share at its end.
+  const float         share = 0.99f / static_cast<float>(families.size());
+  std::vector<float>  reported(families.size(), 0.0f);
   MultiThreaderBase * threader = this->GetMultiThreader();
   threader->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   threader->ParallelizeArray(
-    0, families.size(), [&](SizeValueType i) { results[i] = tracer.TraceFamily(families[i], seeds); }, this);
+    0,
+    families.size(),
+    [&](SizeValueType i) {
+      results[i] = tracer.TraceFamily(families[i], seeds, [&, i](unsigned int tried, std::size_t waiting) {
+        const float done = share * static_cast<float>(tried) / static_cast<float>(tried + waiting);
+        if (done > reported[i])
+        {
+          this->IncrementProgress(done - reported[i]);
+          reported[i] = done;
+        }
+      });
+    },
+    nullptr);
 
   OutputType * output = this->GetOutput();
   output->Initialize();

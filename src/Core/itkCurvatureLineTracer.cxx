@@ -251,11 +251,12 @@ public:
   {}
 
   CurvatureLineTracer::FamilyResult
-  Run(const std::vector<Point> & initialSeeds)
+  Run(const std::vector<Point> & initialSeeds, const CurvatureLineTracer::SeedObserver & observer)
   {
     CurvatureLineTracer::FamilyResult result;
     Engine                            engine(*this, m_P, m_Family);
-    std::vector<Engine::Candidate>    initial;
+    engine.SetSeedObserver(observer);
+    std::vector<Engine::Candidate> initial;
     for (const auto & s : initialSeeds)
     {
       initial.push_back({ s, m_P.InitialSeedSearch, true, false, 0.0 });
@@ -573,10 +574,12 @@ private:
 } // namespace
 
 CurvatureLineTracer::FamilyResult
-CurvatureLineTracer::TraceFamily(StreamlineFamily family, const std::vector<PointType> & initialSeeds) const
+CurvatureLineTracer::TraceFamily(StreamlineFamily               family,
+                                 const std::vector<PointType> & initialSeeds,
+                                 const SeedObserver &           observer) const
 {
   ImplicitSurface surface(*this, m_Evaluator, family);
-  return surface.Run(initialSeeds);
+  return surface.Run(initialSeeds, observer);
 }
 
 std::vector<std::vector<CurvatureLineTracer::FamilyResult>>

@@ -21,6 +21,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -113,6 +114,11 @@ public:
       from.pop_front();
       ++summary.SeedsTried;
       const Prepared start = m_Surface.Prepare(*this, c);
+      if (m_SeedObserver)
+      {
+        // After Prepare: the fallback rings an initial seed brings are waiting too.
+        m_SeedObserver(summary.SeedsTried, m_Queue.size() + m_Fallback.size());
+      }
       if (start.Result == Prepared::Outcome::Rejected)
       {
         ++summary.SeedsRejected;
@@ -217,6 +223,13 @@ public:
     }
   }
 
+  /** Told after every candidate taken from the queue (CurvatureLineTracer::SeedObserver). */
+  void
+  SetSeedObserver(std::function<void(unsigned int, std::size_t)> observer)
+  {
+    m_SeedObserver = std::move(observer);
+  }
+
   StreamlineFamily
   GetFamily() const
   {
@@ -274,13 +287,14 @@ private:
     return s;
   }
 
-  TSurface &                            m_Surface;
-  const CurvatureLineTracerParameters & m_P;
-  StreamlineFamily                      m_Family;
-  LinePointGrid                         m_Grid;
-  std::deque<Candidate>                 m_Queue;
-  std::deque<Candidate>                 m_Fallback;
-  StreamlineStopReason                  m_LastDegenerate{ StreamlineStopReason::None };
+  TSurface &                                     m_Surface;
+  const CurvatureLineTracerParameters &          m_P;
+  StreamlineFamily                               m_Family;
+  LinePointGrid                                  m_Grid;
+  std::deque<Candidate>                          m_Queue;
+  std::deque<Candidate>                          m_Fallback;
+  StreamlineStopReason                           m_LastDegenerate{ StreamlineStopReason::None };
+  std::function<void(unsigned int, std::size_t)> m_SeedObserver;
 };
 
 } // end namespace LinesOfCurvature
