@@ -24,6 +24,7 @@
 #include "itkImageFileWriter.h"
 #include "itkIsoSurfaceEvaluator.h"
 #include "itkLinesOfCurvatureJson.h"
+#include "itkPolypCadApplication.h"
 #include "itkPolypCadPipeline.h"
 #include "itkPolypCandidateFeatureCalculator.h"
 #include "itkPrincipalCurvatureImageFilter.h"
@@ -179,44 +180,22 @@ ImageToDict(const ImageType * image)
   return out;
 }
 
-template <typename TEnum>
-TEnum
-Choice(const std::string & value, const char * name, std::initializer_list<std::pair<const char *, TEnum>> choices)
-{
-  std::string names;
-  for (const auto & c : choices)
-  {
-    if (value == c.first)
-    {
-      return c.second;
-    }
-    names += names.empty() ? c.first : std::string("|") + c.first;
-  }
-  Bad(std::string(name) + ": expected " + names + ", got '" + value + "'");
-}
-
 InterpolationMode
 Interpolation(const std::string & value)
 {
-  return Choice<InterpolationMode>(
-    value, "interpolation", { { "linear", InterpolationMode::Linear }, { "cubic", InterpolationMode::Cubic } });
+  return ValueOfName(InterpolationNames(), value, "interpolation");
 }
 
 TerminationRule
 Termination(const std::string & value)
 {
-  return Choice<TerminationRule>(
-    value, "termination", { { "paper", TerminationRule::Paper }, { "closure", TerminationRule::Closure } });
+  return ValueOfName(TerminationNames(), value, "termination");
 }
 
 IntegratorType
 Integrator(const std::string & value)
 {
-  return Choice<IntegratorType>(value,
-                                "integrator",
-                                { { "euler", IntegratorType::Euler },
-                                  { "rk2", IntegratorType::RungeKutta2 },
-                                  { "rk4", IntegratorType::RungeKutta4 } });
+  return ValueOfName(IntegratorNames(), value, "integrator");
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -488,14 +467,9 @@ Streamlines(const FloatArray &          voxels,
   {
     Bad("closure_arc_length: expected a finite number >= 0");
   }
-  const TerminationRule terminationRule = Termination(termination);
-  const auto            families = Choice<StreamlineFamilySelection>(family,
-                                                          "family",
-                                                          { { "max", StreamlineFamilySelection::Maximum },
-                                                                       { "min", StreamlineFamilySelection::Minimum },
-                                                                       { "both", StreamlineFamilySelection::Both } });
-  const auto            seedingMode = Choice<SeedingMode>(
-    seeding, "seeding", { { "curvature", SeedingMode::CurvatureControlled }, { "even", SeedingMode::EvenlySpaced } });
+  const TerminationRule   terminationRule = Termination(termination);
+  const auto              families = ValueOfName(FamilySelectionNames(), family, "family");
+  const auto              seedingMode = ValueOfName(SeedingNames(), seeding, "seeding");
   const IntegratorType    integratorType = Integrator(integrator);
   const InterpolationMode mode = Interpolation(interpolation);
   const auto              image = MakeImage(voxels, spacing, origin, direction);
@@ -640,8 +614,7 @@ CandidateFeatures(const py::list &            lines,
                   double                      hyperbolicTolerance)
 {
   const Triple c = ToTriple(center, "center");
-  const auto   f = Choice<StreamlineFamily>(
-    family, "family", { { "max", StreamlineFamily::Maximum }, { "min", StreamlineFamily::Minimum } });
+  const auto   f = ValueOfName(FamilyNames(), family, "family");
   if (numberOfSelected < 1 || numberOfSelected > 1000)
   {
     Bad("number_selected: expected 1..1000");
@@ -778,15 +751,6 @@ Phantom(std::uint64_t               seed,
 // ---------------------------------------------------------------------------------------------------------
 // detect: the whole CAD run (§6.1)
 
-std::string
-DicomTag(const itk::MetaDataDictionary & dictionary, const char * tag)
-{
-  std::string value;
-  itk::ExposeMetaData<std::string>(dictionary, tag, value);
-  const auto last = value.find_last_not_of(" \0", std::string::npos, 2);
-  return last == std::string::npos ? std::string() : value.substr(0, last + 1);
-}
-
 py::dict
 Detect(const ImageType *   image,
        const std::string & scoring,
@@ -803,68 +767,36 @@ Detect(const ImageType *   image,
        bool                withStreamlines,
        const std::string & cleansing)
 {
-  RequirePositive(sigma, "sigma");
-  RequireFinite(iso, "iso");
-  PolypCadParameters parameters;
-  parameters.Sigma = sigma;
-  parameters.IsoValue = iso;
-  parameters.Interpolation = Interpolation(interpolation);
-  parameters.Scoring = Choice<ScoringMode>(scoring,
-                                           "scoring",
-                                           { { "logistic", ScoringMode::Logistic },
-                                             { "paper", ScoringMode::Features },
-                                             { "features", ScoringMode::Features } });
-  OperatingPoint point;
-  if (std::isfinite(threshold))
-  {
-    if (threshold < 0.0)
-    {
-      Bad("threshold: expected a number >= 0");
-    }
-    point = { OperatingPoint::Kind::Threshold, threshold };
-  }
-  else if (!operatingPoint.empty())
-  {
-    try
-    {
-      point = ParseOperatingPoint(operatingPoint);
-    }
-    catch (const itk::ExceptionObject & e)
-    {
-      Bad(e.GetDescription());
-    }
-  }
-  parameters.Threads = threads;
-  parameters.Cleansing = Choice<CleansingMode>(
-    cleansing,
-    "cleansing",
-    { { "off", CleansingMode::Off }, { "auto", CleansingMode::Auto }, { "on", CleansingMode::On } });
-  // As polyp-cad detect: the tracer's defaults follow the scan's voxel size, the integrator is chosen.
-  const auto & sp = image->GetSpacing();
-  parameters.Tracer = CurvatureLineTracerParameters::Defaults(std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]));
-  parameters.TracerDefaults = false;
-  parameters.Tracer.Integrator = Integrator(integrator);
-  parameters.Tracer.Termination = Termination(termination);
-  if (!(hyperbolicTolerance >= 0.0) || !std::isfinite(hyperbolicTolerance))
-  {
-    Bad("hyperbolic_tolerance: expected a finite number >= 0");
-  }
-  parameters.HyperbolicTolerance = hyperbolicTolerance;
-  if (parameters.Scoring == ScoringMode::Logistic)
-  {
-    parameters.Model =
-      modelJson.empty() ? DefaultPolypModel() : LogisticModel::FromJson(ParseJson(modelJson, "model"), "model");
-  }
-  std::string applied;
+  // The settings mean what they mean to polyp-cad detect, with its checks (itkPolypCadApplication.h); only their
+  // spelling is Python's (operating_point for --operating-point).
+  PolypCadRequest request;
+  request.Scoring = scoring;
+  request.Threshold = threshold;
+  request.OperatingPoint = operatingPoint;
+  request.Sigma = sigma;
+  request.IsoValue = iso;
+  request.Interpolation = interpolation;
+  request.Integrator = integrator;
+  request.Termination = termination;
+  request.HyperbolicTolerance = hyperbolicTolerance;
+  request.Threads = threads;
+  request.ModelText = modelJson;
+  request.Cleansing = cleansing;
+  PolypCadSettings settings;
   try
   {
-    applied = ApplyOperatingPoint(parameters, point);
+    settings = MakePolypCadSettings(request);
+    ApplyTracerSettings(settings.Parameters, settings.Request, image->GetSpacing());
   }
-  catch (const itk::ExceptionObject & e)
+  catch (const PolypCadSettingError & e)
   {
-    Bad(e.GetDescription());
+    std::string name = e.Setting();
+    std::replace(name.begin(), name.end(), '-', '_');
+    Bad(name + ": " + e.what());
   }
-  PolypCadResult result;
+  const PolypCadParameters & parameters = settings.Parameters;
+  const std::string &        applied = settings.OperatingPoint;
+  PolypCadResult             result;
   {
     py::gil_scoped_release release;
     result = RunPolypCad(image, parameters);
@@ -897,12 +829,12 @@ Detect(const ImageType *   image,
     m["score"] = c.Score;
     marks.append(m);
   }
-  const auto & dictionary = image->GetMetaDataDictionary();
-  py::dict     out;
-  out["patient_id"] = DicomTag(dictionary, "0010|0020");
-  out["study_instance_uid"] = DicomTag(dictionary, "0020|000d");
-  out["series_instance_uid"] = DicomTag(dictionary, "0020|000e");
-  out["frame_of_reference_uid"] = DicomTag(dictionary, "0020|0052");
+  const ScanIdentity scan = ScanIdentityOf(image->GetMetaDataDictionary());
+  py::dict           out;
+  out["patient_id"] = scan.PatientID;
+  out["study_instance_uid"] = scan.StudyInstanceUID;
+  out["series_instance_uid"] = scan.SeriesInstanceUID;
+  out["frame_of_reference_uid"] = scan.FrameOfReferenceUID;
   out["scoring"] = ScoringModeName(parameters.Scoring);
   out["operating_point"] = applied;
   out["marks"] = marks;
@@ -936,26 +868,6 @@ Detect(const ImageType *   image,
 
 /** The library's exception text as the command line prints it: one line, without ITK's "ITK ERROR: " and
  * "Class(0x...): " prefixes. */
-std::string
-PlainMessage(std::string text)
-{
-  for (const std::string prefix : { "ITK ERROR: " })
-  {
-    for (auto at = text.find(prefix); at != std::string::npos; at = text.find(prefix))
-    {
-      text.erase(at, prefix.size());
-    }
-  }
-  const auto open = text.find("(0x");
-  const auto close = text.find("): ");
-  if (open != std::string::npos && close != std::string::npos && open < close && text.find(' ') > open)
-  {
-    text.erase(0, close + 3);
-  }
-  std::replace(text.begin(), text.end(), '\n', ' ');
-  return text.substr(0, text.find_last_not_of(' ') + 1);
-}
-
 } // namespace
 
 PYBIND11_MODULE(_linesofcurvature, m)
@@ -973,7 +885,7 @@ PYBIND11_MODULE(_linesofcurvature, m)
     }
     catch (const itk::ExceptionObject & e)
     {
-      PyErr_SetString(PyExc_RuntimeError, PlainMessage(e.GetDescription()).c_str());
+      PyErr_SetString(PyExc_RuntimeError, OneLineErrorMessage(e.GetDescription()).c_str());
     }
     catch (const std::invalid_argument & e)
     {

@@ -46,6 +46,7 @@ set(LinesOfCurvatureCAD_SRCS
   CAD/itkLogisticModel.cxx
   CAD/itkPolypCadPipeline.cxx
   CAD/itkPolypCadFilter.cxx
+  CAD/itkPolypCadApplication.cxx
   CAD/itkPolypStudy.cxx
   CAD/itkStudyAnnotations.cxx
   )

@@ -12,6 +12,7 @@
 // polyp-cad candidates: lumen segmentation and polyp candidate pre-detection (paper §6.1).
 #include "itkElectronicCleansing.h"
 #include "Commands.h"
+#include "itkPolypCadApplication.h"
 #include "itkCTVolumeChecks.h"
 #include "itkColonLumenSegmentation.h"
 #include "itkPolypCandidateDetector.h"
@@ -99,7 +100,7 @@ RunCandidates(const std::vector<std::string> & arguments)
     throw UsageError("--air must lie below --iso (the lumen is the air inside the wall's iso-surface)");
   }
 
-  const CleansingMode cleansingMode = CleansingModeFromName(cli.GetChoice("cleansing", { "off", "auto", "on" }));
+  const CleansingMode cleansingMode = GetNamed(cli, "cleansing", CleansingNames());
   CheckOutputs(cli, { "out" });
   const auto              start = std::chrono::steady_clock::now();
   const auto              image = ReadVolume(cli);

@@ -46,9 +46,7 @@ RunCurvature(const std::vector<std::string> & arguments)
   }
   const double sigma = cli.GetDouble("sigma", 1e-3, 100.0);
   const double iso = cli.GetDouble("iso");
-  const auto   interpolation = cli.GetChoice("interpolation", { "linear", "cubic" }) == "cubic"
-                                 ? InterpolationMode::Cubic
-                                 : InterpolationMode::Linear;
+  const auto   interpolation = GetNamed(cli, "interpolation", InterpolationNames());
   if (!cli.Has("points"))
   {
     throw UsageError("missing required option --points");

@@ -19,6 +19,7 @@
 #include "itkLinesOfCurvatureJson.h"
 #include "itkCadStructuredReport.h"
 #include "itkCommand.h"
+#include "itkPolypCadApplication.h"
 #include "itkPolypCadFilter.h"
 #include "itkPolypCadPipeline.h"
 #include "itkStreamlineWriters.h"
@@ -156,87 +157,48 @@ AddDetectOptions(CommandLine & cli)
 DetectSettings
 ReadDetectOptions(const CommandLine & cli)
 {
-  DetectSettings       settings;
-  PolypCadParameters & parameters = settings.Parameters;
-  parameters.Sigma = cli.GetDouble("sigma", 0.1, 20.0);
-  parameters.IsoValue = cli.GetDouble("iso");
-  parameters.Interpolation = cli.GetChoice("interpolation", { "linear", "cubic" }) == "cubic"
-                               ? InterpolationMode::Cubic
-                               : InterpolationMode::Linear;
-  const std::string integrator = cli.GetChoice("integrator", { "euler", "rk2", "rk4" });
-  settings.Integrator = integrator == "rk4"   ? IntegratorType::RungeKutta4
-                        : integrator == "rk2" ? IntegratorType::RungeKutta2
-                                              : IntegratorType::Euler;
-  settings.Termination = ReadTerminationOption(cli);
-  settings.ClosureDistance = cli.GetDouble("closure-distance", 0.0, 100.0);
-  if (!(settings.ClosureDistance > 0.0))
-  {
-    throw UsageError("--closure-distance must be > 0 mm");
-  }
-  settings.ClosureArcLength = cli.GetDouble("closure-arc", 0.0, 1000.0);
-  settings.MaximumStepsPerHalf = static_cast<unsigned int>(cli.GetInteger("max-steps", 1, 1000000));
-  parameters.HyperbolicTolerance = cli.GetDouble("hyperbolic-tolerance", 0.0, 10.0);
-  parameters.Scoring = cli.GetChoice("scoring", { "logistic", "paper", "features" }) == "logistic"
-                         ? ScoringMode::Logistic
-                         : ScoringMode::Features;
-  if (cli.Has("threshold") && cli.Has("operating-point"))
-  {
-    throw UsageError("give --threshold or --operating-point, not both");
-  }
-  OperatingPoint point;
+  // The options by name, after the command line's own range checks; what they mean, and the checks shared with
+  // the Python package, are MakePolypCadSettings's.
+  DetectSettings    settings;
+  PolypCadRequest & request = settings.Request;
+  request.Sigma = cli.GetDouble("sigma", 0.1, 20.0);
+  request.IsoValue = cli.GetDouble("iso");
+  request.Interpolation = cli.GetChoice("interpolation", ChoiceNames(InterpolationNames()));
+  request.Integrator = cli.GetChoice("integrator", ChoiceNames(IntegratorNames()));
+  request.Termination = cli.GetChoice("termination", ChoiceNames(TerminationNames()));
+  request.ClosureDistance = cli.GetDouble("closure-distance", 0.0, 100.0);
+  request.ClosureArcLength = cli.GetDouble("closure-arc", 0.0, 1000.0);
+  request.MaximumStepsPerHalf = static_cast<unsigned int>(cli.GetInteger("max-steps", 1, 1000000));
+  request.HyperbolicTolerance = cli.GetDouble("hyperbolic-tolerance", 0.0, 10.0);
+  request.Scoring = cli.GetChoice("scoring", ChoiceNames(ScoringNames()));
   if (cli.Has("threshold"))
   {
-    point = { OperatingPoint::Kind::Threshold, cli.GetDouble("threshold", 0.0, 1000.0) };
+    request.Threshold = cli.GetDouble("threshold", 0.0, 1000.0);
   }
-  else if (cli.Has("operating-point"))
+  if (cli.Has("operating-point"))
   {
-    try
-    {
-      point = ParseOperatingPoint(cli.Get("operating-point"));
-    }
-    catch (const itk::ExceptionObject & e)
-    {
-      std::string       message = OneLineMessage(e.GetDescription());
-      const std::string subject = "operating point: ";
-      if (message.compare(0, subject.size(), subject) == 0)
-      {
-        message.erase(0, subject.size());
-      }
-      throw UsageError("--operating-point: " + message);
-    }
-  }
-  if (point.Type == OperatingPoint::Kind::FalsePositives && parameters.Scoring != ScoringMode::Logistic)
-  {
-    throw UsageError("--operating-point fp=N needs the logistic model's calibration: the paper's scoring takes "
-                     "threshold=T (rad)");
+    request.OperatingPoint = cli.Get("operating-point");
   }
   if (cli.Has("threads"))
   {
-    parameters.Threads = static_cast<unsigned int>(cli.GetInteger("threads", 1, 256));
+    request.Threads = static_cast<unsigned int>(cli.GetInteger("threads", 1, 256));
   }
-  settings.ModelSource = "built-in";
-  if (parameters.Scoring == ScoringMode::Logistic)
+  if (cli.Has("model"))
   {
-    if (cli.Has("model"))
-    {
-      settings.ModelSource = cli.Get("model");
-      parameters.Model = LogisticModel::FromJson(ReadJsonFile(settings.ModelSource), settings.ModelSource);
-      for (const auto & term : parameters.Model.Features)
-      {
-        if (!IsModelTerm(term))
-        {
-          throw std::runtime_error(settings.ModelSource + ": the model uses an unknown feature '" + term + "'");
-        }
-      }
-    }
-    else
-    {
-      parameters.Model = DefaultPolypModel();
-    }
+    request.ModelFile = cli.Get("model");
   }
-  // The operating point: a threshold given, the model's threshold for a budget of false marks, or the model's own.
-  settings.OperatingPoint = ApplyOperatingPoint(parameters, point);
-  parameters.Cleansing = CleansingModeFromName(cli.GetChoice("cleansing", { "off", "auto", "on" }));
+  request.Cleansing = cli.GetChoice("cleansing", ChoiceNames(CleansingNames()));
+  try
+  {
+    PolypCadSettings made = MakePolypCadSettings(request);
+    settings.Parameters = std::move(made.Parameters);
+    settings.ModelSource = made.ModelSource;
+    settings.OperatingPoint = made.OperatingPoint;
+  }
+  catch (const PolypCadSettingError & e)
+  {
+    throw UsageError("--" + e.Setting() + ": " + OneLineMessage(e.what()));
+  }
   settings.Quiet = cli.Has("quiet");
   settings.Render = ReadRenderOption(cli);
   return settings;
@@ -247,16 +209,7 @@ RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::str
 {
   // The tracer's defaults follow the scan's voxel size; the integrator and the termination are chosen on the
   // command line.
-  const double diagonal =
-    std::sqrt(image->GetSpacing()[0] * image->GetSpacing()[0] + image->GetSpacing()[1] * image->GetSpacing()[1] +
-              image->GetSpacing()[2] * image->GetSpacing()[2]);
-  settings.Parameters.Tracer = CurvatureLineTracerParameters::Defaults(diagonal);
-  settings.Parameters.TracerDefaults = false;
-  settings.Parameters.Tracer.Integrator = settings.Integrator;
-  settings.Parameters.Tracer.Termination = settings.Termination;
-  settings.Parameters.Tracer.ClosureDistance = settings.ClosureDistance;
-  settings.Parameters.Tracer.ClosureArcLength = settings.ClosureArcLength;
-  settings.Parameters.Tracer.MaximumStepsPerHalf = settings.MaximumStepsPerHalf;
+  ApplyTracerSettings(settings.Parameters, settings.Request, image->GetSpacing());
   settings.Parameters.InputName = source;
   // The library's process object; its ITK progress events drive the bar.
   ProgressBar bar(task, settings.Quiet);
@@ -319,12 +272,13 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   const PolypCadParameters & parameters = settings.Parameters;
   WriteTextFileAtomically(folder.File("candidates.csv"), CandidatesCsv(result));
   // marks.json
-  const auto & dictionary = image->GetMetaDataDictionary();
-  JsonValue    marks = JsonValue::MakeObject();
-  marks.Set("patient_id", JsonValue::MakeString(DicomTag(dictionary, "0010|0020")));
-  marks.Set("study_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000d")));
-  marks.Set("series_instance_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|000e")));
-  marks.Set("frame_of_reference_uid", JsonValue::MakeString(DicomTag(dictionary, "0020|0052")));
+  const auto &       dictionary = image->GetMetaDataDictionary();
+  JsonValue          marks = JsonValue::MakeObject();
+  const ScanIdentity scan = ScanIdentityOf(dictionary);
+  marks.Set("patient_id", JsonValue::MakeString(scan.PatientID));
+  marks.Set("study_instance_uid", JsonValue::MakeString(scan.StudyInstanceUID));
+  marks.Set("series_instance_uid", JsonValue::MakeString(scan.SeriesInstanceUID));
+  marks.Set("frame_of_reference_uid", JsonValue::MakeString(scan.FrameOfReferenceUID));
   marks.Set("source", JsonValue::MakeString(source));
   marks.Set("scoring", JsonValue::MakeString(ScoringModeName(parameters.Scoring)));
   JsonValue list = JsonValue::MakeArray();

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "CommandLine.h"
+#include "itkPolypCadApplication.h"
 
 #include <cerrno>
 #include <cmath>
@@ -241,27 +242,7 @@ CommandLine::Usage() const
 std::string
 OneLineMessage(std::string what)
 {
-  const std::string prefix = "ITK ERROR: ";
-  for (auto at = what.find(prefix); at != std::string::npos; at = what.find(prefix))
-  {
-    what.erase(at, prefix.size());
-  }
-  // "ClassName(0x55d0c3a0): " at the start.
-  const auto open = what.find("(0x");
-  const auto close = what.find("): ");
-  if (open != std::string::npos && close != std::string::npos && open < close && what.find(' ') > open)
-  {
-    what.erase(0, close + 3);
-  }
-  for (char & c : what)
-  {
-    c = (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  while (!what.empty() && what.back() == ' ')
-  {
-    what.pop_back();
-  }
-  return what;
+  return itk::LinesOfCurvature::OneLineErrorMessage(std::move(what));
 }
 
 } // namespace polypcad

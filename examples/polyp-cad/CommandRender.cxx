@@ -14,6 +14,7 @@
 #include "RenderPatch.h"
 #include "itkCurvatureStreamlineSource.h"
 #include "itkElectronicCleansing.h"
+#include "itkPolypCadApplication.h"
 #include "itkPolypCandidateFeatureCalculator.h"
 #include "itkStreamlineWriters.h"
 
@@ -59,16 +60,16 @@ RunRender(const std::vector<std::string> & arguments)
     return 0;
   }
   const auto        center = cli.GetTriple("center");
-  const auto        family = cli.GetChoice("family", { "max", "min", "both" });
+  const auto        family = GetNamed(cli, "family", FamilySelectionNames());
   const bool        selected = cli.Has("selected");
   const std::string out = cli.Get("out");
   const auto        size = ParseRenderSize(cli.Get("size"), "size");
   const double      radius = cli.GetDouble("radius", 1.0, 200.0);
   const double      sigma = cli.GetDouble("sigma", 1e-3, 100.0);
   const double      iso = cli.GetDouble("iso");
-  const auto        integrator = cli.GetChoice("integrator", { "euler", "rk2", "rk4" });
+  const auto        integrator = GetNamed(cli, "integrator", IntegratorNames());
   const auto        termination = ReadTerminationOption(cli);
-  const auto        interpolation = cli.GetChoice("interpolation", { "linear", "cubic" });
+  const auto        interpolation = GetNamed(cli, "interpolation", InterpolationNames());
   const auto        endsWith = [](const std::string & name, const std::string & suffix) {
     return name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
@@ -84,8 +85,7 @@ RunRender(const std::vector<std::string> & arguments)
                        "'");
     }
   }
-  const auto cleansingMode =
-    itk::LinesOfCurvature::CleansingModeFromName(cli.GetChoice("cleansing", { "off", "auto", "on" }));
+  const auto cleansingMode = GetNamed(cli, "cleansing", itk::LinesOfCurvature::CleansingNames());
   CheckOutputs(cli, { "out", "surface", "lines" });
   CTImageType::ConstPointer image = ReadVolume(cli);
   if (cleansingMode != itk::LinesOfCurvature::CleansingMode::Off)
@@ -114,14 +114,10 @@ RunRender(const std::vector<std::string> & arguments)
   source->SetInput(image);
   source->SetIsoValue(iso);
   source->SetSigma(sigma);
-  source->SetFamilies(family == "both" || selected ? StreamlineFamilySelection::Both
-                      : family == "max"            ? StreamlineFamilySelection::Maximum
-                                                   : StreamlineFamilySelection::Minimum);
+  source->SetFamilies(selected ? StreamlineFamilySelection::Both : family);
   source->SetTermination(termination);
-  source->SetIntegrator(integrator == "rk4"   ? IntegratorType::RungeKutta4
-                        : integrator == "rk2" ? IntegratorType::RungeKutta2
-                                              : IntegratorType::Euler);
-  source->SetInterpolation(interpolation == "cubic" ? InterpolationMode::Cubic : InterpolationMode::Linear);
+  source->SetIntegrator(integrator);
+  source->SetInterpolation(interpolation);
   SourceType::PointType c;
   for (unsigned int a = 0; a < 3; ++a)
   {
@@ -138,8 +134,8 @@ RunRender(const std::vector<std::string> & arguments)
   view.IsoValue = iso;
   view.Normal = PatchViewNormal(image, center, sigma, iso);
   view.Streamlines = set->GetStreamlines();
-  view.ShowMaximum = family != "min";
-  view.ShowMinimum = family != "max";
+  view.ShowMaximum = family != StreamlineFamilySelection::Minimum;
+  view.ShowMinimum = family != StreamlineFamilySelection::Maximum;
   char caption[160];
   std::snprintf(caption, sizeof(caption), "centre %.1f, %.1f, %.1f mm (LPS)", center[0], center[1], center[2]);
   view.Caption = caption;

@@ -62,14 +62,15 @@ RunStreamlines(const std::vector<std::string> & arguments)
   const double radius = cli.GetDouble("radius", 1e-3, 1000.0);
   const double sigma = cli.GetDouble("sigma", 1e-3, 100.0);
   const double iso = cli.GetDouble("iso");
-  const auto   family = cli.GetChoice("family", { "max", "min", "both" });
-  const auto   integrator = cli.GetChoice("integrator", { "euler", "rk2", "rk4" });
+  const auto   familyName = cli.GetChoice("family", ChoiceNames(FamilySelectionNames()));
+  const auto   family = ValueOfName(FamilySelectionNames(), familyName, "--family");
+  const auto   integrator = GetNamed(cli, "integrator", IntegratorNames());
   const auto   termination = ReadTerminationOption(cli);
-  const auto   interpolation = cli.GetChoice("interpolation", { "linear", "cubic" });
+  const auto   interpolation = GetNamed(cli, "interpolation", InterpolationNames());
   const auto   spacing = cli.Get("spacing");
   const auto   surface = cli.GetChoice("surface", { "implicit", "mesh" });
   const double nvvRadius = cli.GetDouble("nvv-radius", 1e-3, 100.0);
-  if (surface == "mesh" && (integrator != "euler" || interpolation != "linear"))
+  if (surface == "mesh" && (integrator != IntegratorType::Euler || interpolation != InterpolationMode::Linear))
   {
     throw UsageError("--surface mesh traces with first-order steps on the mesh: --integrator and --interpolation "
                      "apply to --surface implicit only");
@@ -116,13 +117,9 @@ RunStreamlines(const std::vector<std::string> & arguments)
   source->SetInput(image);
   source->SetIsoValue(iso);
   source->SetSigma(sigma);
-  source->SetFamilies(family == "max"   ? StreamlineFamilySelection::Maximum
-                      : family == "min" ? StreamlineFamilySelection::Minimum
-                                        : StreamlineFamilySelection::Both);
-  source->SetIntegrator(integrator == "rk4"   ? IntegratorType::RungeKutta4
-                        : integrator == "rk2" ? IntegratorType::RungeKutta2
-                                              : IntegratorType::Euler);
-  source->SetInterpolation(interpolation == "cubic" ? InterpolationMode::Cubic : InterpolationMode::Linear);
+  source->SetFamilies(family);
+  source->SetIntegrator(integrator);
+  source->SetInterpolation(interpolation);
   source->SetSeeding(even ? SeedingMode::EvenlySpaced : SeedingMode::CurvatureControlled);
   source->SetEvenSpacing(evenSpacing);
   source->SetTermination(termination);
@@ -147,11 +144,11 @@ RunStreamlines(const std::vector<std::string> & arguments)
     NormalVectorVotingParameters nvv;
     nvv.GeodesicRadius = nvvRadius;
     std::vector<StreamlineFamily> families;
-    if (family != "min")
+    if (family != StreamlineFamilySelection::Minimum)
     {
       families.push_back(StreamlineFamily::Maximum);
     }
-    if (family != "max")
+    if (family != StreamlineFamilySelection::Maximum)
     {
       families.push_back(StreamlineFamily::Minimum);
     }
@@ -169,7 +166,7 @@ RunStreamlines(const std::vector<std::string> & arguments)
 
   JsonValue   json = JsonValue::MakeObject();
   std::string emptyReason;
-  json.Set("family", JsonValue::MakeString(family));
+  json.Set("family", JsonValue::MakeString(familyName));
   json.Set("surface", JsonValue::MakeString(surface));
   for (const StreamlineFamily f : { StreamlineFamily::Maximum, StreamlineFamily::Minimum })
   {

@@ -495,9 +495,10 @@ RunStudy(const std::vector<std::string> & arguments)
   const auto        folds = static_cast<unsigned int>(cli.GetInteger("folds", 2, 100));
   // Scans that detect runs on are measured under both termination rules (the §6.1 table of each).
   settings.Parameters.CompareTerminations = true;
-  const std::string rule = TerminationRuleName(settings.Termination);
-  const std::string comparisonRule = TerminationRuleName(
-    settings.Termination == TerminationRule::Paper ? TerminationRule::Closure : TerminationRule::Paper);
+  const TerminationRule termination = ValueOfName(TerminationNames(), settings.Request.Termination, "--termination");
+  const std::string     rule = TerminationRuleName(termination);
+  const std::string     comparisonRule =
+    TerminationRuleName(termination == TerminationRule::Paper ? TerminationRule::Closure : TerminationRule::Paper);
 
   AtomicOutputFolder folder(outDir, ResultFolderOptions(cli, "study", cohort));
   fs::create_directory(folder.File("detect"));

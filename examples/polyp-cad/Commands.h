@@ -16,6 +16,7 @@
 #include "itkCTVolumeChecks.h"
 #include "itkCTVolumeReader.h"
 #include "itkCurvatureLineTracer.h"
+#include "itkOptionNames.h"
 #include "itkOutputFolderPolicy.h"
 
 #include <iostream>
@@ -73,6 +74,18 @@ void
 AddTerminationOption(CommandLine & cli);
 itk::LinesOfCurvature::TerminationRule
 ReadTerminationOption(const CommandLine & cli);
+
+/** The value of a choice option by its name (the names and their meaning are the library's, shared with the
+ * Python package: itkOptionNames.h, itkPolypCadApplication.h); an unknown name is a usage error. */
+template <typename TEnum>
+TEnum
+GetNamed(const CommandLine &                                           cli,
+         const std::string &                                           option,
+         const std::vector<itk::LinesOfCurvature::NamedValue<TEnum>> & names)
+{
+  return itk::LinesOfCurvature::ValueOfName(
+    names, cli.GetChoice(option, itk::LinesOfCurvature::ChoiceNames(names)), "--" + option);
+}
 /** The one-line warning of a volume with dense voxels (metal, saturated data) and the candidates dropped on them. */
 std::string
 DenseMaterialWarning(const std::string &                                command,
@@ -106,10 +119,6 @@ ResultFolderOptions(const CommandLine &                        cli,
                     const std::string &                        kind,
                     const std::string &                        input,
                     const itk::LinesOfCurvature::CTImageType * image = nullptr);
-/** A DICOM attribute of the volume's dictionary ("0020|000e"), without its padding; empty when absent. */
-std::string
-DicomTag(const itk::MetaDataDictionary & dictionary, const char * tag);
-
 } // namespace polypcad
 
 #endif

@@ -16,6 +16,7 @@
 #include "CommandLine.h"
 #include "itkCTVolumeReader.h"
 #include "itkAtomicOutputFolder.h"
+#include "itkPolypCadApplication.h"
 #include "itkPolypCadPipeline.h"
 
 #include <array>
@@ -26,12 +27,8 @@ namespace polypcad {
 struct DetectSettings
 {
   itk::LinesOfCurvature::PolypCadParameters Parameters;
-  /** Tracer settings applied over the defaults for the scan's voxel size. */
-  itk::LinesOfCurvature::IntegratorType  Integrator{ itk::LinesOfCurvature::IntegratorType::Euler };
-  itk::LinesOfCurvature::TerminationRule Termination{ itk::LinesOfCurvature::TerminationRule::Paper };
-  double                                 ClosureDistance{ 1.0 };
-  double                                 ClosureArcLength{ 5.0 };
-  unsigned int                           MaximumStepsPerHalf{ 2000 };
+  /** The options as given; its tracer settings are applied over the defaults for each scan's voxel size. */
+  itk::LinesOfCurvature::PolypCadRequest Request;
   std::string                            ModelSource;
   std::string                            OperatingPoint; ///< as applied: "fp=N" or "threshold=T"
   bool                                   Quiet{ false };

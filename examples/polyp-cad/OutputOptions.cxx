@@ -14,8 +14,8 @@
 #include "Commands.h"
 #include "itkAtomicFileWriter.h"
 #include "itkOutputFolderPolicy.h"
+#include "itkPolypCadApplication.h"
 #include "itkMetaDataObject.h"
-#include "itkOutputFolderPolicy.h"
 
 #include <iostream>
 #include <utility>
@@ -39,15 +39,6 @@ Prefix(const CommandLine & cli)
   return "polyp-cad " + cli.GetCommand() + ": ";
 }
 } // namespace
-
-std::string
-DicomTag(const itk::MetaDataDictionary & dictionary, const char * tag)
-{
-  std::string value;
-  itk::ExposeMetaData<std::string>(dictionary, tag, value);
-  const auto last = value.find_last_not_of(" \0", std::string::npos, 2);
-  return last == std::string::npos ? std::string() : value.substr(0, last + 1);
-}
 
 void
 AddForceOption(CommandLine & cli, const std::string & help)
@@ -148,8 +139,9 @@ ResultFolderOptions(const CommandLine &                        cli,
   record.Input = input.empty() ? std::string() : CanonicalPath(input);
   if (image != nullptr)
   {
-    record.SeriesInstanceUID = DicomTag(image->GetMetaDataDictionary(), "0020|000e");
-    record.StudyInstanceUID = DicomTag(image->GetMetaDataDictionary(), "0020|000d");
+    const auto scan = itk::LinesOfCurvature::ScanIdentityOf(image->GetMetaDataDictionary());
+    record.SeriesInstanceUID = scan.SeriesInstanceUID;
+    record.StudyInstanceUID = scan.StudyInstanceUID;
   }
   return options;
 }

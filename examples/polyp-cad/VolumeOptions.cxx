@@ -67,9 +67,7 @@ AddTerminationOption(CommandLine & cli)
 itk::LinesOfCurvature::TerminationRule
 ReadTerminationOption(const CommandLine & cli)
 {
-  return cli.GetChoice("termination", { "paper", "closure" }) == "closure"
-           ? itk::LinesOfCurvature::TerminationRule::Closure
-           : itk::LinesOfCurvature::TerminationRule::Paper;
+  return GetNamed(cli, "termination", itk::LinesOfCurvature::TerminationNames());
 }
 
 std::string

@@ -36,6 +36,14 @@ enum class IntegratorType : std::uint8_t
 LinesOfCurvature_EXPORT const char *
 IntegratorTypeName(IntegratorType integrator);
 
+/** Which families a CurvatureStreamlineSource traces. */
+enum class StreamlineFamilySelection : std::uint8_t
+{
+  Maximum = 0,
+  Minimum = 1,
+  Both = 2
+};
+
 /** How far apart streamlines of one family are placed (§4.2.3). */
 enum class SeedingMode : std::uint8_t
 {

@@ -20,15 +20,6 @@
 #include <vector>
 
 namespace itk {
-namespace LinesOfCurvature {
-/** Which families a CurvatureStreamlineSource traces. */
-enum class StreamlineFamilySelection : std::uint8_t
-{
-  Maximum = 0,
-  Minimum = 1,
-  Both = 2
-};
-} // end namespace LinesOfCurvature
 
 /** \class CurvatureStreamlineSource
  * \brief Lines of curvature on the implicit iso-surface of a scalar image, with curvature-controlled

@@ -52,7 +52,7 @@ expect_error "bad scoring" 2 "logistic|paper" "$cad" detect --image scanB/volume
 expect_error "bad termination" 2 "paper|closure" "$cad" detect --image scanB/volume.nrrd --out bad4 --termination never
 expect_error "negative closure distance" 2 "closure-distance" "$cad" detect --image scanB/volume.nrrd --out bad4 \
   --closure-distance -1
-expect_error "zero closure distance" 2 "closure-distance must be > 0" "$cad" detect --image scanB/volume.nrrd \
+expect_error "zero closure distance" 2 "closure-distance: expected a finite number > 0" "$cad" detect --image scanB/volume.nrrd \
   --out bad4 --closure-distance 0
 expect_error "unknown operating point" 2 "expected fp=N" "$cad" detect --image scanB/volume.nrrd --out bad4 \
   --operating-point fp3
