@@ -751,38 +751,34 @@ Phantom(std::uint64_t               seed,
 // ---------------------------------------------------------------------------------------------------------
 // detect: the whole CAD run (§6.1)
 
+/** The settings detect() passes (linesofcurvature/__init__.py), by polyp-cad detect's names. */
+PolypCadRequest
+RequestFromOptions(const py::dict & options)
+{
+  PolypCadRequest request;
+  request.Scoring = options["scoring"].cast<std::string>();
+  request.Threshold = options["threshold"].cast<double>();
+  request.OperatingPoint = options["operating_point"].cast<std::string>();
+  request.Sigma = options["sigma"].cast<double>();
+  request.IsoValue = options["iso"].cast<double>();
+  request.Interpolation = options["interpolation"].cast<std::string>();
+  request.Integrator = options["integrator"].cast<std::string>();
+  request.Termination = options["termination"].cast<std::string>();
+  request.HyperbolicTolerance = options["hyperbolic_tolerance"].cast<double>();
+  request.Threads = options["threads"].cast<unsigned int>();
+  request.ModelText = options["model"].cast<std::string>();
+  request.Cleansing = options["cleansing"].cast<std::string>();
+  return request;
+}
+
 py::dict
-Detect(const ImageType *   image,
-       const std::string & scoring,
-       double              threshold,
-       const std::string & operatingPoint,
-       double              sigma,
-       double              iso,
-       const std::string & interpolation,
-       const std::string & integrator,
-       const std::string & termination,
-       double              hyperbolicTolerance,
-       unsigned int        threads,
-       const std::string & modelJson,
-       bool                withStreamlines,
-       const std::string & cleansing)
+Detect(const ImageType * image, const py::dict & options)
 {
   // The settings mean what they mean to polyp-cad detect, with its checks (itkPolypCadApplication.h); only their
   // spelling is Python's (operating_point for --operating-point).
-  PolypCadRequest request;
-  request.Scoring = scoring;
-  request.Threshold = threshold;
-  request.OperatingPoint = operatingPoint;
-  request.Sigma = sigma;
-  request.IsoValue = iso;
-  request.Interpolation = interpolation;
-  request.Integrator = integrator;
-  request.Termination = termination;
-  request.HyperbolicTolerance = hyperbolicTolerance;
-  request.Threads = threads;
-  request.ModelText = modelJson;
-  request.Cleansing = cleansing;
-  PolypCadSettings settings;
+  const PolypCadRequest request = RequestFromOptions(options);
+  const bool            withStreamlines = options["streamlines"].cast<bool>();
+  PolypCadSettings      settings;
   try
   {
     settings = MakePolypCadSettings(request);
@@ -868,6 +864,20 @@ Detect(const ImageType *   image,
 
 /** The library's exception text as the command line prints it: one line, without ITK's "ITK ERROR: " and
  * "Class(0x...): " prefixes. */
+/** m.def of a function whose first four arguments are a volume: array, spacing, origin, direction. */
+template <typename TFunction, typename... TArguments>
+void
+DefOnVolume(py::module_ & m, const char * name, TFunction && function, TArguments &&... arguments)
+{
+  m.def(name,
+        std::forward<TFunction>(function),
+        py::arg("array"),
+        py::arg("spacing"),
+        py::arg("origin"),
+        py::arg("direction"),
+        std::forward<TArguments>(arguments)...);
+}
+
 } // namespace
 
 PYBIND11_MODULE(_linesofcurvature, m)
@@ -900,50 +910,41 @@ PYBIND11_MODULE(_linesofcurvature, m)
                                                      "no-surface" };
   m.attr("FEATURE_NAMES") = CandidateFeatureNames();
 
-  m.def("curvature",
-        &Curvature,
-        py::arg("array"),
-        py::arg("spacing"),
-        py::arg("origin"),
-        py::arg("direction"),
-        py::arg("points"),
-        py::arg("sigma"),
-        py::arg("iso"),
-        py::arg("interpolation"),
-        py::arg("project"),
-        py::arg("search"));
-  m.def("curvature_image",
-        &CurvatureImage,
-        py::arg("array"),
-        py::arg("spacing"),
-        py::arg("origin"),
-        py::arg("direction"),
-        py::arg("sigma"),
-        py::arg("narrow_band"),
-        py::arg("iso"),
-        py::arg("band_radius"),
-        py::arg("directions"),
-        py::arg("normals"));
-  m.def("streamlines",
-        &Streamlines,
-        py::arg("array"),
-        py::arg("spacing"),
-        py::arg("origin"),
-        py::arg("direction"),
-        py::arg("center"),
-        py::arg("radius"),
-        py::arg("sigma"),
-        py::arg("iso"),
-        py::arg("family"),
-        py::arg("integrator"),
-        py::arg("interpolation"),
-        py::arg("seeding"),
-        py::arg("even_spacing"),
-        py::arg("maximum_streamlines"),
-        py::arg("termination"),
-        py::arg("closure_distance"),
-        py::arg("closure_arc_length"),
-        py::arg("maximum_steps"));
+  DefOnVolume(m,
+              "curvature",
+              &Curvature,
+              py::arg("points"),
+              py::arg("sigma"),
+              py::arg("iso"),
+              py::arg("interpolation"),
+              py::arg("project"),
+              py::arg("search"));
+  DefOnVolume(m,
+              "curvature_image",
+              &CurvatureImage,
+              py::arg("sigma"),
+              py::arg("narrow_band"),
+              py::arg("iso"),
+              py::arg("band_radius"),
+              py::arg("directions"),
+              py::arg("normals"));
+  DefOnVolume(m,
+              "streamlines",
+              &Streamlines,
+              py::arg("center"),
+              py::arg("radius"),
+              py::arg("sigma"),
+              py::arg("iso"),
+              py::arg("family"),
+              py::arg("integrator"),
+              py::arg("interpolation"),
+              py::arg("seeding"),
+              py::arg("even_spacing"),
+              py::arg("maximum_streamlines"),
+              py::arg("termination"),
+              py::arg("closure_distance"),
+              py::arg("closure_arc_length"),
+              py::arg("maximum_steps"));
   m.def("candidate_features",
         &CandidateFeatures,
         py::arg("lines"),
@@ -955,13 +956,7 @@ PYBIND11_MODULE(_linesofcurvature, m)
         py::arg("closure_arc_length"),
         py::arg("hyperbolic_tolerance"));
   m.def("read_volume", &ReadVolume, py::arg("path"), py::arg("series"));
-  m.def("write_volume",
-        &WriteVolume,
-        py::arg("array"),
-        py::arg("spacing"),
-        py::arg("origin"),
-        py::arg("direction"),
-        py::arg("path"));
+  DefOnVolume(m, "write_volume", &WriteVolume, py::arg("path"));
   m.def("phantom",
         &Phantom,
         py::arg("seed"),
@@ -988,112 +983,32 @@ PYBIND11_MODULE(_linesofcurvature, m)
   });
   m.def(
     "detect_path",
-    [](const std::string & path,
-       const std::string & series,
-       const std::string & scoring,
-       double              threshold,
-       const std::string & operatingPoint,
-       double              sigma,
-       double              iso,
-       const std::string & interpolation,
-       const std::string & integrator,
-       const std::string & termination,
-       double              hyperbolicTolerance,
-       unsigned int        threads,
-       const std::string & model,
-       bool                withStreamlines,
-       const std::string & cleansing) {
+    [](const std::string & path, const std::string & series, const py::dict & options) {
       CTImageType::Pointer image;
       {
         py::gil_scoped_release release;
-        CTReadOptions          options;
-        options.SeriesUID = series;
-        image = ReadCTVolume(path, options);
+        CTReadOptions          read;
+        read.SeriesUID = series;
+        image = ReadCTVolume(path, read);
       }
-      py::dict out = Detect(image,
-                            scoring,
-                            threshold,
-                            operatingPoint,
-                            sigma,
-                            iso,
-                            interpolation,
-                            integrator,
-                            termination,
-                            hyperbolicTolerance,
-                            threads,
-                            model,
-                            withStreamlines,
-                            cleansing);
+      py::dict out = Detect(image, options);
       out["source"] = path;
       return out;
     },
     py::arg("path"),
     py::arg("series"),
-    py::arg("scoring"),
-    py::arg("threshold"),
-    py::arg("operating_point"),
-    py::arg("sigma"),
-    py::arg("iso"),
-    py::arg("interpolation"),
-    py::arg("integrator"),
-    py::arg("termination"),
-    py::arg("hyperbolic_tolerance"),
-    py::arg("threads"),
-    py::arg("model"),
-    py::arg("streamlines"),
-    py::arg("cleansing"));
-  m.def(
+    py::arg("options"));
+  DefOnVolume(
+    m,
     "detect_array",
     [](const FloatArray &          voxels,
        const std::vector<double> & spacing,
        const std::vector<double> & origin,
        const std::vector<double> & direction,
-       const std::string &         scoring,
-       double                      threshold,
-       const std::string &         operatingPoint,
-       double                      sigma,
-       double                      iso,
-       const std::string &         interpolation,
-       const std::string &         integrator,
-       const std::string &         termination,
-       double                      hyperbolicTolerance,
-       unsigned int                threads,
-       const std::string &         model,
-       bool                        withStreamlines,
-       const std::string &         cleansing) {
-      const auto image = MakeImage(voxels, spacing, origin, direction);
-      py::dict   out = Detect(image,
-                            scoring,
-                            threshold,
-                            operatingPoint,
-                            sigma,
-                            iso,
-                            interpolation,
-                            integrator,
-                            termination,
-                            hyperbolicTolerance,
-                            threads,
-                            model,
-                            withStreamlines,
-                            cleansing);
+       const py::dict &            options) {
+      py::dict out = Detect(MakeImage(voxels, spacing, origin, direction), options);
       out["source"] = "array";
       return out;
     },
-    py::arg("array"),
-    py::arg("spacing"),
-    py::arg("origin"),
-    py::arg("direction"),
-    py::arg("scoring"),
-    py::arg("threshold"),
-    py::arg("operating_point"),
-    py::arg("sigma"),
-    py::arg("iso"),
-    py::arg("interpolation"),
-    py::arg("integrator"),
-    py::arg("termination"),
-    py::arg("hyperbolic_tolerance"),
-    py::arg("threads"),
-    py::arg("model"),
-    py::arg("streamlines"),
-    py::arg("cleansing"));
+    py::arg("options"));
 }

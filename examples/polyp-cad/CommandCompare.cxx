@@ -176,33 +176,26 @@ RunCompare(const std::vector<std::string> & arguments)
   std::snprintf(
     line, sizeof(line), "%-30s %14s %14s %14s %14s\n", "", "triangle mesh", "iso-surface", "paper: mesh", "paper: iso");
   std::cout << line;
-  std::snprintf(line,
-                sizeof(line),
-                "%-30s %14.1f %14.1f %14.1f %14.1f\n",
-                "average number of streamlines",
-                mean(mesh, &PatchFigures::Streamlines),
-                mean(implicit, &PatchFigures::Streamlines),
-                43.3,
-                41.2);
-  std::cout << line;
-  std::snprintf(line,
-                sizeof(line),
-                "%-30s %14.0f %14.0f %14.0f %14.0f\n",
-                "average number of points",
-                mean(mesh, &PatchFigures::Points),
-                mean(implicit, &PatchFigures::Points),
-                1781.0,
-                1072.0);
-  std::cout << line;
-  std::snprintf(line,
-                sizeof(line),
-                "%-30s %14.3f %14.3f %14.2f %14.2f\n",
-                "average computation time (s)",
-                mean(mesh, &PatchFigures::Seconds),
-                mean(implicit, &PatchFigures::Seconds),
-                6.60,
-                3.78);
-  std::cout << line;
+  // One row: our two averages with `ours` decimals beside the paper's with `paper` decimals.
+  auto row =
+    [&](const char * label, double PatchFigures::*member, int ours, double paperMesh, double paperIso, int paper) {
+      std::snprintf(line,
+                    sizeof(line),
+                    "%-30s %14.*f %14.*f %14.*f %14.*f\n",
+                    label,
+                    ours,
+                    mean(mesh, member),
+                    ours,
+                    mean(implicit, member),
+                    paper,
+                    paperMesh,
+                    paper,
+                    paperIso);
+      std::cout << line;
+    };
+  row("average number of streamlines", &PatchFigures::Streamlines, 1, 43.3, 41.2, 1);
+  row("average number of points", &PatchFigures::Points, 0, 1781.0, 1072.0, 0);
+  row("average computation time (s)", &PatchFigures::Seconds, 3, 6.60, 3.78, 2);
   std::snprintf(line,
                 sizeof(line),
                 "%-30s %14.1f %14.1f\n",

@@ -423,22 +423,23 @@ def detect(
             model_text = f.read()
     if threads is None or int(threads) < 0:
         raise ValueError("threads: expected 0 (all cores) or a positive number")
-    options = (
-        scoring,
-        t,
-        "" if operating_point is None else str(operating_point),
-        float(sigma),
-        float(iso),
-        interpolation,
-        integrator,
-        termination,
-        float(hyperbolic_tolerance),
-        int(threads),
-        model_text,
-        bool(streamlines),
-        str(cleansing),
-    )
+    # The settings by the names polyp-cad detect gives them (the compiled module's PolypCadRequest).
+    options = {
+        "scoring": str(scoring),
+        "threshold": t,
+        "operating_point": "" if operating_point is None else str(operating_point),
+        "sigma": float(sigma),
+        "iso": float(iso),
+        "interpolation": str(interpolation),
+        "integrator": str(integrator),
+        "termination": str(termination),
+        "hyperbolic_tolerance": float(hyperbolic_tolerance),
+        "threads": int(threads),
+        "model": model_text,
+        "streamlines": bool(streamlines),
+        "cleansing": str(cleansing),
+    }
     if isinstance(source, (str, bytes)) or hasattr(source, "__fspath__"):
-        return _core.detect_path(_os.fsdecode(source), str(series), *options)
+        return _core.detect_path(_os.fsdecode(source), str(series), options)
     v = as_volume(source, **geometry)
-    return _core.detect_array(*v._core_args(), *options)
+    return _core.detect_array(*v._core_args(), options)
