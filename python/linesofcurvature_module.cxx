@@ -23,7 +23,7 @@
 #include "itkCurvatureStreamlineSource.h"
 #include "itkImageFileWriter.h"
 #include "itkIsoSurfaceEvaluator.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkPolypCadApplication.h"
 #include "itkPolypCadPipeline.h"
 #include "itkPolypCandidateFeatureCalculator.h"

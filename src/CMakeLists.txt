@@ -42,7 +42,7 @@ set(LinesOfCurvatureCAD_SRCS
   CAD/itkElectronicCleansingImageFilter.cxx
   CAD/itkPolypCandidateRegions.cxx
   CAD/itkCohortStatistics.cxx
-  CAD/itkLinesOfCurvatureJson.cxx
+  CAD/itkJsonValue.cxx
   CAD/itkLogisticModel.cxx
   CAD/itkPolypCadPipeline.cxx
   CAD/itkPolypCadFilter.cxx
@@ -93,7 +93,7 @@ configure_file(CAD/itkDefaultPolypModel.h.in ${CMAKE_CURRENT_BINARY_DIR}/itkDefa
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/CAD/itkDefaultPolypModel.json)
 target_include_directories(LinesOfCurvatureCAD PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/CAD)
 
-# The JSON reader (itkLinesOfCurvatureJson.cxx) parses with nlohmann/json (Debian's nlohmann-json3-dev, header-only).
+# The JSON reader (itkJsonValue.cxx) parses with nlohmann/json (Debian's nlohmann-json3-dev, header-only).
 find_package(nlohmann_json 3.2 REQUIRED)
 target_link_libraries(LinesOfCurvatureCAD PRIVATE nlohmann_json::nlohmann_json)
 

@@ -16,7 +16,7 @@
 #include "itkDicomSeriesWriter.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkPolypStudy.h"
 
 #include "gtest/gtest.h"

@@ -11,7 +11,7 @@
  *=========================================================================*/
 // The JSON reader/writer, the logistic scoring model and the study's annotation files.
 #include "itkCsvTable.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkLogisticModel.h"
 #include "itkPolypCadPipeline.h"
 #include "itkStudyAnnotations.h"

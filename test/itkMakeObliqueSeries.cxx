@@ -19,7 +19,7 @@
 #include "itkColonPhantomImageSource.h"
 #include "itkDicomSeriesWriter.h"
 #include "itkAtomicFileWriter.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 
 #include <cmath>
 #include <cstdlib>

@@ -16,7 +16,7 @@
 #include "RenderReport.h"
 #include "itkCsvTable.h"
 #include "itkAtomicOutputFolder.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkCadStructuredReport.h"
 #include "itkCommand.h"
 #include "itkPolypCadApplication.h"

@@ -12,7 +12,7 @@
 // polyp-cad sr-read: the findings of a DICOM structured report (Colon CAD SR or TID 1500) as JSON.
 #include "Commands.h"
 #include "itkCadStructuredReport.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 
 #include <cmath>
 #include <iostream>

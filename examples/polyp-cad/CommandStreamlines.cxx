@@ -13,7 +13,7 @@
 #include "Commands.h"
 #include "MeshBridge.h"
 #include "itkCurvatureStreamlineSource.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkStreamlineWriters.h"
 
 #include <chrono>

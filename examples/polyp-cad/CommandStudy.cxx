@@ -14,7 +14,7 @@
 #include "DetectSupport.h"
 #include "RenderReport.h"
 #include "itkCsvTable.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkLogisticModel.h"
 #include "itkPolypStudy.h"
 #include "itkStudyAnnotations.h"

@@ -13,7 +13,7 @@
 #define itkLogisticModel_h
 
 #include "LinesOfCurvatureCADExport.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 
 #include <string>
 #include <vector>

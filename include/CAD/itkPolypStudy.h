@@ -15,7 +15,7 @@
 #include "LinesOfCurvatureCADExport.h"
 #include "itkCohortStatistics.h"
 #include "itkImage.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkLogisticModel.h"
 
 #include <array>

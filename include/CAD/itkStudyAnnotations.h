@@ -14,7 +14,7 @@
 
 #include "LinesOfCurvatureCADExport.h"
 #include "itkImage.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkPolypStudy.h"
 
 #include <ostream>

@@ -11,7 +11,7 @@
  *=========================================================================*/
 #include "itkColonPhantomConditions.h"
 #include "itkColonPhantomModel.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkMacro.h"
 
 #include <algorithm>

@@ -13,7 +13,7 @@
 // the sharp kernel's overshoot) and its CT-like noise.  The default phantom does not come here.
 #include "itkColonPhantomGeometry.h"
 #include "itkColonPhantomModel.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkMacro.h"
 
 #include <algorithm>

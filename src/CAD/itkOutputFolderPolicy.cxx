@@ -10,7 +10,7 @@
  *
  *=========================================================================*/
 #include "itkOutputFolderPolicy.h"
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkMacro.h"
 
 #include <algorithm>

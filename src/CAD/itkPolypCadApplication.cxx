@@ -11,7 +11,7 @@
  *=========================================================================*/
 #include "itkPolypCadApplication.h"
 
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkMetaDataObject.h"
 
 #include <cmath>

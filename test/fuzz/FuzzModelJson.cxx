@@ -12,7 +12,7 @@
 // libFuzzer harness: the scoring model file (--model MODEL.json: ParseJson, then LogisticModel::FromJson).
 // Bad input is refused with an itk::ExceptionObject; an accepted model predicts a probability in [0, 1]
 // (never NaN) and writes back as a model that reads again.
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkLogisticModel.h"
 #include "itkMacro.h"
 

@@ -11,7 +11,7 @@
  *=========================================================================*/
 // libFuzzer harness: truth.json as the study reads it (ParseJson, then ParseScanTruth).  Bad input is
 // refused with an itk::ExceptionObject; text that parses writes back as JSON that parses to the same text.
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkMacro.h"
 #include "itkPolypStudy.h"
 

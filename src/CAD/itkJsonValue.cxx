@@ -9,7 +9,7 @@
  *         http://www.apache.org/licenses/LICENSE-2.0.txt
  *
  *=========================================================================*/
-#include "itkLinesOfCurvatureJson.h"
+#include "itkJsonValue.h"
 #include "itkMacro.h"
 
 #include <nlohmann/json.hpp>

@@ -9,8 +9,8 @@
  *         http://www.apache.org/licenses/LICENSE-2.0.txt
  *
  *=========================================================================*/
-#ifndef itkLinesOfCurvatureJson_h
-#define itkLinesOfCurvatureJson_h
+#ifndef itkJsonValue_h
+#define itkJsonValue_h
 
 #include "LinesOfCurvatureCADExport.h"
 
