@@ -56,16 +56,6 @@ Apply(const SymmetricSecondRankTensor<double, 3> & h, const Vec3 & a)
   return r;
 }
 
-Vec3
-Cross(const Vec3 & a, const Vec3 & b)
-{
-  Vec3 r;
-  r[0] = a[1] * b[2] - a[2] * b[1];
-  r[1] = a[2] * b[0] - a[0] * b[2];
-  r[2] = a[0] * b[1] - a[1] * b[0];
-  return r;
-}
-
 /** A unit vector orthogonal to the unit vector n, built from the axis least aligned with n. */
 Vec3
 AnyOrthogonal(const Vec3 & n)
@@ -80,7 +70,7 @@ AnyOrthogonal(const Vec3 & n)
     }
   }
   axis[smallest] = 1.0;
-  Vec3 u = Cross(n, axis);
+  Vec3 u = CrossProduct(n, axis);
   u.Normalize();
   return u;
 }
@@ -101,7 +91,7 @@ ComputeSurfaceGeometry(const SurfaceDerivatives & derivatives, const GeometryTol
   // The gradient frame: n along grad f, (u, v) spanning the tangent plane.
   const Vec3 n = derivatives.Gradient / gradientMagnitude;
   const Vec3 u = AnyOrthogonal(n);
-  const Vec3 v = Cross(n, u);
+  const Vec3 v = CrossProduct(n, u);
 
   // The tangent block H_t of the rotated Hessian (§4.2.1).
   const Vec3   hu = Apply(derivatives.Hessian, u);
@@ -127,7 +117,7 @@ ComputeSurfaceGeometry(const SurfaceDerivatives & derivatives, const GeometryTol
   const double s = std::sin(theta);
   out.E1 = u * (-s) + v * c;
   out.Normal = -n;
-  out.E2 = Cross(out.Normal, out.E1);
+  out.E2 = CrossProduct(out.Normal, out.E1);
 
   const double scale = std::max(std::abs(out.K1), std::abs(out.K2));
   out.Status =
