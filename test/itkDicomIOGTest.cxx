@@ -832,9 +832,11 @@ TEST(DicomSeriesStages, ListFindsFilesAtTheTopOrInSubFolders)
   EXPECT_THROW(DS::ListFiles(empty, notes), itk::ExceptionObject);
 }
 
-TEST(DicomSeriesStages, ScreenKeepsWhatGdcmMayParseAndScanReadsTheirHeaders)
+namespace {
+/** A six-slice series with its third file cut in half and a text file beside it; returns the folder's files. */
+std::vector<std::string>
+SeriesWithADamagedAndAForeignFile(const std::string & folder)
 {
-  const std::string folder = Scratch("stage-screen");
   WritePattern(folder, {}, 6);
   auto files = Files(folder);
   {
@@ -844,15 +846,27 @@ TEST(DicomSeriesStages, ScreenKeepsWhatGdcmMayParseAndScanReadsTheirHeaders)
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2)); // its pixel data no longer fits
   }
   std::ofstream(folder + "/notes.txt") << "not an image\n";
-  files = Files(folder);
-  const auto screened = DS::ScreenFiles(files);
+  return Files(folder);
+}
+} // namespace
+
+TEST(DicomSeriesStages, ScreenKeepsWhatGdcmMayParse)
+{
+  const std::string folder = Scratch("stage-screen");
+  const auto        files = SeriesWithADamagedAndAForeignFile(folder);
+  const auto        screened = DS::ScreenFiles(files);
   EXPECT_EQ(std::count(screened.begin(), screened.end(), files[2]), 0) << "the truncated file is screened out";
   EXPECT_EQ(std::count(screened.begin(), screened.end(), folder + "/notes.txt"), 0);
   EXPECT_EQ(screened.size(), 5u);
   EXPECT_TRUE(std::is_sorted(screened.begin(), screened.end()));
+}
 
+TEST(DicomSeriesStages, ScanReadsTheHeadersAndReportsTheOtherFiles)
+{
+  const std::string        folder = Scratch("stage-scan");
+  const auto               files = SeriesWithADamagedAndAForeignFile(folder);
   std::vector<std::string> notes;
-  const auto               headers = DS::ScanHeaders(folder, files, screened, notes);
+  const auto               headers = DS::ScanHeaders(folder, files, DS::ScreenFiles(files), notes);
   ASSERT_EQ(headers.size(), 5u);
   EXPECT_TRUE(AnyContains(notes, "not DICOM (notes.txt)"));
   EXPECT_TRUE(AnyContains(notes, "damaged DICOM file(s) that cannot be parsed"));
@@ -974,36 +988,53 @@ TEST(DicomSeriesStages, DecodeReadsThePixelsAndDropsUnreadableSlices)
   }
 }
 
-TEST(DicomSeriesStages, DuplicatesSpacingAndTiltAreMeasuredFromThePositions)
+namespace {
+/** Slices at 0, 1, 1, 2, 4 and 5 mm: one duplicate, one missing. */
+DS::DicomSliceStack
+StackWithADuplicateAndAGap()
 {
-  auto                     stack = Stack({ Slice("p0", 0.0, 0),
-                                           Slice("p1", 1.0, 1),
-                                           Slice("p1b", 1.0, 9),
-                                           Slice("p2", 2.0, 2),
-                                           Slice("p4", 4.0, 4),
-                                           Slice("p5", 5.0, 5) });
+  return Stack({ Slice("p0", 0.0, 0),
+                 Slice("p1", 1.0, 1),
+                 Slice("p1b", 1.0, 9),
+                 Slice("p2", 2.0, 2),
+                 Slice("p4", 4.0, 4),
+                 Slice("p5", 5.0, 5) });
+}
+} // namespace
+
+TEST(DicomSeriesStages, DuplicatesKeepTheFirstSliceAtAPosition)
+{
+  auto                     stack = StackWithADuplicateAndAGap();
   std::vector<std::string> notes;
   DS::DropDuplicateSlices(stack, notes);
   ASSERT_EQ(stack.Slices.size(), 5u);
   EXPECT_EQ(stack.Slices[1].Name, "p1") << "the first of two at one position is kept";
   EXPECT_TRUE(AnyContains(notes, "1 duplicate slice(s) at a position already read (p1b)"));
+}
 
-  notes.clear();
+TEST(DicomSeriesStages, SpacingIsTheMedianStepAndGapsAreReported)
+{
+  auto                     stack = StackWithADuplicateAndAGap();
+  std::vector<std::string> notes;
+  stack.Slices.erase(stack.Slices.begin() + 2); // without the duplicate
   const auto grid = DS::MeasureSliceSpacing("f", stack, notes);
   EXPECT_DOUBLE_EQ(grid.Step, 1.0);
   EXPECT_EQ(grid.Count, 6u);
   EXPECT_FALSE(grid.Uniform);
   EXPECT_TRUE(AnyContains(notes, "1 slice(s) missing"));
   EXPECT_THROW(DS::MeasureSliceSpacing("f", Stack({ Slice("only", 0.0, 0) }), notes), itk::ExceptionObject);
+}
 
-  notes.clear();
-  const auto straight = DS::MeasureTilt(stack, notes);
+TEST(DicomSeriesStages, TiltIsMeasuredFromThePositionsInPlane)
+{
+  std::vector<std::string> notes;
+  const auto               straight = DS::MeasureTilt(Stack({ Slice("s0", 0.0, 0), Slice("s1", 1.0, 0) }), notes);
   EXPECT_FALSE(straight.Tilted);
   EXPECT_TRUE(notes.empty());
-  EXPECT_EQ(straight.U, std::vector<double>(5, 0.0));
+  EXPECT_EQ(straight.U, std::vector<double>(2, 0.0));
   // Positions drifting 0.5 mm along the rows per mm of height: a tilt of atan(0.5).
-  auto       tilted = Stack({ Slice("t0", 0.0, 0, 0.0), Slice("t1", 1.0, 0, 0.5), Slice("t2", 2.0, 0, 1.0) });
-  const auto tilt = DS::MeasureTilt(tilted, notes);
+  const auto tilt =
+    DS::MeasureTilt(Stack({ Slice("t0", 0.0, 0, 0.0), Slice("t1", 1.0, 0, 0.5), Slice("t2", 2.0, 0, 1.0) }), notes);
   EXPECT_TRUE(tilt.Tilted);
   EXPECT_EQ(tilt.U, (std::vector<double>{ 0.0, 0.5, 1.0 }));
   EXPECT_EQ(tilt.V, (std::vector<double>{ 0.0, 0.0, 0.0 }));
