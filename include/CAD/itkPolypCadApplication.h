@@ -42,9 +42,11 @@ ScoringNames()
 inline const std::vector<NamedValue<CleansingMode>> &
 CleansingNames()
 {
-  static const std::vector<NamedValue<CleansingMode>> names{ { "off", CleansingMode::Off },
-                                                             { "auto", CleansingMode::Auto },
-                                                             { "on", CleansingMode::On } };
+  static const std::vector<NamedValue<CleansingMode>> names{
+    { CleansingModeName(CleansingMode::Off), CleansingMode::Off },
+    { CleansingModeName(CleansingMode::Auto), CleansingMode::Auto },
+    { CleansingModeName(CleansingMode::On), CleansingMode::On }
+  };
   return names;
 }
 

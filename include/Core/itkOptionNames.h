@@ -31,27 +31,34 @@ struct NamedValue
   TEnum        Value;
 };
 
-/** The names of the curvature library's choices, in the order help texts list them. */
+/** The names of the curvature library's choices, in the order help texts list them (the names themselves are
+ * the enums' own, IntegratorTypeName and the like, where the library has them). */
 inline const std::vector<NamedValue<InterpolationMode>> &
 InterpolationNames()
 {
-  static const std::vector<NamedValue<InterpolationMode>> names{ { "linear", InterpolationMode::Linear },
-                                                                 { "cubic", InterpolationMode::Cubic } };
+  static const std::vector<NamedValue<InterpolationMode>> names{
+    { InterpolationModeName(InterpolationMode::Linear), InterpolationMode::Linear },
+    { InterpolationModeName(InterpolationMode::Cubic), InterpolationMode::Cubic }
+  };
   return names;
 }
 inline const std::vector<NamedValue<IntegratorType>> &
 IntegratorNames()
 {
-  static const std::vector<NamedValue<IntegratorType>> names{ { "euler", IntegratorType::Euler },
-                                                              { "rk2", IntegratorType::RungeKutta2 },
-                                                              { "rk4", IntegratorType::RungeKutta4 } };
+  static const std::vector<NamedValue<IntegratorType>> names{
+    { IntegratorTypeName(IntegratorType::Euler), IntegratorType::Euler },
+    { IntegratorTypeName(IntegratorType::RungeKutta2), IntegratorType::RungeKutta2 },
+    { IntegratorTypeName(IntegratorType::RungeKutta4), IntegratorType::RungeKutta4 }
+  };
   return names;
 }
 inline const std::vector<NamedValue<TerminationRule>> &
 TerminationNames()
 {
-  static const std::vector<NamedValue<TerminationRule>> names{ { "paper", TerminationRule::Paper },
-                                                               { "closure", TerminationRule::Closure } };
+  static const std::vector<NamedValue<TerminationRule>> names{
+    { TerminationRuleName(TerminationRule::Paper), TerminationRule::Paper },
+    { TerminationRuleName(TerminationRule::Closure), TerminationRule::Closure }
+  };
   return names;
 }
 inline const std::vector<NamedValue<StreamlineFamilySelection>> &
