@@ -279,351 +279,507 @@ enum Flag : std::uint8_t
   Interior = 64 // 1.5 blur widths inside its body on every side
 };
 
-} // namespace
-
-ElectronicCleansingResult
-CleanseTaggedMaterial(const ImageType *                     image,
-                      const LumenMaskImageType *            mask,
-                      const ElectronicCleansingParameters & p,
-                      const std::function<void(double)> &   progress)
+// One tagged body while it is measured: its report, the values of its interior and its voxel-index sum.
+struct TaggedBody
 {
-  const auto start = std::chrono::steady_clock::now();
-  auto       report = [&](double f) {
-    if (progress)
-    {
-      progress(f);
-    }
-  };
-  if (image == nullptr || mask == nullptr)
-  {
-    itkGenericExceptionMacro(<< "electronic cleansing: no " << (image == nullptr ? "image" : "lumen mask"));
-  }
-  if (!SameGrid(image, mask))
-  {
-    itkGenericExceptionMacro(<< "electronic cleansing: the lumen mask is not on the image's grid");
-  }
-  Validate(p);
-  ElectronicCleansingResult result;
-  result.Image = image;
-  result.Lumen = mask;
-  result.LumenAirHU = p.AirHU;
+  CleansedBody       Out;
+  std::vector<float> Interior;
+  double             Sum[3]{ 0, 0, 0 };
+  double             Brightest{ -1e30 };
+  bool               Dense{ false };
+};
 
-  const auto            region = image->GetLargestPossibleRegion();
-  const long            N[3] = { static_cast<long>(region.GetSize(0)),
-                                 static_cast<long>(region.GetSize(1)),
-                                 static_cast<long>(region.GetSize(2)) };
-  const double          sp[3] = { image->GetSpacing()[0], image->GetSpacing()[1], image->GetSpacing()[2] };
-  const double          voxelVolume = sp[0] * sp[1] * sp[2];
-  const float *         in = image->GetBufferPointer();
-  const unsigned char * lumen = mask->GetBufferPointer();
-  auto                  full = [&](long i, long j, long k) { return static_cast<size_t>((k * N[1] + j) * N[0] + i); };
+// How a voxel was reached while the contrast region and its band grow (stage 4).
+enum GrowMode : std::uint8_t
+{
+  Flood,
+  Down,
+  Up
+};
 
-  // The lumen's bounding box, the median of its air, and its noise away from the wall (a sample at least 2 mm from
-  // the mask's edge along every axis: nearer, the wall's blur spreads the values too).
-  long               lo[3] = { N[0], N[1], N[2] }, hi[3] = { -1, -1, -1 };
-  std::vector<float> air, awayFromWall;
+/* CleanseTaggedMaterial, stage by stage.  The stages share the image, the lumen, the box worked on (the lumen's,
+ * grown by what can touch it), its lightly smoothed copy S, and per-voxel flags and body labels on that box; each
+ * stage is one member function, run in order by Run():
+ *   MeasureLumenAir      the lumen's box, the median of its air and the air's noise;
+ *   SmoothWorkBox        the box worked on and its smoothed copy;
+ *   MeasureBlur          (1) the scanner's blur in the slice plane and across the slices, from the air-tissue wall;
+ *   FindTaggedBodies     (2) connected tagged bodies, their interiors, levels and reasons to be left;
+ *   MeasureLocalLevel        the local tagging level;
+ *   FindLumenContact     (3) air-contrast transition voxels and their contact with the lumen;
+ *   GrowContrastRegion   (4) the contrast region and its air-contrast band;
+ *   MarkNearBand             voxels within one blur width of the band's air side;
+ *   CollectRegion            the region's extent and the bodies reported;
+ *   Rebuild              (5) the cleansed volume and lumen;
+ *   RemoveResidue            small pieces above the wall's iso-value left inside the cleansed zone. */
+class TaggedMaterialCleanser
+{
+public:
+  TaggedMaterialCleanser(const ImageType *                     image,
+                         const LumenMaskImageType *            mask,
+                         const ElectronicCleansingParameters & p,
+                         const std::function<void(double)> &   progress)
+      : m_Image(image)
+      , m_Mask(mask)
+      , m_P(p)
+      , m_Progress(progress)
+      , m_A(p.AirHU)
+      , m_T(p.TissueHU)
+      , m_Step(StepGradient())
+  {}
+
+  ElectronicCleansingResult
+  Run()
   {
-    long reach[3];
+    const auto start = std::chrono::steady_clock::now();
+    m_Result.Image = m_Image;
+    m_Result.Lumen = m_Mask;
+    m_Result.LumenAirHU = m_P.AirHU;
+    m_Region = m_Image->GetLargestPossibleRegion();
     for (unsigned int d = 0; d < 3; ++d)
     {
-      reach[d] = std::max(1L, static_cast<long>(std::ceil(2.0 / sp[d])));
+      m_N[d] = static_cast<long>(m_Region.GetSize(d));
+      m_Spacing[d] = m_Image->GetSpacing()[d];
+    }
+    m_VoxelVolume = m_Spacing[0] * m_Spacing[1] * m_Spacing[2];
+    m_In = m_Image->GetBufferPointer();
+    m_LumenIn = m_Mask->GetBufferPointer();
+    auto finish = [&]() {
+      m_Result.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return m_Result;
+    };
+    long lo[3], hi[3];
+    if (!MeasureLumenAir(lo, hi))
+    {
+      return finish(); // no lumen: nothing touches it
+    }
+    SmoothWorkBox(lo, hi);
+    Report(0.2);
+    MeasureBlur();
+    Report(0.3);
+    FindTaggedBodies();
+    MeasureLocalLevel();
+    Report(0.4);
+    FindLumenContact();
+    Report(0.5);
+    GrowContrastRegion();
+    Report(0.6);
+    MarkNearBand();
+    long rlo[3], rhi[3];
+    if (!CollectRegion(rlo, rhi))
+    {
+      Report(1.0);
+      return finish();
+    }
+    Rebuild(rlo, rhi);
+    m_Flags = {};
+    m_Label = {};
+    m_LocalLevel = {};
+    m_NearBand = {};
+    ElectronicCleansingResult result = finish();
+    Report(1.0);
+    return result;
+  }
+
+private:
+  void
+  Report(double f) const
+  {
+    if (m_Progress)
+    {
+      m_Progress(f);
+    }
+  }
+
+  size_t
+  Full(long i, long j, long k) const
+  {
+    return static_cast<size_t>((k * m_N[1] + j) * m_N[0] + i);
+  }
+
+  void
+  BoxIndex(size_t o, long & i, long & j, long & k) const
+  {
+    i = static_cast<long>(o % static_cast<size_t>(m_B[0]));
+    j = static_cast<long>((o / static_cast<size_t>(m_B[0])) % static_cast<size_t>(m_B[1]));
+    k = static_cast<long>(o / (static_cast<size_t>(m_B[0]) * static_cast<size_t>(m_B[1])));
+  }
+
+  // Whether box voxel (i, j, k) is in the lumen.
+  bool
+  InLumen(long i, long j, long k) const
+  {
+    return m_LumenIn[Full(i + m_Box.Begin[0], j + m_Box.Begin[1], k + m_Box.Begin[2])] != 0;
+  }
+
+  bool
+  Interior(long i, long j, long k) const
+  {
+    return i > 0 && j > 0 && k > 0 && i < m_B[0] - 1 && j < m_B[1] - 1 && k < m_B[2] - 1;
+  }
+
+  // The central difference of the smoothed image along axis d at box voxel o (mm^-1 HU).
+  double
+  GradientAlong(size_t o, unsigned int d) const
+  {
+    return (m_S[o + static_cast<size_t>(m_Stride[d])] - m_S[o - static_cast<size_t>(m_Stride[d])]) /
+           (2.0 * m_Spacing[d]);
+  }
+
+  double
+  Gradient(size_t o) const
+  {
+    double g2 = 0.0;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const double g = GradientAlong(o, d);
+      g2 += g * g;
+    }
+    return std::sqrt(g2);
+  }
+
+  // Where the lumen is for a transition voxel: `distance` mm down its gradient (air lies there beyond an
+  // air-contrast step; tissue lies there beyond a vessel's or a bone's contrast).
+  bool
+  LumenDownhill(size_t o, double distance) const
+  {
+    long         c[3];
+    const double g = Gradient(o);
+    if (!(g > 0.0))
+    {
+      return false;
+    }
+    BoxIndex(o, c[0], c[1], c[2]);
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const double gd = GradientAlong(o, d);
+      c[d] = c[d] - std::lround(distance * gd / g / m_Spacing[d]);
+      if (c[d] < 0 || c[d] >= m_B[d])
+      {
+        return false;
+      }
+    }
+    return InLumen(c[0], c[1], c[2]);
+  }
+
+  // Whether the voxel 3 mm up the gradient is tagged: then this is an air-contrast step, not the wall.
+  bool
+  TaggedUphill(size_t o, long i, long j, long k, double g) const
+  {
+    long c[3] = { i, j, k };
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const double gd = GradientAlong(o, d);
+      c[d] = std::min(m_B[d] - 1, std::max(0L, c[d] + std::lround(3.0 * gd / g / m_Spacing[d])));
+    }
+    return m_S[static_cast<size_t>(c[0] + c[1] * m_Stride[1] + c[2] * m_Stride[2])] >= m_P.TaggedThreshold;
+  }
+
+  // The squared slice-axis component of the gradient's direction.
+  double
+  SliceComponent(size_t o, double g) const
+  {
+    const double g2 = GradientAlong(o, 2);
+    return g2 * g2 / (g * g);
+  }
+
+  // The blur a step sees along its gradient direction.
+  double
+  BlurAlong(size_t o, double g) const
+  {
+    const double u2 = g > 0.0 ? std::min(1.0, SliceComponent(o, g)) : 0.0;
+    return std::sqrt(m_Plane * m_Plane * (1.0 - u2) + m_Slice * m_Slice * u2);
+  }
+
+  double
+  LevelAt(size_t o, std::uint32_t id) const
+  {
+    return m_LocalLevel[o] > 0.0f ? static_cast<double>(m_LocalLevel[o]) : m_Bodies[id - 1].Out.TaggingHU;
+  }
+
+  double
+  AirContrastGradient(double value, double level, double blur) const
+  {
+    return (level - m_A) * m_Step((value - m_A) / (level - m_A)) / blur;
+  }
+
+  // Whether the voxel lies on an air-contrast transition: its gradient reaches the geometric mean of an
+  // air-contrast step's and a tissue-contrast step's at its value (and at least half the air-contrast step's),
+  // where the two are told apart (the tissue-contrast step's is at most GradientSeparation of the other).  Below
+  // the tissue's value a voxel descending from such a transition only needs half the air-contrast gradient (there
+  // the alternative is the wall's own air-tissue step, about as steep).
+  bool
+  OnAirContrast(size_t o, double value, double level, bool descending) const
+  {
+    const double g = Gradient(o);
+    const double blur = BlurAlong(o, g);
+    const double gA = AirContrastGradient(value, level, blur);
+    if (value <= m_T)
+    {
+      return descending && g >= 0.5 * gA;
+    }
+    const double gT = (level - m_T) * m_Step((value - m_T) / (level - m_T)) / blur;
+    if (gT > m_P.GradientSeparation * gA)
+    {
+      return false;
+    }
+    return g >= std::max(0.5 * gA, std::sqrt(gA * gT));
+  }
+
+  // The lumen's bounding box (lo..hi, voxel indices), the median of its air, and its noise away from the wall (a
+  // sample at least 2 mm from the mask's edge along every axis: nearer, the wall's blur spreads the values too).
+  // False when the lumen is empty.
+  bool
+  MeasureLumenAir(long lo[3], long hi[3])
+  {
+    std::vector<float> air, awayFromWall;
+    long               reach[3];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      lo[d] = m_N[d];
+      hi[d] = -1;
+      reach[d] = std::max(1L, static_cast<long>(std::ceil(2.0 / m_Spacing[d])));
     }
     auto inLumen = [&](long i, long j, long k) {
-      return i >= 0 && j >= 0 && k >= 0 && i < N[0] && j < N[1] && k < N[2] && lumen[full(i, j, k)] != 0;
+      return i >= 0 && j >= 0 && k >= 0 && i < m_N[0] && j < m_N[1] && k < m_N[2] && m_LumenIn[Full(i, j, k)] != 0;
     };
     size_t o = 0, n = 0;
-    for (long k = 0; k < N[2]; ++k)
-      for (long j = 0; j < N[1]; ++j)
-        for (long i = 0; i < N[0]; ++i, ++o)
+    for (long k = 0; k < m_N[2]; ++k)
+      for (long j = 0; j < m_N[1]; ++j)
+        for (long i = 0; i < m_N[0]; ++i, ++o)
         {
-          if (lumen[o] != 0)
+          if (m_LumenIn[o] != 0)
           {
             lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i);
             lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
             lo[2] = std::min(lo[2], k), hi[2] = std::max(hi[2], k);
             if (n++ % 7 == 0)
             {
-              air.push_back(in[o]);
+              air.push_back(m_In[o]);
               if (inLumen(i - reach[0], j, k) && inLumen(i + reach[0], j, k) && inLumen(i, j - reach[1], k) &&
                   inLumen(i, j + reach[1], k) && inLumen(i, j, k - reach[2]) && inLumen(i, j, k + reach[2]))
               {
-                awayFromWall.push_back(in[o]);
+                awayFromWall.push_back(m_In[o]);
               }
             }
           }
         }
-  }
-  if (hi[0] < 0)
-  {
-    result.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return result; // no lumen: nothing touches it
-  }
-  result.LumenAirHU = Median(air);
-  {
+    if (hi[0] < 0)
+    {
+      return false;
+    }
+    m_Result.LumenAirHU = Median(air);
     auto &       noiseSamples = awayFromWall.size() >= 100 ? awayFromWall : air;
     const double centre = Median(noiseSamples);
     for (auto & x : noiseSamples)
     {
       x = static_cast<float>(std::abs(static_cast<double>(x) - centre));
     }
-    result.LumenAirNoiseHU = 1.4826 * Median(noiseSamples);
+    m_Result.LumenAirNoiseHU = 1.4826 * Median(noiseSamples);
+    return true;
   }
-  air = {};
-  awayFromWall = {};
-  const double a = p.AirHU, t = p.TissueHU;
 
-  // The box worked on: the lumen's, grown by what can touch it (contact reach and blur).
-  const double margin = 15.0;
-  Box          box;
-  for (unsigned int d = 0; d < 3; ++d)
+  // The box worked on: the lumen's, grown by what can touch it (contact reach and blur), and its smoothed copy.
+  void
+  SmoothWorkBox(const long lo[3], const long hi[3])
   {
-    const long m = static_cast<long>(std::ceil(margin / sp[d]));
-    box.Begin[d] = std::max(0L, lo[d] - m);
-    box.Size[d] = std::min(N[d] - 1, hi[d] + m) - box.Begin[d] + 1;
-  }
-  CheckMemoryBudget(28.0 * static_cast<double>(box.Count()) + 5.0 * static_cast<double>(region.GetNumberOfPixels()),
-                    "electronic cleansing");
-  const ImageType::Pointer smoothedImage = SmoothedBox(image, box, p.PresmoothingSigma);
-  const float *            S = smoothedImage->GetBufferPointer();
-  report(0.2);
-  const long   B[3] = { box.Size[0], box.Size[1], box.Size[2] };
-  const long   stride[3] = { 1, B[0], B[0] * B[1] };
-  const size_t count = box.Count();
-  auto         boxIndex = [&](size_t o, long & i, long & j, long & k) {
-    i = static_cast<long>(o % static_cast<size_t>(B[0]));
-    j = static_cast<long>((o / static_cast<size_t>(B[0])) % static_cast<size_t>(B[1]));
-    k = static_cast<long>(o / (static_cast<size_t>(B[0]) * static_cast<size_t>(B[1])));
-  };
-  auto inLumen = [&](long i, long j, long k) {
-    return lumen[full(i + box.Begin[0], j + box.Begin[1], k + box.Begin[2])] != 0;
-  };
-  auto interior = [&](long i, long j, long k) {
-    return i > 0 && j > 0 && k > 0 && i < B[0] - 1 && j < B[1] - 1 && k < B[2] - 1;
-  };
-  auto gradient = [&](size_t o) {
-    double g2 = 0.0;
+    const double margin = 15.0;
     for (unsigned int d = 0; d < 3; ++d)
     {
-      const double g = (S[o + static_cast<size_t>(stride[d])] - S[o - static_cast<size_t>(stride[d])]) / (2.0 * sp[d]);
-      g2 += g * g;
+      const long m = static_cast<long>(std::ceil(margin / m_Spacing[d]));
+      m_Box.Begin[d] = std::max(0L, lo[d] - m);
+      m_Box.Size[d] = std::min(m_N[d] - 1, hi[d] + m) - m_Box.Begin[d] + 1;
     }
-    return std::sqrt(g2);
-  };
-  const auto & step = StepGradient();
-  // Where the lumen is for a transition voxel: 2.5 blur widths down its gradient (air lies there beyond an
-  // air-contrast step; tissue lies there beyond a vessel's or a bone's contrast).
-  auto lumenDownhill = [&](size_t o, double distance) {
-    long         c[3];
-    const double g = gradient(o);
-    if (!(g > 0.0))
-    {
-      return false;
-    }
-    boxIndex(o, c[0], c[1], c[2]);
+    CheckMemoryBudget(28.0 * static_cast<double>(m_Box.Count()) +
+                        5.0 * static_cast<double>(m_Region.GetNumberOfPixels()),
+                      "electronic cleansing");
+    m_Smoothed = SmoothedBox(m_Image, m_Box, m_P.PresmoothingSigma);
+    m_S = m_Smoothed->GetBufferPointer();
     for (unsigned int d = 0; d < 3; ++d)
     {
-      const double gd = (S[o + static_cast<size_t>(stride[d])] - S[o - static_cast<size_t>(stride[d])]) / (2.0 * sp[d]);
-      c[d] = c[d] - std::lround(distance * gd / g / sp[d]);
-      if (c[d] < 0 || c[d] >= B[d])
-      {
-        return false;
-      }
+      m_B[d] = m_Box.Size[d];
     }
-    return inLumen(c[0], c[1], c[2]);
-  };
+    m_Stride[0] = 1;
+    m_Stride[1] = m_B[0];
+    m_Stride[2] = m_B[0] * m_B[1];
+    m_Count = m_Box.Count();
+  }
 
-  // Whether the voxel 3 mm up the gradient is tagged: then this is an air-contrast step, not the wall.
-  auto TaggedUphill = [&](size_t o, long i, long j, long k, double g) {
-    long c[3] = { i, j, k };
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      const double gd = (S[o + static_cast<size_t>(stride[d])] - S[o - static_cast<size_t>(stride[d])]) / (2.0 * sp[d]);
-      c[d] = std::min(B[d] - 1, std::max(0L, c[d] + std::lround(3.0 * gd / g / sp[d])));
-    }
-    return S[static_cast<size_t>(c[0] + c[1] * stride[1] + c[2] * stride[2])] >= p.TaggedThreshold;
-  };
-  // 1. The blur, measured on the lumen's air-tissue wall: voxels next to the lumen about half way from air to tissue,
-  // where a blurred step of height t - a and total sigma s has the gradient (t - a) phi(Phi^-1(f)) / s.  The blur
-  // across the slices (image axis 2) is often wider than in the slice plane: with u the gradient's direction, the
-  // step sees s^2 = s_plane^2 (1 - u_2^2) + s_slice^2 u_2^2; s_plane is the median over voxels whose gradient lies
-  // near the plane, s_slice the median solved from those whose gradient runs along the slices.
-  std::vector<float> inPlane, acrossSlices;
-  auto               sliceComponent = [&](size_t o, double g) {
-    const double g2 = (S[o + static_cast<size_t>(stride[2])] - S[o - static_cast<size_t>(stride[2])]) / (2.0 * sp[2]);
-    return g2 * g2 / (g * g);
-  };
-  for (size_t o = 0; o < count; ++o)
+  // 1. The blur, measured on the lumen's air-tissue wall: voxels next to the lumen about half way from air to
+  // tissue, where a blurred step of height t - a and total sigma s has the gradient (t - a) phi(Phi^-1(f)) / s.  The
+  // blur across the slices (image axis 2) is often wider than in the slice plane: with u the gradient's direction,
+  // the step sees s^2 = s_plane^2 (1 - u_2^2) + s_slice^2 u_2^2; s_plane is the median over voxels whose gradient
+  // lies near the plane, s_slice the median solved from those whose gradient runs along the slices.
+  void
+  MeasureBlur()
   {
-    long i, j, k;
-    boxIndex(o, i, j, k);
-    if (!interior(i, j, k) || S[o] < -600.0f || S[o] > -400.0f || inLumen(i, j, k))
+    const double       a = m_A, t = m_T;
+    std::vector<float> inPlane, acrossSlices;
+    for (size_t o = 0; o < m_Count; ++o)
     {
-      continue;
-    }
-    const double g = gradient(o);
-    if (g > 1.0 && lumenDownhill(o, 3.0) && !TaggedUphill(o, i, j, k, g))
-    {
-      const double sigma = (t - a) * step((S[o] - a) / (t - a)) / g;
-      const double u2 = sliceComponent(o, g);
-      if (u2 < 0.25)
-      {
-        inPlane.push_back(static_cast<float>(sigma));
-      }
-      else if (u2 > 0.64)
-      {
-        acrossSlices.push_back(static_cast<float>(sigma * sigma)); // solved below once s_plane is known
-        acrossSlices.push_back(static_cast<float>(u2));
-      }
-    }
-  }
-  const double fallback = std::sqrt(1.0 + p.PresmoothingSigma * p.PresmoothingSigma);
-  const double plane = std::min(3.5, std::max(0.5, inPlane.size() >= 50 ? Median(inPlane) : fallback));
-  double       slice = plane;
-  if (acrossSlices.size() >= 100)
-  {
-    std::vector<float> solved;
-    for (size_t n = 0; n + 1 < acrossSlices.size(); n += 2)
-    {
-      const double s2 = acrossSlices[n], u2 = acrossSlices[n + 1];
-      solved.push_back(static_cast<float>(std::sqrt(std::max(0.0, (s2 - plane * plane * (1.0 - u2)) / u2))));
-    }
-    slice = std::min(5.0, std::max(plane, static_cast<double>(Median(solved))));
-  }
-  inPlane = {};
-  acrossSlices = {};
-  const double total = plane; // the blur of the smoothed image in the slice plane: the scale of every distance
-  // The blur a step sees along its gradient direction.
-  auto blurAlong = [&](size_t o, double g) {
-    const double u2 = g > 0.0 ? std::min(1.0, sliceComponent(o, g)) : 0.0;
-    return std::sqrt(plane * plane * (1.0 - u2) + slice * slice * u2);
-  };
-  const double presmoothing2 = p.PresmoothingSigma * p.PresmoothingSigma;
-  const double planeFloor = std::max(0.3, 0.5 * std::min(sp[0], sp[1])), sliceFloor = std::max(0.3, 0.5 * sp[2]);
-  result.MeasuredBlurSigma =
-    std::sqrt(std::max(planeFloor * planeFloor, plane * plane - presmoothing2)); // the scanner's own
-  result.MeasuredSliceBlurSigma = std::sqrt(std::max(sliceFloor * sliceFloor, slice * slice - presmoothing2));
-  result.BlurSigma = p.BlurSigma > 0.0 ? p.BlurSigma : result.MeasuredBlurSigma;
-  result.SliceBlurSigma = p.BlurSigma > 0.0 ? p.BlurSigma : result.MeasuredSliceBlurSigma;
-  report(0.3);
-
-  // 2. Tagged bodies: connected (face) voxels of the smoothed image at or above the threshold, below the dense ceiling.
-  std::vector<std::uint8_t>  flags(count, 0);
-  std::vector<std::uint32_t> label(count, 0);
-  for (size_t o = 0; o < count; ++o)
-  {
-    if (S[o] >= p.TaggedThreshold && S[o] < p.DenseCeiling)
-    {
-      flags[o] |= Core;
-    }
-  }
-  struct Body
-  {
-    CleansedBody       Out;
-    std::vector<float> Interior;
-    double             Sum[3]{ 0, 0, 0 };
-    double             Brightest{ -1e30 };
-    bool               Dense{ false };
-  };
-  long deep[3];
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    deep[d] = std::max(1L, std::lround(1.5 * total / sp[d]));
-  }
-  std::vector<Body>   bodies;
-  std::vector<size_t> stack;
-  for (size_t o = 0; o < count; ++o)
-  {
-    if (!(flags[o] & Core) || label[o] != 0)
-    {
-      continue;
-    }
-    bodies.emplace_back();
-    const auto id = static_cast<std::uint32_t>(bodies.size());
-    Body &     body = bodies.back();
-    label[o] = id;
-    stack.assign(1, o);
-    while (!stack.empty())
-    {
-      const size_t v = stack.back();
-      stack.pop_back();
       long i, j, k;
-      boxIndex(v, i, j, k);
-      ++body.Out.Voxels;
-      body.Sum[0] += static_cast<double>(i + box.Begin[0]);
-      body.Sum[1] += static_cast<double>(j + box.Begin[1]);
-      body.Sum[2] += static_cast<double>(k + box.Begin[2]);
-      const long c[3] = { i, j, k };
-      bool       inside = true;
-      body.Brightest = std::max(body.Brightest, static_cast<double>(S[v]));
-      for (unsigned int d = 0; d < 3; ++d)
+      BoxIndex(o, i, j, k);
+      if (!Interior(i, j, k) || m_S[o] < -600.0f || m_S[o] > -400.0f || InLumen(i, j, k))
       {
-        for (const long s : { -1L, 1L })
+        continue;
+      }
+      const double g = Gradient(o);
+      if (g > 1.0 && LumenDownhill(o, 3.0) && !TaggedUphill(o, i, j, k, g))
+      {
+        const double sigma = (t - a) * m_Step((m_S[o] - a) / (t - a)) / g;
+        const double u2 = SliceComponent(o, g);
+        if (u2 < 0.25)
         {
-          if (c[d] + s < 0 || c[d] + s >= B[d])
-          {
-            inside = false;
-            continue;
-          }
-          const size_t n = static_cast<size_t>(static_cast<long>(v) + s * stride[d]);
-          if (S[n] >= p.DenseCeiling)
-          {
-            body.Dense = true; // the halo of metal or saturated data
-          }
-          if ((flags[n] & Core) && label[n] == 0)
-          {
-            label[n] = id;
-            stack.push_back(n);
-          }
-          // the interior: tagged 1.5 blur widths away on every side, out of reach of the boundary's partial volume
-          const long far = c[d] + s * deep[d];
-          inside = inside && far >= 0 && far < B[d] &&
-                   (flags[static_cast<size_t>(static_cast<long>(v) + s * deep[d] * stride[d])] & Core);
+          inPlane.push_back(static_cast<float>(sigma));
+        }
+        else if (u2 > 0.64)
+        {
+          acrossSlices.push_back(static_cast<float>(sigma * sigma)); // solved below once s_plane is known
+          acrossSlices.push_back(static_cast<float>(u2));
         }
       }
-      if (inside)
+    }
+    const double fallback = std::sqrt(1.0 + m_P.PresmoothingSigma * m_P.PresmoothingSigma);
+    m_Plane = std::min(3.5, std::max(0.5, inPlane.size() >= 50 ? Median(inPlane) : fallback));
+    m_Slice = m_Plane;
+    if (acrossSlices.size() >= 100)
+    {
+      std::vector<float> solved;
+      for (size_t n = 0; n + 1 < acrossSlices.size(); n += 2)
       {
-        body.Interior.push_back(S[v]);
-        flags[v] |= Interior;
+        const double s2 = acrossSlices[n], u2 = acrossSlices[n + 1];
+        solved.push_back(static_cast<float>(std::sqrt(std::max(0.0, (s2 - m_Plane * m_Plane * (1.0 - u2)) / u2))));
+      }
+      m_Slice = std::min(5.0, std::max(m_Plane, static_cast<double>(Median(solved))));
+    }
+    m_Total = m_Plane; // the blur of the smoothed image in the slice plane: the scale of every distance
+    const double presmoothing2 = m_P.PresmoothingSigma * m_P.PresmoothingSigma;
+    const double planeFloor = std::max(0.3, 0.5 * std::min(m_Spacing[0], m_Spacing[1]));
+    const double sliceFloor = std::max(0.3, 0.5 * m_Spacing[2]);
+    m_Result.MeasuredBlurSigma =
+      std::sqrt(std::max(planeFloor * planeFloor, m_Plane * m_Plane - presmoothing2)); // the scanner's own
+    m_Result.MeasuredSliceBlurSigma = std::sqrt(std::max(sliceFloor * sliceFloor, m_Slice * m_Slice - presmoothing2));
+    m_Result.BlurSigma = m_P.BlurSigma > 0.0 ? m_P.BlurSigma : m_Result.MeasuredBlurSigma;
+    m_Result.SliceBlurSigma = m_P.BlurSigma > 0.0 ? m_P.BlurSigma : m_Result.MeasuredSliceBlurSigma;
+  }
+
+  // 2. Tagged bodies: connected (face) voxels of the smoothed image at or above the threshold, below the dense
+  // ceiling; each with its interior (tagged 1.5 blur widths away on every side), its level and its reason to be left.
+  void
+  FindTaggedBodies()
+  {
+    m_Flags.assign(m_Count, 0);
+    m_Label.assign(m_Count, 0);
+    for (size_t o = 0; o < m_Count; ++o)
+    {
+      if (m_S[o] >= m_P.TaggedThreshold && m_S[o] < m_P.DenseCeiling)
+      {
+        m_Flags[o] |= Core;
       }
     }
-  }
-  for (auto & body : bodies)
-  {
-    body.Out.VolumeMM3 = static_cast<double>(body.Out.Voxels) * voxelVolume;
-    body.Out.Thick = body.Interior.size() >= 5;
-    body.Out.TaggingHU = body.Out.Thick ? Median(body.Interior) : body.Brightest;
-    body.Interior = {};
-    ImageType::PointType       physical;
-    ContinuousIndex<double, 3> ci;
+    long deep[3];
     for (unsigned int d = 0; d < 3; ++d)
     {
-      ci[d] = body.Sum[d] / static_cast<double>(body.Out.Voxels);
+      deep[d] = std::max(1L, std::lround(1.5 * m_Total / m_Spacing[d]));
     }
-    image->TransformContinuousIndexToPhysicalPoint(ci, physical);
-    for (unsigned int d = 0; d < 3; ++d)
+    std::vector<size_t> stack;
+    for (size_t o = 0; o < m_Count; ++o)
     {
-      body.Out.Centre[d] = physical[d];
+      if (!(m_Flags[o] & Core) || m_Label[o] != 0)
+      {
+        continue;
+      }
+      m_Bodies.emplace_back();
+      const auto   id = static_cast<std::uint32_t>(m_Bodies.size());
+      TaggedBody & body = m_Bodies.back();
+      m_Label[o] = id;
+      stack.assign(1, o);
+      while (!stack.empty())
+      {
+        const size_t v = stack.back();
+        stack.pop_back();
+        long i, j, k;
+        BoxIndex(v, i, j, k);
+        ++body.Out.Voxels;
+        body.Sum[0] += static_cast<double>(i + m_Box.Begin[0]);
+        body.Sum[1] += static_cast<double>(j + m_Box.Begin[1]);
+        body.Sum[2] += static_cast<double>(k + m_Box.Begin[2]);
+        const long c[3] = { i, j, k };
+        bool       inside = true;
+        body.Brightest = std::max(body.Brightest, static_cast<double>(m_S[v]));
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          for (const long s : { -1L, 1L })
+          {
+            if (c[d] + s < 0 || c[d] + s >= m_B[d])
+            {
+              inside = false;
+              continue;
+            }
+            const size_t n = static_cast<size_t>(static_cast<long>(v) + s * m_Stride[d]);
+            if (m_S[n] >= m_P.DenseCeiling)
+            {
+              body.Dense = true; // the halo of metal or saturated data
+            }
+            if ((m_Flags[n] & Core) && m_Label[n] == 0)
+            {
+              m_Label[n] = id;
+              stack.push_back(n);
+            }
+            // the interior: tagged 1.5 blur widths away on every side, out of reach of the boundary's partial volume
+            const long far = c[d] + s * deep[d];
+            inside = inside && far >= 0 && far < m_B[d] &&
+                     (m_Flags[static_cast<size_t>(static_cast<long>(v) + s * deep[d] * m_Stride[d])] & Core);
+          }
+        }
+        if (inside)
+        {
+          body.Interior.push_back(m_S[v]);
+          m_Flags[v] |= Flag::Interior;
+        }
+      }
     }
-    if (body.Out.VolumeMM3 < p.MinimumVolume)
-    {
-      body.Out.Reason = "too small";
-    }
-    else if (body.Dense)
-    {
-      body.Out.Reason = "next to dense material (metal)";
-    }
-    else if (body.Out.TaggingHU < p.MinimumTaggedHU)
-    {
-      body.Out.Reason = "not contrast (interior below the minimum tagging)";
-    }
+    SummarizeBodies();
   }
-  // A thin body (a coat, a small ball: no interior out of the blur's reach) never shows its level; it takes that of
-  // the largest thick body of contrast in the scan (the same oral contrast), or DefaultTaggingHU, and at least its
-  // brightest voxel.
-  double reference = p.DefaultTaggingHU;
+
+  // Each body's volume, centre, tagging level and reason to be left.  A thin body (a coat, a small ball: no
+  // interior out of the blur's reach) never shows its level; it takes that of the largest thick body of contrast in
+  // the scan (the same oral contrast), or DefaultTaggingHU, and at least its brightest voxel.
+  void
+  SummarizeBodies()
   {
+    for (auto & body : m_Bodies)
+    {
+      body.Out.VolumeMM3 = static_cast<double>(body.Out.Voxels) * m_VoxelVolume;
+      body.Out.Thick = body.Interior.size() >= 5;
+      body.Out.TaggingHU = body.Out.Thick ? Median(body.Interior) : body.Brightest;
+      body.Interior = {};
+      ImageType::PointType       physical;
+      ContinuousIndex<double, 3> ci;
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        ci[d] = body.Sum[d] / static_cast<double>(body.Out.Voxels);
+      }
+      m_Image->TransformContinuousIndexToPhysicalPoint(ci, physical);
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        body.Out.Centre[d] = physical[d];
+      }
+      if (body.Out.VolumeMM3 < m_P.MinimumVolume)
+      {
+        body.Out.Reason = "too small";
+      }
+      else if (body.Dense)
+      {
+        body.Out.Reason = "next to dense material (metal)";
+      }
+      else if (body.Out.TaggingHU < m_P.MinimumTaggedHU)
+      {
+        body.Out.Reason = "not contrast (interior below the minimum tagging)";
+      }
+    }
+    double        reference = m_P.DefaultTaggingHU;
     unsigned long largest = 0;
-    for (const auto & body : bodies)
+    for (const auto & body : m_Bodies)
     {
       if (body.Out.Thick && body.Out.Reason.empty() && body.Out.Voxels > largest)
       {
@@ -631,26 +787,29 @@ CleanseTaggedMaterial(const ImageType *                     image,
         reference = body.Out.TaggingHU;
       }
     }
-  }
-  for (auto & body : bodies)
-  {
-    if (!body.Out.Thick && body.Out.Reason.empty())
+    for (auto & body : m_Bodies)
     {
-      body.Out.TaggingHU = std::max(reference, body.Brightest);
+      if (!body.Out.Thick && body.Out.Reason.empty())
+      {
+        body.Out.TaggingHU = std::max(reference, body.Brightest);
+      }
     }
   }
+
   // The local tagging level: the interiors' values averaged over 3 mm (tagging is uneven: stool is tagged unevenly,
-  // and a ball may lie in a pool of another level); where no interior is near, the body's level.
-  std::vector<float> localLevel(count, 0.0f);
+  // and a ball may lie in a pool of another level); where no interior is near, the body's level (LevelAt).
+  void
+  MeasureLocalLevel()
   {
-    ImageType::Pointer sum = ZeroImageOn(image, box), weight = ZeroImageOn(image, box);
+    m_LocalLevel.assign(m_Count, 0.0f);
+    ImageType::Pointer sum = ZeroImageOn(m_Image, m_Box), weight = ZeroImageOn(m_Image, m_Box);
     float *            sb = sum->GetBufferPointer();
     float *            wb = weight->GetBufferPointer();
-    for (size_t o = 0; o < count; ++o)
+    for (size_t o = 0; o < m_Count; ++o)
     {
-      if ((flags[o] & Interior) && bodies[label[o] - 1].Out.Reason.empty())
+      if ((m_Flags[o] & Flag::Interior) && m_Bodies[m_Label[o] - 1].Out.Reason.empty())
       {
-        sb[o] = S[o];
+        sb[o] = m_S[o];
         wb[o] = 1.0f;
       }
     }
@@ -658,241 +817,221 @@ CleanseTaggedMaterial(const ImageType *                     image,
     weight = Smoothed(weight, 3.0);
     sb = sum->GetBufferPointer();
     wb = weight->GetBufferPointer();
-    for (size_t o = 0; o < count; ++o)
+    for (size_t o = 0; o < m_Count; ++o)
     {
       if (wb[o] > 0.05f)
       {
-        localLevel[o] = std::max(static_cast<float>(p.MinimumTaggedHU), sb[o] / wb[o]);
+        m_LocalLevel[o] = std::max(static_cast<float>(m_P.MinimumTaggedHU), sb[o] / wb[o]);
       }
     }
   }
-  auto levelAt = [&](size_t o, std::uint32_t id) {
-    return localLevel[o] > 0.0f ? static_cast<double>(localLevel[o]) : bodies[id - 1].Out.TaggingHU;
-  };
-  report(0.4);
 
   // 3. Air-contrast transition voxels of each body, and their contact with the lumen.  A voxel of the body whose
-  // value lies between the tissue's (plus a margin) and the body's level is a transition voxel when its gradient
-  // reaches GradientFraction of an air-contrast step's: a tissue-contrast step at the same value is about half as
-  // steep.  The lumen's reach: its mask grown by 2.5 blur widths + 0.5 mm along each axis (a box).
-  auto airContrastGradient = [&](double value, double level, double blur) {
-    return (level - a) * step((value - a) / (level - a)) / blur;
-  };
-  // Whether the voxel lies on an air-contrast transition: its gradient reaches the geometric mean of an air-contrast
-  // step's and a tissue-contrast step's at its value (and at least half the air-contrast step's), where the two are
-  // told apart (the tissue-contrast step's is at most GradientSeparation of the other).  Below the tissue's value a
-  // voxel descending from such a transition only needs half the air-contrast gradient (there the alternative is the
-  // wall's own air-tissue step, about as steep).
-  auto onAirContrast = [&](size_t o, double value, double level, bool descending) {
-    const double g = gradient(o);
-    const double blur = blurAlong(o, g);
-    const double gA = airContrastGradient(value, level, blur);
-    if (value <= t)
-    {
-      return descending && g >= 0.5 * gA;
-    }
-    const double gT = (level - t) * step((value - t) / (level - t)) / blur;
-    if (gT > p.GradientSeparation * gA)
-    {
-      return false;
-    }
-    return g >= std::max(0.5 * gA, std::sqrt(gA * gT));
-  };
-  for (size_t o = 0; o < count; ++o)
+  // value lies between the tissue's (plus a margin) and the body's level is a transition voxel when it lies on an
+  // air-contrast transition (OnAirContrast): a tissue-contrast step at the same value is about half as steep.  It
+  // touches the lumen when the lumen lies 2.5 blur widths down its gradient.  A body is cleansed with enough contact.
+  void
+  FindLumenContact()
   {
-    long i, j, k;
-    boxIndex(o, i, j, k);
-    if (!interior(i, j, k) || S[o] < t + 100.0)
+    for (size_t o = 0; o < m_Count; ++o)
     {
-      continue;
-    }
-    // the body: its own, or that of a tagged face neighbour (a low tagging level's transition lies partly below the
-    // threshold)
-    std::uint32_t id = label[o];
-    for (unsigned int d = 0; d < 3 && id == 0; ++d)
-    {
-      for (const long s : { -1L, 1L })
+      long i, j, k;
+      BoxIndex(o, i, j, k);
+      if (!Interior(i, j, k) || m_S[o] < m_T + 100.0)
       {
-        const size_t n = static_cast<size_t>(static_cast<long>(o) + s * stride[d]);
-        if ((flags[n] & Core) && id == 0)
+        continue;
+      }
+      // the body: its own, or that of a tagged face neighbour (a low tagging level's transition lies partly below
+      // the threshold)
+      std::uint32_t id = m_Label[o];
+      for (unsigned int d = 0; d < 3 && id == 0; ++d)
+      {
+        for (const long s : { -1L, 1L })
         {
-          id = label[n];
+          const size_t n = static_cast<size_t>(static_cast<long>(o) + s * m_Stride[d]);
+          if ((m_Flags[n] & Core) && id == 0)
+          {
+            id = m_Label[n];
+          }
+        }
+      }
+      if (id == 0)
+      {
+        continue;
+      }
+      TaggedBody & body = m_Bodies[id - 1];
+      const double level = LevelAt(o, id);
+      if (!body.Out.Reason.empty() || m_S[o] >= level)
+      {
+        continue;
+      }
+      if (OnAirContrast(o, m_S[o], level, false))
+      {
+        m_Flags[o] |= Transition;
+        m_Label[o] = id;
+        ++body.Out.TransitionVoxels;
+        if (LumenDownhill(o, 2.5 * m_Total))
+        {
+          ++body.Out.ContactVoxels;
         }
       }
     }
-    if (id == 0)
+    for (auto & body : m_Bodies)
     {
-      continue;
-    }
-    Body &       body = bodies[id - 1];
-    const double level = levelAt(o, id);
-    if (!body.Out.Reason.empty() || S[o] >= level)
-    {
-      continue;
-    }
-    if (onAirContrast(o, S[o], level, false))
-    {
-      flags[o] |= Transition;
-      label[o] = id;
-      ++body.Out.TransitionVoxels;
-      if (lumenDownhill(o, 2.5 * total))
+      if (body.Out.Reason.empty())
       {
-        ++body.Out.ContactVoxels;
+        body.Out.Cleansed = body.Out.ContactVoxels >= m_P.MinimumContactVoxels &&
+                            (static_cast<double>(body.Out.ContactVoxels) >=
+                               m_P.MinimumContactFraction * static_cast<double>(body.Out.TransitionVoxels) ||
+                             body.Out.ContactVoxels >= m_P.SureContactVoxels);
+        body.Out.Reason = body.Out.Cleansed ? "cleansed" : "no contact with the lumen";
       }
     }
   }
-  for (auto & body : bodies)
-  {
-    if (body.Out.Reason.empty())
-    {
-      body.Out.Cleansed = body.Out.ContactVoxels >= p.MinimumContactVoxels &&
-                          (static_cast<double>(body.Out.ContactVoxels) >=
-                             p.MinimumContactFraction * static_cast<double>(body.Out.TransitionVoxels) ||
-                           body.Out.ContactVoxels >= p.SureContactVoxels);
-      body.Out.Reason = body.Out.Cleansed ? "cleansed" : "no contact with the lumen";
-    }
-  }
-  report(0.5);
 
   // 4. The contrast region (contrast fraction above one half) of each cleansed body, and its air-contrast band:
   //    - its voxels at or above (c + t) / 2, grown through voxels at or above it (a low tagging level lies below the
   //      threshold);
   //    - from each air-contrast transition voxel, up to the body's level (within two blur widths) and down the
   //      transition (within three), steep all the way: the band, in the region while above (c + a) / 2.
-  enum Mode : std::uint8_t
-  {
-    Flood,
-    Down,
-    Up
-  };
-  std::deque<std::pair<size_t, Mode>> queue;
-  std::vector<float>                  travelled(count, 0.0f);
-  for (size_t o = 0; o < count; ++o)
-  {
-    if (label[o] == 0 || !bodies[label[o] - 1].Out.Cleansed)
-    {
-      continue;
-    }
-    const double c = levelAt(o, label[o]);
-    if (flags[o] & Transition)
-    {
-      flags[o] |= Band | (S[o] >= 0.5 * (c + a) ? Region : 0);
-      queue.emplace_back(o, Down);
-      queue.emplace_back(o, Up);
-    }
-    if ((flags[o] & Core) && S[o] >= 0.5 * (c + t))
-    {
-      flags[o] |= Region;
-      queue.emplace_back(o, Flood);
-    }
-  }
-  const double down = 3.0 * total, up = 2.0 * total;
-  auto         grow = [&]() {
-    while (!queue.empty())
-    {
-      const size_t v = queue.front().first;
-      const Mode   mode = queue.front().second;
-      queue.pop_front();
-      long c3[3];
-      boxIndex(v, c3[0], c3[1], c3[2]);
-      const std::uint32_t id = label[v];
-      const double        c = levelAt(v, id);
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        for (const long s : { -1L, 1L })
-        {
-          if (c3[d] + s < 0 || c3[d] + s >= B[d])
-          {
-            continue;
-          }
-          const size_t n = static_cast<size_t>(static_cast<long>(v) + s * stride[d]);
-          long         ni, nj, nk;
-          boxIndex(n, ni, nj, nk);
-          if (!interior(ni, nj, nk) || inLumen(ni, nj, nk) || S[n] >= p.DenseCeiling ||
-              (label[n] != 0 && label[n] != id))
-          {
-            continue;
-          }
-          const double along = static_cast<double>(travelled[v]) + sp[d];
-          if (mode == Flood)
-          {
-            if (!(flags[n] & Region) && S[n] >= 0.5 * (c + t))
-            {
-              flags[n] |= Region;
-              label[n] = id;
-              queue.emplace_back(n, Flood);
-            }
-          }
-          else if (!(flags[n] & Band))
-          {
-            const bool ok = mode == Down ? along <= down && S[n] <= S[v] + 20.0f && S[n] >= a + 0.03 * (c - a) &&
-                                             onAirContrast(n, S[n], c, true)
-                                                 : along <= up && S[n] >= S[v] - 20.0f && S[n] >= 0.5 * (c + t);
-            if (ok)
-            {
-              flags[n] |= Band | (S[n] >= 0.5 * (c + a) ? Region : 0);
-              label[n] = id;
-              travelled[n] = static_cast<float>(along);
-              queue.emplace_back(n, mode);
-            }
-          }
-        }
-      }
-    }
-  };
-  grow();
   // A transition sharper than the voxels (a scanner blur under half a voxel) has no voxel between the tissue's value
   // and the contrast's where the two steps can be told apart, so no transition voxel: there the air side is reached
   // from the region itself, down from each region voxel with a neighbour below the tissue's value (the same steep
   // descent is asked of every voxel on the way; a tissue-contrast boundary does not descend below the tissue).
-  for (size_t o = 0; o < count; ++o)
+  void
+  GrowContrastRegion()
   {
-    if (!(flags[o] & Region) || (flags[o] & Band))
+    const double a = m_A, t = m_T;
+    m_Travelled.assign(m_Count, 0.0f);
+    for (size_t o = 0; o < m_Count; ++o)
     {
-      continue;
-    }
-    long c3[3];
-    boxIndex(o, c3[0], c3[1], c3[2]);
-    bool airSide = false;
-    for (unsigned int d = 0; d < 3 && !airSide; ++d)
-    {
-      for (const long s : { -1L, 1L })
+      if (m_Label[o] == 0 || !m_Bodies[m_Label[o] - 1].Out.Cleansed)
       {
-        if (c3[d] + s >= 0 && c3[d] + s < B[d])
+        continue;
+      }
+      const double c = LevelAt(o, m_Label[o]);
+      if (m_Flags[o] & Transition)
+      {
+        m_Flags[o] |= Band | (m_S[o] >= 0.5 * (c + a) ? Region : 0);
+        m_Queue.emplace_back(o, Down);
+        m_Queue.emplace_back(o, Up);
+      }
+      if ((m_Flags[o] & Core) && m_S[o] >= 0.5 * (c + t))
+      {
+        m_Flags[o] |= Region;
+        m_Queue.emplace_back(o, Flood);
+      }
+    }
+    Grow();
+    for (size_t o = 0; o < m_Count; ++o)
+    {
+      if (!(m_Flags[o] & Region) || (m_Flags[o] & Band))
+      {
+        continue;
+      }
+      long c3[3];
+      BoxIndex(o, c3[0], c3[1], c3[2]);
+      bool airSide = false;
+      for (unsigned int d = 0; d < 3 && !airSide; ++d)
+      {
+        for (const long s : { -1L, 1L })
         {
-          const size_t n = static_cast<size_t>(static_cast<long>(o) + s * stride[d]);
-          airSide = airSide || (!(flags[n] & (Region | Band)) && S[n] < t);
+          if (c3[d] + s >= 0 && c3[d] + s < m_B[d])
+          {
+            const size_t n = static_cast<size_t>(static_cast<long>(o) + s * m_Stride[d]);
+            airSide = airSide || (!(m_Flags[n] & (Region | Band)) && m_S[n] < t);
+          }
+        }
+      }
+      if (airSide)
+      {
+        m_Queue.emplace_back(o, Down);
+      }
+    }
+    Grow();
+    m_Travelled = {};
+  }
+
+  // Grows the region and the band from the voxels queued, breadth first.
+  void
+  Grow()
+  {
+    const double a = m_A, t = m_T;
+    const double down = 3.0 * m_Total, up = 2.0 * m_Total;
+    while (!m_Queue.empty())
+    {
+      const size_t   v = m_Queue.front().first;
+      const GrowMode mode = m_Queue.front().second;
+      m_Queue.pop_front();
+      long c3[3];
+      BoxIndex(v, c3[0], c3[1], c3[2]);
+      const std::uint32_t id = m_Label[v];
+      const double        c = LevelAt(v, id);
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        for (const long s : { -1L, 1L })
+        {
+          if (c3[d] + s < 0 || c3[d] + s >= m_B[d])
+          {
+            continue;
+          }
+          const size_t n = static_cast<size_t>(static_cast<long>(v) + s * m_Stride[d]);
+          long         ni, nj, nk;
+          BoxIndex(n, ni, nj, nk);
+          if (!Interior(ni, nj, nk) || InLumen(ni, nj, nk) || m_S[n] >= m_P.DenseCeiling ||
+              (m_Label[n] != 0 && m_Label[n] != id))
+          {
+            continue;
+          }
+          const double along = static_cast<double>(m_Travelled[v]) + m_Spacing[d];
+          if (mode == Flood)
+          {
+            if (!(m_Flags[n] & Region) && m_S[n] >= 0.5 * (c + t))
+            {
+              m_Flags[n] |= Region;
+              m_Label[n] = id;
+              m_Queue.emplace_back(n, Flood);
+            }
+          }
+          else if (!(m_Flags[n] & Band))
+          {
+            const bool ok = mode == Down ? along <= down && m_S[n] <= m_S[v] + 20.0f && m_S[n] >= a + 0.03 * (c - a) &&
+                                             OnAirContrast(n, m_S[n], c, true)
+                                         : along <= up && m_S[n] >= m_S[v] - 20.0f && m_S[n] >= 0.5 * (c + t);
+            if (ok)
+            {
+              m_Flags[n] |= Band | (m_S[n] >= 0.5 * (c + a) ? Region : 0);
+              m_Label[n] = id;
+              m_Travelled[n] = static_cast<float>(along);
+              m_Queue.emplace_back(n, mode);
+            }
+          }
         }
       }
     }
-    if (airSide)
-    {
-      queue.emplace_back(o, Down);
-    }
   }
-  grow();
-  travelled = {};
-  report(0.6);
 
-  // Near the air side of the air-contrast band (within one blur width): where the level met the wall, voxels mix all
-  // three materials and their own value under-states the contrast; there the contrast fraction is at least the region's
-  // blur.
-  std::vector<std::uint8_t> nearBand(count, 0);
+  // Near the air side of the air-contrast band (within one blur width): where the level met the wall, voxels mix
+  // all three materials and their own value under-states the contrast; there the contrast fraction is at least the
+  // region's blur.  A separable running maximum over a box of one blur width.
+  void
+  MarkNearBand()
   {
-    for (size_t o = 0; o < count; ++o)
+    m_NearBand.assign(m_Count, 0);
+    for (size_t o = 0; o < m_Count; ++o)
     {
       // the band's air side (below (c + a) / 2): a tissue-contrast voxel taken for the band never lies there
-      nearBand[o] = (flags[o] & Band) && !(flags[o] & Region) ? 1 : 0;
+      m_NearBand[o] = (m_Flags[o] & Band) && !(m_Flags[o] & Region) ? 1 : 0;
     }
-    std::vector<std::uint8_t> tmp(count, 0);
+    std::vector<std::uint8_t> tmp(m_Count, 0);
     for (unsigned int d = 0; d < 3; ++d)
     {
-      const long r = static_cast<long>(std::ceil(total / sp[d]));
-      const long L = B[d];
-      for (size_t o = 0; o < count; ++o)
+      const long r = static_cast<long>(std::ceil(m_Total / m_Spacing[d]));
+      const long L = m_B[d];
+      for (size_t o = 0; o < m_Count; ++o)
       {
         long c3[3];
-        boxIndex(o, c3[0], c3[1], c3[2]);
+        BoxIndex(o, c3[0], c3[1], c3[2]);
         if (c3[d] != 0)
         {
           continue; // one pass per line along axis d, from its first voxel
@@ -900,177 +1039,200 @@ CleanseTaggedMaterial(const ImageType *                     image,
         long running = 0;
         for (long x = 0; x < std::min(L, r); ++x)
         {
-          running += nearBand[o + static_cast<size_t>(x * stride[d])];
+          running += m_NearBand[o + static_cast<size_t>(x * m_Stride[d])];
         }
         for (long x = 0; x < L; ++x)
         {
           if (x + r < L)
           {
-            running += nearBand[o + static_cast<size_t>((x + r) * stride[d])];
+            running += m_NearBand[o + static_cast<size_t>((x + r) * m_Stride[d])];
           }
           if (x - r - 1 >= 0)
           {
-            running -= nearBand[o + static_cast<size_t>((x - r - 1) * stride[d])];
+            running -= m_NearBand[o + static_cast<size_t>((x - r - 1) * m_Stride[d])];
           }
-          tmp[o + static_cast<size_t>(x * stride[d])] = running > 0 ? 1 : 0;
+          tmp[o + static_cast<size_t>(x * m_Stride[d])] = running > 0 ? 1 : 0;
         }
       }
-      nearBand.swap(tmp);
+      m_NearBand.swap(tmp);
     }
   }
 
-  // 5. Rebuild: f_c = the region blurred by the scanner's blur, v' = v - blur(region (c - a)), capped.
-  long rlo[3] = { B[0], B[1], B[2] }, rhi[3] = { -1, -1, -1 };
-  for (size_t o = 0; o < count; ++o)
+  // The region's extent on the box (rlo..rhi), its volume per body, and the bodies reported (largest first).  False
+  // when nothing is cleansed.
+  bool
+  CollectRegion(long rlo[3], long rhi[3])
   {
-    if (flags[o] & Region)
+    for (unsigned int d = 0; d < 3; ++d)
     {
-      long c3[3];
-      boxIndex(o, c3[0], c3[1], c3[2]);
-      for (unsigned int d = 0; d < 3; ++d)
+      rlo[d] = m_B[d];
+      rhi[d] = -1;
+    }
+    for (size_t o = 0; o < m_Count; ++o)
+    {
+      if (m_Flags[o] & Region)
       {
-        rlo[d] = std::min(rlo[d], c3[d]);
-        rhi[d] = std::max(rhi[d], c3[d]);
-      }
-      ++result.CleansedVoxels;
-      bodies[label[o] - 1].Out.CleansedVolumeMM3 += voxelVolume;
-    }
-  }
-  for (auto & body : bodies)
-  {
-    if (body.Out.VolumeMM3 >= p.MinimumVolume)
-    {
-      result.Bodies.push_back(body.Out);
-    }
-  }
-  std::stable_sort(result.Bodies.begin(), result.Bodies.end(), [](const CleansedBody & x, const CleansedBody & y) {
-    return x.Voxels > y.Voxels;
-  });
-  result.CleansedVolumeMM3 = static_cast<double>(result.CleansedVoxels) * voxelVolume;
-  if (result.CleansedVoxels == 0)
-  {
-    result.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    report(1.0);
-    return result;
-  }
-
-  Box blurBox;
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    const long m = static_cast<long>(std::ceil(4.0 * result.BlurSigma / sp[d])) + 1;
-    blurBox.Begin[d] = std::max(0L, box.Begin[d] + rlo[d] - m);
-    blurBox.Size[d] = std::min(N[d] - 1, box.Begin[d] + rhi[d] + m) - blurBox.Begin[d] + 1;
-  }
-  auto fraction = ZeroImageOn(image, blurBox);
-  auto removed = ZeroImageOn(image, blurBox);
-  {
-    float *    fb = fraction->GetBufferPointer();
-    float *    rb = removed->GetBufferPointer();
-    const long Q[3] = { blurBox.Size[0], blurBox.Size[1], blurBox.Size[2] };
-    for (long k = 0; k < Q[2]; ++k)
-      for (long j = 0; j < Q[1]; ++j)
-        for (long i = 0; i < Q[0]; ++i)
+        long c3[3];
+        BoxIndex(o, c3[0], c3[1], c3[2]);
+        for (unsigned int d = 0; d < 3; ++d)
         {
-          const long bi = i + blurBox.Begin[0] - box.Begin[0], bj = j + blurBox.Begin[1] - box.Begin[1],
-                     bk = k + blurBox.Begin[2] - box.Begin[2];
-          if (bi < 0 || bj < 0 || bk < 0 || bi >= B[0] || bj >= B[1] || bk >= B[2])
-          {
-            continue;
-          }
-          const size_t o = static_cast<size_t>((bk * B[1] + bj) * B[0] + bi);
-          if (flags[o] & Region)
-          {
-            const size_t q = static_cast<size_t>((k * Q[1] + j) * Q[0] + i);
-            fb[q] = 1.0f;
-            rb[q] = static_cast<float>(levelAt(o, label[o]) - a);
-          }
+          rlo[d] = std::min(rlo[d], c3[d]);
+          rhi[d] = std::max(rhi[d], c3[d]);
         }
+        ++m_Result.CleansedVoxels;
+        m_Bodies[m_Label[o] - 1].Out.CleansedVolumeMM3 += m_VoxelVolume;
+      }
+    }
+    for (auto & body : m_Bodies)
+    {
+      if (body.Out.VolumeMM3 >= m_P.MinimumVolume)
+      {
+        m_Result.Bodies.push_back(body.Out);
+      }
+    }
+    std::stable_sort(m_Result.Bodies.begin(),
+                     m_Result.Bodies.end(),
+                     [](const CleansedBody & x, const CleansedBody & y) { return x.Voxels > y.Voxels; });
+    m_Result.CleansedVolumeMM3 = static_cast<double>(m_Result.CleansedVoxels) * m_VoxelVolume;
+    return m_Result.CleansedVoxels != 0;
   }
-  fraction = Smoothed(fraction, result.BlurSigma, result.SliceBlurSigma);
-  removed = Smoothed(removed, result.BlurSigma, result.SliceBlurSigma);
-  report(0.8);
 
-  auto cleansed = ImageType::New();
-  cleansed->CopyInformation(image);
-  cleansed->SetRegions(region);
-  cleansed->Allocate();
-  std::copy(in, in + region.GetNumberOfPixels(), cleansed->GetBufferPointer());
-  auto lumenOut = LumenMaskImageType::New();
-  lumenOut->CopyInformation(mask);
-  lumenOut->SetRegions(region);
-  lumenOut->Allocate();
-  std::copy(lumen, lumen + region.GetNumberOfPixels(), lumenOut->GetBufferPointer());
+  // The box index of blur-box voxel (i, j, k), or false when it lies outside the box worked on.
+  bool
+  BoxOffsetOf(long i, long j, long k, size_t & o) const
   {
-    float *         out = cleansed->GetBufferPointer();
-    unsigned char * lout = lumenOut->GetBufferPointer();
-    const float *   fb = fraction->GetBufferPointer();
-    const float *   rb = removed->GetBufferPointer();
-    const long      Q[3] = { blurBox.Size[0], blurBox.Size[1], blurBox.Size[2] };
-    const double    ceilingTissue = t + 150.0;
-    const float     lumenAir = static_cast<float>(p.LumenAirThreshold);
-    auto            threader = MultiThreaderBase::New();
-    threader->ParallelizeArray(
-      0,
-      Q[2],
-      [&](SizeValueType kk) {
-        const long k = static_cast<long>(kk);
+    const long bi = i + m_BlurBox.Begin[0] - m_Box.Begin[0], bj = j + m_BlurBox.Begin[1] - m_Box.Begin[1],
+               bk = k + m_BlurBox.Begin[2] - m_Box.Begin[2];
+    if (bi < 0 || bj < 0 || bk < 0 || bi >= m_B[0] || bj >= m_B[1] || bk >= m_B[2])
+    {
+      return false;
+    }
+    o = static_cast<size_t>((bk * m_B[1] + bj) * m_B[0] + bi);
+    return true;
+  }
+
+  // 5. Rebuild: f_c = the region blurred by the scanner's blur, v' = v - blur(region (c - a)), capped; the lumen
+  // takes the voxels that become air; then the residue is removed.
+  void
+  Rebuild(const long rlo[3], const long rhi[3])
+  {
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const long m = static_cast<long>(std::ceil(4.0 * m_Result.BlurSigma / m_Spacing[d])) + 1;
+      m_BlurBox.Begin[d] = std::max(0L, m_Box.Begin[d] + rlo[d] - m);
+      m_BlurBox.Size[d] = std::min(m_N[d] - 1, m_Box.Begin[d] + rhi[d] + m) - m_BlurBox.Begin[d] + 1;
+    }
+    auto       fraction = ZeroImageOn(m_Image, m_BlurBox);
+    auto       removed = ZeroImageOn(m_Image, m_BlurBox);
+    const long Q[3] = { m_BlurBox.Size[0], m_BlurBox.Size[1], m_BlurBox.Size[2] };
+    {
+      float * fb = fraction->GetBufferPointer();
+      float * rb = removed->GetBufferPointer();
+      for (long k = 0; k < Q[2]; ++k)
         for (long j = 0; j < Q[1]; ++j)
-        {
           for (long i = 0; i < Q[0]; ++i)
           {
-            const size_t q = static_cast<size_t>((k * Q[1] + j) * Q[0] + i);
-            const double blurred = std::min(1.0, std::max(0.0, static_cast<double>(fb[q])));
-            if (blurred < 1e-4)
+            size_t o;
+            if (BoxOffsetOf(i, j, k, o) && (m_Flags[o] & Region))
             {
-              continue;
-            }
-            const size_t o = full(i + blurBox.Begin[0], j + blurBox.Begin[1], k + blurBox.Begin[2]);
-            // the local tagging level (above the air's)
-            const double c = std::max(a + 1.0, a + static_cast<double>(rb[q]) / std::max(blurred, 1e-4));
-            // The contrast fraction from the voxel's own value (not the lightly smoothed one, which is spread wider
-            // than the contrast itself: it would take tissue away under a tissue-contrast boundary and leave a line
-            // along a sharp level), by the two materials it mixes: air and contrast on the air-contrast transition,
-            // tissue and contrast elsewhere (never more than twice the blurred region's, so that bright tissue away
-            // from the contrast is left alone).
-            double     fc = blurred;
-            const long bi = i + blurBox.Begin[0] - box.Begin[0], bj = j + blurBox.Begin[1] - box.Begin[1],
-                       bk = k + blurBox.Begin[2] - box.Begin[2];
-            if (bi >= 0 && bj >= 0 && bk >= 0 && bi < B[0] && bj < B[1] && bk < B[2])
-            {
-              const size_t b = static_cast<size_t>((bk * B[1] + bj) * B[0] + bi);
-              const double value = static_cast<double>(in[o]);
-              fc = (flags[b] & Band) ? (value - a) / (c - a) : std::min((value - t) / (c - t), 2.0 * blurred);
-              if (nearBand[b] && !(flags[b] & Band))
-              {
-                fc = std::max(fc, blurred);
-              }
-              fc = std::min(1.0, std::max(0.0, fc));
-            }
-            double v = static_cast<double>(out[o]) - fc * (c - a);
-            v = std::min(v, a + (1.0 - fc) * (ceilingTissue - a));
-            out[o] = static_cast<float>(v);
-            if (out[o] < lumenAir)
-            {
-              lout[o] = 1; // air where contrast was: the lumen's
+              const size_t q = static_cast<size_t>((k * Q[1] + j) * Q[0] + i);
+              fb[q] = 1.0f;
+              rb[q] = static_cast<float>(LevelAt(o, m_Label[o]) - m_A);
             }
           }
-        }
-      },
-      nullptr);
+    }
+    fraction = Smoothed(fraction, m_Result.BlurSigma, m_Result.SliceBlurSigma);
+    removed = Smoothed(removed, m_Result.BlurSigma, m_Result.SliceBlurSigma);
+    Report(0.8);
 
-    // Residue: a small piece above the wall's iso-value left inside the cleansed zone, touching neither the tissue
-    // the cleansing did not change nor the zone's edge (a few voxels where a noisy, unevenly blurred level met the
-    // wall or a fold), is the contrast's, not the patient's: it becomes air.  Each piece above the iso-value is
-    // followed whole (face neighbours within the zone's box); a large one (the wall) is never residue.
+    auto cleansed = ImageType::New();
+    cleansed->CopyInformation(m_Image);
+    cleansed->SetRegions(m_Region);
+    cleansed->Allocate();
+    std::copy(m_In, m_In + m_Region.GetNumberOfPixels(), cleansed->GetBufferPointer());
+    auto lumenOut = LumenMaskImageType::New();
+    lumenOut->CopyInformation(m_Mask);
+    lumenOut->SetRegions(m_Region);
+    lumenOut->Allocate();
+    std::copy(m_LumenIn, m_LumenIn + m_Region.GetNumberOfPixels(), lumenOut->GetBufferPointer());
+    const float *   fb = fraction->GetBufferPointer();
+    const float *   rb = removed->GetBufferPointer();
+    float *         out = cleansed->GetBufferPointer();
+    unsigned char * lout = lumenOut->GetBufferPointer();
+    auto            threader = MultiThreaderBase::New();
+    threader->ParallelizeArray(
+      0, Q[2], [&](SizeValueType k) { RebuildSlice(static_cast<long>(k), fb, rb, out, lout); }, nullptr);
+    RemoveResidue(fb, out, lout);
+    m_Result.Image = cleansed;
+    m_Result.Lumen = lumenOut;
+  }
+
+  // Stage 5 on one slice k of the blur box: each voxel the blurred region reaches loses its contrast.
+  void
+  RebuildSlice(long k, const float * fb, const float * rb, float * out, unsigned char * lout) const
+  {
+    const double a = m_A, t = m_T;
+    const long   Q[3] = { m_BlurBox.Size[0], m_BlurBox.Size[1], m_BlurBox.Size[2] };
+    const double ceilingTissue = t + 150.0;
+    const float  lumenAir = static_cast<float>(m_P.LumenAirThreshold);
+    for (long j = 0; j < Q[1]; ++j)
+    {
+      for (long i = 0; i < Q[0]; ++i)
+      {
+        const size_t q = static_cast<size_t>((k * Q[1] + j) * Q[0] + i);
+        const double blurred = std::min(1.0, std::max(0.0, static_cast<double>(fb[q])));
+        if (blurred < 1e-4)
+        {
+          continue;
+        }
+        const size_t o = Full(i + m_BlurBox.Begin[0], j + m_BlurBox.Begin[1], k + m_BlurBox.Begin[2]);
+        // the local tagging level (above the air's)
+        const double c = std::max(a + 1.0, a + static_cast<double>(rb[q]) / std::max(blurred, 1e-4));
+        // The contrast fraction from the voxel's own value (not the lightly smoothed one, which is spread wider than
+        // the contrast itself: it would take tissue away under a tissue-contrast boundary and leave a line along a
+        // sharp level), by the two materials it mixes: air and contrast on the air-contrast transition, tissue and
+        // contrast elsewhere (never more than twice the blurred region's, so that bright tissue away from the
+        // contrast is left alone).
+        double fc = blurred;
+        size_t b;
+        if (BoxOffsetOf(i, j, k, b))
+        {
+          const double value = static_cast<double>(m_In[o]);
+          fc = (m_Flags[b] & Band) ? (value - a) / (c - a) : std::min((value - t) / (c - t), 2.0 * blurred);
+          if (m_NearBand[b] && !(m_Flags[b] & Band))
+          {
+            fc = std::max(fc, blurred);
+          }
+          fc = std::min(1.0, std::max(0.0, fc));
+        }
+        double v = static_cast<double>(out[o]) - fc * (c - a);
+        v = std::min(v, a + (1.0 - fc) * (ceilingTissue - a));
+        out[o] = static_cast<float>(v);
+        if (out[o] < lumenAir)
+        {
+          lout[o] = 1; // air where contrast was: the lumen's
+        }
+      }
+    }
+  }
+
+  // Residue: a small piece above the wall's iso-value left inside the cleansed zone, touching neither the tissue the
+  // cleansing did not change nor the zone's edge (a few voxels where a noisy, unevenly blurred level met the wall or
+  // a fold), is the contrast's, not the patient's: it becomes air.  Each piece above the iso-value is followed whole
+  // (face neighbours within the zone's box); a large one (the wall) is never residue.
+  void
+  RemoveResidue(const float * fb, float * out, unsigned char * lout)
+  {
+    const long                Q[3] = { m_BlurBox.Size[0], m_BlurBox.Size[1], m_BlurBox.Size[2] };
     const long                Qs[3] = { 1, Q[0], Q[0] * Q[1] };
     std::vector<std::uint8_t> seen(static_cast<size_t>(Q[0] * Q[1] * Q[2]), 0);
     std::vector<size_t>       piece, stack;
-    const float               iso = static_cast<float>(p.ResidueHU);
+    const float               iso = static_cast<float>(m_P.ResidueHU);
     auto                      at = [&](size_t q, long c[3]) {
       c[0] = static_cast<long>(q % static_cast<size_t>(Q[0]));
       c[1] = static_cast<long>((q / static_cast<size_t>(Q[0])) % static_cast<size_t>(Q[1]));
       c[2] = static_cast<long>(q / static_cast<size_t>(Q[0] * Q[1]));
-      return full(c[0] + blurBox.Begin[0], c[1] + blurBox.Begin[1], c[2] + blurBox.Begin[2]);
+      return Full(c[0] + m_BlurBox.Begin[0], c[1] + m_BlurBox.Begin[1], c[2] + m_BlurBox.Begin[2]);
     };
     for (size_t q0 = 0; q0 < seen.size(); ++q0)
     {
@@ -1087,7 +1249,7 @@ CleanseTaggedMaterial(const ImageType *                     image,
       {
         const size_t q = stack.back();
         stack.pop_back();
-        if (piece.size() <= p.MaximumResidueVoxels)
+        if (piece.size() <= m_P.MaximumResidueVoxels)
         {
           piece.push_back(q);
         }
@@ -1114,29 +1276,73 @@ CleanseTaggedMaterial(const ImageType *                     image,
           }
         }
       }
-      if (residue && piece.size() <= p.MaximumResidueVoxels)
+      if (residue && piece.size() <= m_P.MaximumResidueVoxels)
       {
         for (const size_t q : piece)
         {
           long         c3[3];
           const size_t o = at(q, c3);
-          out[o] = static_cast<float>(a);
+          out[o] = static_cast<float>(m_A);
           lout[o] = 1;
         }
-        result.ResidueVoxels += piece.size();
+        m_Result.ResidueVoxels += piece.size();
       }
     }
   }
-  flags = {};
-  label = {};
-  localLevel = {};
-  nearBand = {};
-  result.Image = cleansed;
-  result.Lumen = lumenOut;
-  result.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  report(1.0);
-  return result;
+
+  const ImageType *                       m_Image;
+  const LumenMaskImageType *              m_Mask;
+  const ElectronicCleansingParameters &   m_P;
+  const std::function<void(double)> &     m_Progress;
+  const double                            m_A; // the air's HU
+  const double                            m_T; // the tissue's HU
+  const StepGradientTable &               m_Step;
+  ElectronicCleansingResult               m_Result;
+  ImageType::RegionType                   m_Region;
+  long                                    m_N[3]{ 0, 0, 0 };
+  double                                  m_Spacing[3]{ 1, 1, 1 };
+  double                                  m_VoxelVolume{ 1.0 };
+  const float *                           m_In{ nullptr };
+  const unsigned char *                   m_LumenIn{ nullptr };
+  Box                                     m_Box;     // the box worked on
+  Box                                     m_BlurBox; // the contrast region's box grown by its blur (stage 5)
+  ImageType::Pointer                      m_Smoothed;
+  const float *                           m_S{ nullptr }; // the smoothed box
+  long                                    m_B[3]{ 0, 0, 0 };
+  long                                    m_Stride[3]{ 1, 0, 0 };
+  size_t                                  m_Count{ 0 };
+  double                                  m_Plane{ 1.0 }; // the blur of the smoothed image in the slice plane
+  double                                  m_Slice{ 1.0 }; // and across the slices
+  double                                  m_Total{ 1.0 }; // the scale of every distance: m_Plane
+  std::vector<std::uint8_t>               m_Flags;
+  std::vector<std::uint32_t>              m_Label;
+  std::vector<TaggedBody>                 m_Bodies;
+  std::vector<float>                      m_LocalLevel;
+  std::vector<float>                      m_Travelled;
+  std::deque<std::pair<size_t, GrowMode>> m_Queue;
+  std::vector<std::uint8_t>               m_NearBand;
+};
+
+} // namespace
+
+ElectronicCleansingResult
+CleanseTaggedMaterial(const ImageType *                     image,
+                      const LumenMaskImageType *            mask,
+                      const ElectronicCleansingParameters & p,
+                      const std::function<void(double)> &   progress)
+{
+  if (image == nullptr || mask == nullptr)
+  {
+    itkGenericExceptionMacro(<< "electronic cleansing: no " << (image == nullptr ? "image" : "lumen mask"));
+  }
+  if (!SameGrid(image, mask))
+  {
+    itkGenericExceptionMacro(<< "electronic cleansing: the lumen mask is not on the image's grid");
+  }
+  Validate(p);
+  return TaggedMaterialCleanser(image, mask, p, progress).Run();
 }
+
 
 std::string
 DescribeCleansing(const ElectronicCleansingResult & result)
