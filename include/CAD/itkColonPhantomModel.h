@@ -365,6 +365,30 @@ private:
   void
   BuildScene(PortableRandom & random);
   void
+  PlaceSceneRectalTube(PortableRandom & random);
+  void
+  PlaceSceneValve(PortableRandom & random);
+  void
+  PlaceScenePolyps(PortableRandom & random);
+  void
+  PlaceSceneStool(PortableRandom & random);
+  void
+  PlaceSceneBumps(PortableRandom & random);
+  void
+  PlaceSceneFoldKnobs(PortableRandom & random);
+  void
+  AddMimic(MimicKind                     kind,
+           const std::array<double, 3> & centre,
+           double                        diameter,
+           double                        hu,
+           const std::string &           detail);
+  std::array<double, 3>
+  WallFrame(double                  s,
+            double                  theta,
+            std::array<double, 3> * inward,
+            std::array<double, 3> * along,
+            std::array<double, 3> * around) const;
+  void
   BuildSceneBlocks();
   double
   SceneValueAt(const std::array<double, 3> & p, bool nearColon, std::size_t hint) const;

@@ -171,6 +171,38 @@ UnitFwhm(double a)
   }
   return lo + hi;
 }
+
+Primitive
+SpherePart(const P3 & centre, double r)
+{
+  Primitive q;
+  q.Type = Primitive::Kind::Sphere;
+  q.C = centre;
+  q.R = r;
+  return q;
+}
+
+Primitive
+EllipsoidPart(const P3 & centre, const std::array<P3, 3> & axes, const P3 & semi)
+{
+  Primitive q;
+  q.Type = Primitive::Kind::Ellipsoid;
+  q.C = centre;
+  q.Axes = axes;
+  q.Semi = semi;
+  return q;
+}
+
+Primitive
+CapsulePart(const P3 & a, const P3 & b, double r)
+{
+  Primitive q;
+  q.Type = Primitive::Kind::Capsule;
+  q.C = a;
+  q.E = b;
+  q.R = r;
+  return q;
+}
 } // namespace
 
 // ----------------------------------------------------------------------------------------------------
@@ -462,63 +494,60 @@ ColonPhantomModel::FluidLevelFromDepth(double depth) const
   return m_Gravity * (lowest - depth);
 }
 
-// ----------------------------------------------------------------------------------------------------
+// The randomized family's objects, in a fixed order (each draws from the one random stream in turn, so the order
+// is part of every seed's scene): the rectal tube, the ileocecal valve, the polyps, stool, bumps, fold knobs and
+// tips; then the mimics are numbered.
 void
 ColonPhantomModel::BuildScene(PortableRandom & random)
+{
+  PlaceSceneRectalTube(random);
+  PlaceSceneValve(random);
+  PlaceScenePolyps(random);
+  PlaceSceneStool(random);
+  PlaceSceneBumps(random);
+  PlaceSceneFoldKnobs(random);
+  for (std::size_t n = 0; n < m_Mimics.size(); ++n)
+  {
+    m_Mimics[n].Id = static_cast<int>(n) + 1;
+  }
+}
+
+void
+ColonPhantomModel::AddMimic(MimicKind kind, const P3 & centre, double diameter, double hu, const std::string & detail)
+{
+  PhantomMimic m;
+  m.Kind = kind;
+  m.Centre = centre;
+  m.End = centre;
+  m.Diameter = diameter;
+  m.HU = hu;
+  m.Detail = detail;
+  m_Mimics.push_back(m);
+}
+
+// The local frame at the wall: inward normal, along the colon, around it.
+std::array<double, 3>
+ColonPhantomModel::WallFrame(double s, double theta, P3 * inward, P3 * along, P3 * around) const
+{
+  const P3    wall = WallPoint(s, theta, inward);
+  const auto  it = std::upper_bound(m_Arc.begin(), m_Arc.end(), s);
+  std::size_t i = it == m_Arc.begin() ? 0 : static_cast<std::size_t>(it - m_Arc.begin()) - 1;
+  i = std::min(i, m_Arc.size() - 2);
+  *along = Normalized(Sub(m_Tangent[i], Scale(*inward, Dot(m_Tangent[i], *inward))));
+  *around = Cross(*inward, *along);
+  return wall;
+}
+
+// The rectal tube near the inferior end (s = 0), with its balloon; an open tube's air channel leaves
+// through the end of the colon and the posterior body wall to the outside air.
+void
+ColonPhantomModel::PlaceSceneRectalTube(PortableRandom & random)
 {
   Scene &      sc = *m_Scene;
   const auto & c = sc.Conditions;
   const double length = GetLength();
-  const double sLo = 12.0, sHi = length - 12.0;
-  const P3     down{ 0, m_Gravity, 0 };
   using Layer = Scene::Layer;
   using Clip = Scene::Clip;
-  const auto mimic = [this](MimicKind kind, const P3 & centre, double diameter, double hu, const std::string & detail) {
-    PhantomMimic m;
-    m.Kind = kind;
-    m.Centre = centre;
-    m.End = centre;
-    m.Diameter = diameter;
-    m.HU = hu;
-    m.Detail = detail;
-    m_Mimics.push_back(m);
-  };
-  const auto sphere = [](const P3 & centre, double r) {
-    Primitive q;
-    q.Type = Primitive::Kind::Sphere;
-    q.C = centre;
-    q.R = r;
-    return q;
-  };
-  const auto ellipsoid = [](const P3 & centre, const std::array<P3, 3> & axes, const P3 & semi) {
-    Primitive q;
-    q.Type = Primitive::Kind::Ellipsoid;
-    q.C = centre;
-    q.Axes = axes;
-    q.Semi = semi;
-    return q;
-  };
-  const auto capsule = [](const P3 & a, const P3 & b, double r) {
-    Primitive q;
-    q.Type = Primitive::Kind::Capsule;
-    q.C = a;
-    q.E = b;
-    q.R = r;
-    return q;
-  };
-  // The local frame at the wall: inward normal, along the colon, around it.
-  const auto frame = [this](double s, double theta, P3 * inward, P3 * along, P3 * around) {
-    const P3    wall = WallPoint(s, theta, inward);
-    const auto  it = std::upper_bound(m_Arc.begin(), m_Arc.end(), s);
-    std::size_t i = it == m_Arc.begin() ? 0 : static_cast<std::size_t>(it - m_Arc.begin()) - 1;
-    i = std::min(i, m_Arc.size() - 2);
-    *along = Normalized(Sub(m_Tangent[i], Scale(*inward, Dot(m_Tangent[i], *inward))));
-    *around = Cross(*inward, *along);
-    return wall;
-  };
-
-  // The rectal tube near the inferior end (s = 0), with its balloon; an open tube's air channel leaves
-  // through the end of the colon and the posterior body wall to the outside air.
   if (c.RectalTube)
   {
     const double    tipS = std::min(random.Uniform(35.0, 70.0), 0.45 * length);
@@ -561,17 +590,17 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
       Complete(axis, &a, &b);
       const double wallMm = random.Uniform(0.6, 1.0);
       Layer        shell;
-      shell.Parts = { ellipsoid(centre, { { axis, a, b } }, { 1.25 * rb, rb, rb }) };
+      shell.Parts.push_back(EllipsoidPart(centre, { { axis, a, b } }, { 1.25 * rb, rb, rb }));
       shell.HU = c.TubeHU;
       shell.ClipMode = Clip::None;
       sc.Add(shell);
       Layer air;
-      air.Parts = { ellipsoid(centre, { { axis, a, b } }, { 1.25 * rb - wallMm, rb - wallMm, rb - wallMm }) };
+      air.Parts.push_back(EllipsoidPart(centre, { { axis, a, b } }, { 1.25 * rb - wallMm, rb - wallMm, rb - wallMm }));
       air.HU = c.AirHU;
       air.ClipMode = Clip::None;
       sc.Add(air);
       sc.Occupied.push_back({ centre, 1.25 * rb });
-      mimic(MimicKind::Balloon, centre, 2.0 * rb, c.TubeHU, "air-filled");
+      AddMimic(MimicKind::Balloon, centre, 2.0 * rb, c.TubeHU, "air-filled");
     }
     Layer tube, channel;
     tube.HU = c.TubeHU;
@@ -580,7 +609,7 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
     channel.ClipMode = Clip::None;
     for (std::size_t n = 0; n + 1 < path.size(); ++n)
     {
-      tube.Parts.push_back(capsule(path[n], path[n + 1], ro));
+      tube.Parts.push_back(CapsulePart(path[n], path[n + 1], ro));
       P3 a = path[n], b = path[n + 1];
       // An open tube's channel pierces its tip, so the lumen's air runs through it to the outside; a closed
       // one stops short of both ends.
@@ -592,7 +621,7 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
       {
         b = Add(b, Scale(Normalized(Sub(a, b)), ri + 1.0));
       }
-      channel.Parts.push_back(capsule(a, b, ri));
+      channel.Parts.push_back(CapsulePart(a, b, ri));
       for (double t = 0.0; t <= 1.0; t += 0.2)
       {
         sc.Occupied.push_back({ Lerp(path[n], path[n + 1], t), ro + 2.0 });
@@ -610,8 +639,17 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
     m.Path = path;
     m_Mimics.push_back(m);
   }
+}
 
-  // The ileocecal-valve-like lump: two lips of fat under a thin mucosa, a slit between them.
+// The ileocecal-valve-like lump: two lips of fat under a thin mucosa, a slit between them.
+void
+ColonPhantomModel::PlaceSceneValve(PortableRandom & random)
+{
+  Scene &      sc = *m_Scene;
+  const auto & c = sc.Conditions;
+  const double length = GetLength();
+  using Layer = Scene::Layer;
+  using Clip = Scene::Clip;
   if (c.IleocecalValve)
   {
     for (int attempt = 0; attempt < 300; ++attempt)
@@ -622,7 +660,7 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
       const double gap = random.Uniform(0.8, 2.0);
       const double h = std::min(c.ValveHeight, 0.35 * LumenRadius(s));
       P3           inward, along, around;
-      const P3     wall = frame(s, theta, &inward, &along, &around);
+      const P3     wall = WallFrame(s, theta, &inward, &along, &around);
       const P3     centre = Add(wall, Scale(inward, 0.5 * h));
       const double extent = 0.5 * c.ValveLength + 2.0;
       if (LumenRadius(s) < 12.0 || HitsFold(m_Folds, s, theta, extent, LumenRadius(s)) || !sc.IsFree(centre, extent))
@@ -633,13 +671,13 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
       {
         const P3 c0 = Add(Add(wall, Scale(along, side * (lip + 0.5 * gap))), Scale(inward, -0.2 * h));
         Layer    cover;
-        cover.Parts = { ellipsoid(c0, { { around, along, inward } }, { 0.5 * c.ValveLength, lip, 1.2 * h }) };
+        cover.Parts.push_back(EllipsoidPart(c0, { { around, along, inward } }, { 0.5 * c.ValveLength, lip, 1.2 * h }));
         cover.HU = c.WallHU;
         cover.Fillet = 2.0;
         sc.Add(cover);
         Layer fat;
-        fat.Parts = { ellipsoid(
-          c0, { { around, along, inward } }, { 0.5 * c.ValveLength - 1.5, lip - 1.2, 1.2 * h - 1.5 }) };
+        fat.Parts.push_back(
+          EllipsoidPart(c0, { { around, along, inward } }, { 0.5 * c.ValveLength - 1.5, lip - 1.2, 1.2 * h - 1.5 }));
         fat.HU = c.ValveFatHU;
         fat.ClipMode = Clip::Inside;
         fat.Parent = static_cast<int>(sc.Layers.size()) - 1;
@@ -647,12 +685,20 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
         sc.Add(fat);
       }
       sc.Occupied.push_back({ centre, extent });
-      mimic(MimicKind::IleocecalValve, centre, c.ValveLength, c.ValveFatHU, "lipomatous");
+      AddMimic(MimicKind::IleocecalValve, centre, c.ValveLength, c.ValveFatHU, "lipomatous");
       break;
     }
   }
+}
 
-  // Polyps.
+// Polyps.
+void
+ColonPhantomModel::PlaceScenePolyps(PortableRandom & random)
+{
+  Scene &      sc = *m_Scene;
+  const auto & c = sc.Conditions;
+  const double sLo = 12.0, sHi = GetLength() - 12.0;
+  using Layer = Scene::Layer;
   for (std::size_t k = 0; k < c.Polyps.size(); ++k)
   {
     const auto & q = c.Polyps[k];
@@ -667,7 +713,7 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
         continue;
       }
       P3       axis, along, around;
-      const P3 base = frame(s, theta, &axis, &along, &around);
+      const P3 base = WallFrame(s, theta, &axis, &along, &around);
       auto     head = RotationAxes(q.Orientation);
       const P3 semi{ r, r / q.MiddleRatio, r / q.AxisRatio };
       Layer    layer;
@@ -695,7 +741,7 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
         case PolypShape::Sessile: {
           const double top = q.Protrusion * q.Diameter;
           const P3     centre = Add(base, Scale(axis, top - along_axis(head, semi)));
-          layer.Parts = { ellipsoid(centre, head, semi) };
+          layer.Parts.push_back(EllipsoidPart(centre, head, semi));
           polyp.Height = top;
           polyp.HeadCentre = centre;
           extent = std::max(r, 0.5 * top) + 1.0;
@@ -723,7 +769,7 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
           const P3 middle = Add(base, Scale(axis, q.Protrusion * q.Diameter - top));
           for (std::size_t n = 0; n < centres.size(); ++n)
           {
-            layer.Parts.push_back(sphere(Add(middle, centres[n]), radii[n]));
+            layer.Parts.push_back(SpherePart(Add(middle, centres[n]), radii[n]));
           }
           layer.Blend = 0.35 * main;
           polyp.Height = q.Protrusion * q.Diameter;
@@ -733,7 +779,8 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
         }
         case PolypShape::Pedunculated: {
           const P3 centre = Add(base, Scale(axis, q.StalkLength + along_axis(head, semi)));
-          layer.Parts = { ellipsoid(centre, head, semi), capsule(Sub(base, Scale(axis, 1.0)), centre, q.StalkRadius) };
+          layer.Parts.push_back(EllipsoidPart(centre, head, semi));
+          layer.Parts.push_back(CapsulePart(Sub(base, Scale(axis, 1.0)), centre, q.StalkRadius));
           layer.Blend = 1.5;
           polyp.Height = q.StalkLength + 2.0 * along_axis(head, semi);
           polyp.HeadCentre = centre;
@@ -745,7 +792,7 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
           const double angle = random.Uniform(0.0, Pi);
           const P3     u = Add(Scale(along, std::cos(angle)), Scale(around, std::sin(angle)));
           head = { { u, Cross(axis, u), axis } };
-          layer.Parts = { ellipsoid(base, head, { r, r / q.MiddleRatio, q.FlatHeight }) };
+          layer.Parts.push_back(EllipsoidPart(base, head, { r, r / q.MiddleRatio, q.FlatHeight }));
           polyp.Height = q.FlatHeight;
           polyp.HeadCentre = base;
           extent = r + 1.0;
@@ -773,8 +820,18 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
       break;
     }
   }
+}
 
-  // Stool: irregular pieces (a perturbed sphere or blobs), some tagged or coated, some with gas inside.
+// Stool: irregular pieces (a perturbed sphere or blobs), some tagged or coated, some with gas inside.
+void
+ColonPhantomModel::PlaceSceneStool(PortableRandom & random)
+{
+  Scene &      sc = *m_Scene;
+  const auto & c = sc.Conditions;
+  const double sLo = 12.0, sHi = GetLength() - 12.0;
+  const P3     down{ 0, m_Gravity, 0 };
+  using Layer = Scene::Layer;
+  using Clip = Scene::Clip;
   for (const auto & st : c.Stool)
   {
     const double r = 0.5 * st.Diameter;
@@ -819,7 +876,7 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
         {
           const double rb = r * random.Uniform(0.45, 0.7);
           layer.Parts.push_back(
-            sphere(Add(centre, Scale(RandomUnit(random), (r - rb) * random.Uniform(0.3, 1.0))), rb));
+            SpherePart(Add(centre, Scale(RandomUnit(random), (r - rb) * random.Uniform(0.3, 1.0))), rb));
         }
         layer.Blend = 0.3 * r;
       }
@@ -836,8 +893,8 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
       for (unsigned n = 0; n < st.AirInclusions; ++n)
       {
         Layer gas;
-        gas.Parts = { sphere(Add(centre, Scale(RandomUnit(random), random.Uniform(0.0, 0.5) * r)),
-                             random.Uniform(0.5, std::min(2.0, 0.3 * r))) };
+        gas.Parts.push_back(SpherePart(Add(centre, Scale(RandomUnit(random), random.Uniform(0.0, 0.5) * r)),
+                                       random.Uniform(0.5, std::min(2.0, 0.3 * r))));
         gas.HU = c.AirHU;
         gas.ClipMode = Clip::Inside;
         gas.Parent = parent;
@@ -845,18 +902,26 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
         sc.Add(gas);
       }
       sc.Occupied.push_back({ centre, r });
-      mimic(st.Composition == StoolComposition::Tagged   ? MimicKind::TaggedStoolBall
-            : st.Composition == StoolComposition::Coated ? MimicKind::CoatedStool
-                                                         : MimicKind::StoolBall,
-            centre,
-            st.Diameter,
-            st.HU,
-            StoolPlacementName(st.Placement));
+      AddMimic(st.Composition == StoolComposition::Tagged   ? MimicKind::TaggedStoolBall
+               : st.Composition == StoolComposition::Coated ? MimicKind::CoatedStool
+                                                            : MimicKind::StoolBall,
+               centre,
+               st.Diameter,
+               st.HU,
+               StoolPlacementName(st.Placement));
       break;
     }
   }
+}
 
-  // Low broad bumps of the wall.
+// Low broad bumps of the wall.
+void
+ColonPhantomModel::PlaceSceneBumps(PortableRandom & random)
+{
+  Scene &      sc = *m_Scene;
+  const auto & c = sc.Conditions;
+  const double sLo = 12.0, sHi = GetLength() - 12.0;
+  using Layer = Scene::Layer;
   for (unsigned n = 0; n < c.Bumps; ++n)
   {
     for (int attempt = 0; attempt < 300; ++attempt)
@@ -866,25 +931,32 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
       const double s = random.Uniform(sLo, sHi);
       const double theta = random.Uniform(0.0, 2.0 * Pi);
       P3           inward, along, around;
-      const P3     base = frame(s, theta, &inward, &along, &around);
+      const P3     base = WallFrame(s, theta, &inward, &along, &around);
       const P3     centre = Add(base, Scale(inward, 0.5 * height));
       if (HitsFold(m_Folds, s, theta, 0.5 * diameter, LumenRadius(s)) || !sc.IsFree(centre, 0.5 * diameter))
       {
         continue;
       }
       Layer layer;
-      layer.Parts = { ellipsoid(
-        base, { { along, around, inward } }, { 0.5 * diameter, 0.5 * diameter * random.Uniform(0.6, 1.0), height }) };
+      layer.Parts.push_back(EllipsoidPart(
+        base, { { along, around, inward } }, { 0.5 * diameter, 0.5 * diameter * random.Uniform(0.6, 1.0), height }));
       layer.HU = c.WallHU;
       layer.Fillet = 2.0;
       sc.Add(layer);
       sc.Occupied.push_back({ centre, 0.5 * diameter });
-      mimic(MimicKind::Bump, centre, diameter, c.WallHU, "");
+      AddMimic(MimicKind::Bump, centre, diameter, c.WallHU, "");
       break;
     }
   }
+}
 
-  // Thickened knobs on fold crests, and fold ends swollen into polypoid tips.
+// Thickened knobs on fold crests, and fold ends swollen into polypoid tips.
+void
+ColonPhantomModel::PlaceSceneFoldKnobs(PortableRandom & random)
+{
+  Scene &      sc = *m_Scene;
+  const auto & c = sc.Conditions;
+  using Layer = Scene::Layer;
   const auto crest = [this](const PhantomFold & f, double u, P3 * inward) {
     const P3     wall = WallPoint(f.ArcLength, f.Angle + u * f.HalfSpan, inward);
     const double envelope = Smoothstep((1.0 - std::abs(u)) / 0.3);
@@ -899,12 +971,12 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
       return;
     }
     Layer layer;
-    layer.Parts = { sphere(centre, radius) };
+    layer.Parts.push_back(SpherePart(centre, radius));
     layer.HU = c.WallHU;
     layer.Fillet = 1.5;
     sc.Add(layer);
     sc.Occupied.push_back({ centre, radius });
-    mimic(MimicKind::FoldKnob, centre, 2.0 * radius, c.WallHU, detail);
+    AddMimic(MimicKind::FoldKnob, centre, 2.0 * radius, c.WallHU, detail);
   };
   for (const auto & f : m_Folds)
   {
@@ -928,12 +1000,8 @@ ColonPhantomModel::BuildScene(PortableRandom & random)
     {
       P3       inward;
       const P3 wall = WallPoint(f.ArcLength, f.Angle + side * 0.85 * f.HalfSpan, &inward);
-      mimic(MimicKind::FoldEnd, Add(wall, Scale(inward, 0.25 * f.Height)), 2.0 * f.HalfWidth, c.WallHU, "");
+      AddMimic(MimicKind::FoldEnd, Add(wall, Scale(inward, 0.25 * f.Height)), 2.0 * f.HalfWidth, c.WallHU, "");
     }
-  }
-  for (std::size_t n = 0; n < m_Mimics.size(); ++n)
-  {
-    m_Mimics[n].Id = static_cast<int>(n) + 1;
   }
 }
 
