@@ -397,10 +397,20 @@ ScanList(const std::vector<CohortScan> & scans)
   }
   return list;
 }
-} // namespace
+/** The study command's options beyond detect's: the models trained here and how the cohort is scored. */
+struct StudyOptions
+{
+  std::vector<std::string> Features;
+  ModelTrainingSettings    Training;
+  std::string              KindName;
+  double                   CalibrateFp{ 3.0 };
+  unsigned int             Folds{ 5 };
+  std::string              Rule;           // the termination rule that scores
+  std::string              ComparisonRule; // the other one, measured beside it
+};
 
-int
-RunStudy(const std::vector<std::string> & arguments)
+CommandLine
+StudyCommandLine()
 {
   CommandLine cli(
     "study",
@@ -446,11 +456,13 @@ RunStudy(const std::vector<std::string> & arguments)
   cli.AddOption("train-model", "MODEL.json", "write the model trained on --train-cohort (else on --cohort) here");
   AddDetectOptions(cli);
   AddMemoryOption(cli);
-  if (!cli.Parse(arguments))
-  {
-    std::cout << cli.Usage();
-    return 0;
-  }
+  return cli;
+}
+
+/** Checks how the study's options combine and reads them (with detect's into `settings`). */
+StudyOptions
+ReadStudyOptions(const CommandLine & cli, DetectSettings & settings)
+{
   const std::string cohort = cli.Require("cohort");
   const std::string outDir = cli.Require("out");
   if (cli.Has("train-model") && !cli.Get("train-model").empty() &&
@@ -473,213 +485,224 @@ RunStudy(const std::vector<std::string> & arguments)
     throw UsageError("--train-cohort and --cohort must be different folders, neither inside the other");
   }
   CheckOutputs(cli, { "train-model" }, "out");
-  DetectSettings settings = ReadDetectOptions(cli);
+  settings = ReadDetectOptions(cli);
   ApplyMemoryOption(cli);
-  const std::vector<std::string> features = ReadFeatureList(cli);
-  ModelTrainingSettings          training;
-  training.Lambda = cli.GetDouble("lambda", 1e-6, 1e6);
+  StudyOptions o;
+  o.Features = ReadFeatureList(cli);
+  o.Training.Lambda = cli.GetDouble("lambda", 1e-6, 1e6);
   try
   {
-    training.Kind = ModelKindFromName(cli.Get("model-kind"));
+    o.Training.Kind = ModelKindFromName(cli.Get("model-kind"));
   }
   catch (const itk::ExceptionObject &)
   {
     throw UsageError("--model-kind: unknown model kind '" + cli.Get("model-kind") +
                      "' (logistic, trees or logistic+trees)");
   }
-  training.Rounds = static_cast<unsigned int>(cli.GetInteger("boost-rounds", 1, 100000));
-  training.Shrinkage = cli.GetDouble("shrinkage", 1e-4, 1.0);
-  training.TreeDepth = static_cast<unsigned int>(cli.GetInteger("tree-depth", 1, 8));
-  const std::string kindName = ModelKindName(training.Kind);
-  const double      calibrateFp = cli.GetDouble("calibrate-fp", 0.25, 10.0);
-  const auto        folds = static_cast<unsigned int>(cli.GetInteger("folds", 2, 100));
+  o.Training.Rounds = static_cast<unsigned int>(cli.GetInteger("boost-rounds", 1, 100000));
+  o.Training.Shrinkage = cli.GetDouble("shrinkage", 1e-4, 1.0);
+  o.Training.TreeDepth = static_cast<unsigned int>(cli.GetInteger("tree-depth", 1, 8));
+  o.KindName = ModelKindName(o.Training.Kind);
+  o.CalibrateFp = cli.GetDouble("calibrate-fp", 0.25, 10.0);
+  o.Folds = static_cast<unsigned int>(cli.GetInteger("folds", 2, 100));
   // Scans that detect runs on are measured under both termination rules (the §6.1 table of each).
   settings.Parameters.CompareTerminations = true;
   const TerminationRule termination = ValueOfName(TerminationNames(), settings.Request.Termination, "--termination");
-  const std::string     rule = TerminationRuleName(termination);
-  const std::string     comparisonRule =
+  o.Rule = TerminationRuleName(termination);
+  o.ComparisonRule =
     TerminationRuleName(termination == TerminationRule::Paper ? TerminationRule::Closure : TerminationRule::Paper);
+  return o;
+}
 
-  AtomicOutputFolder folder(outDir, ResultFolderOptions(cli, "study", cohort));
-  fs::create_directory(folder.File("detect"));
-  LoadedCohort test = LoadCohort(cohort, cli.Has("rerun"), settings, cli, &folder, "detect", "study");
-  std::string  scoring =
-    settings.Parameters.Scoring == ScoringMode::Logistic ? "logistic (" + settings.ModelSource + ")" : "paper";
-  JsonValue provenance = JsonValue::MakeObject();
-
-  // The training cohort, when there is one: its candidates train the model(s) that score the evaluated cohort.
-  LoadedCohort train;
-  if (cli.Has("train-cohort"))
+/** Scores `test` by models trained on `train`: one model, or (leaveOneStratumOut) one per stratum of `test` trained
+ * on the other strata.  Returns how it was scored. */
+std::string
+ScoreByTrainingCohort(const LoadedCohort & train, LoadedCohort & test, const StudyOptions & o, bool leaveOneStratumOut)
+{
+  if (leaveOneStratumOut)
   {
-    train = LoadCohort(cli.Get("train-cohort"), cli.Has("rerun"), settings, cli, nullptr, "", "training");
-    if (cli.Has("leave-one-stratum-out"))
+    std::set<std::string> strata;
+    for (const auto & t : test.Truths)
     {
-      std::set<std::string> strata;
-      for (const auto & t : test.Truths)
+      strata.insert(t.Stratum);
+    }
+    for (const auto & stratum : strata)
+    {
+      std::vector<StudyCandidate> trainingCandidates;
+      std::vector<ScanTruth>      trainingTruths;
+      SubsetByStratum(train, stratum, false, trainingCandidates, trainingTruths);
+      const auto model = LogisticModel::Train(o.Features,
+                                              MakeTrainingData(trainingCandidates, o.Features, {}).Rows,
+                                              MakeTrainingData(trainingCandidates, o.Features, {}).Labels,
+                                              o.Training);
+      for (auto & c : test.Candidates)
       {
-        strata.insert(t.Stratum);
-      }
-      for (const auto & stratum : strata)
-      {
-        std::vector<StudyCandidate> trainingCandidates;
-        std::vector<ScanTruth>      trainingTruths;
-        SubsetByStratum(train, stratum, false, trainingCandidates, trainingTruths);
-        const auto model = LogisticModel::Train(features,
-                                                MakeTrainingData(trainingCandidates, features, {}).Rows,
-                                                MakeTrainingData(trainingCandidates, features, {}).Labels,
-                                                training);
-        for (auto & c : test.Candidates)
+        if (test.Truths[c.Scan].Stratum == stratum)
         {
-          if (test.Truths[c.Scan].Stratum == stratum)
-          {
-            const auto row = ModelTermValues(c.Features, features);
-            c.Score = model.Predict(row);
-          }
+          const auto row = ModelTermValues(c.Features, o.Features);
+          c.Score = model.Predict(row);
         }
       }
-      scoring = kindName + ", each stratum scored by a model trained on the training cohort's other strata";
+    }
+    return o.KindName + ", each stratum scored by a model trained on the training cohort's other strata";
+  }
+  const auto data = MakeTrainingData(train.Candidates, o.Features, {});
+  const auto model = LogisticModel::Train(o.Features, data.Rows, data.Labels, o.Training);
+  for (auto & c : test.Candidates)
+  {
+    const auto row = ModelTermValues(c.Features, o.Features);
+    c.Score = model.Predict(row);
+  }
+  return o.KindName + ", trained on the training cohort";
+}
+
+/** Scores `test` by out-of-fold predictions: folds by scan, or one fold a stratum (leaveOneStratumOut: each stratum
+ * scored by a model that never saw it).  Returns how it was scored. */
+std::string
+ScoreByCrossValidation(LoadedCohort & test, const StudyOptions & o, bool leaveOneStratumOut)
+{
+  auto data = MakeTrainingData(test.Candidates, o.Features, {});
+  auto k = o.Folds;
+  if (leaveOneStratumOut)
+  {
+    std::map<std::string, std::size_t> strata;
+    for (const auto & t : test.Truths)
+    {
+      strata.emplace(t.Stratum, strata.size());
+    }
+    for (std::size_t i = 0; i < test.Candidates.size(); ++i)
+    {
+      data.Groups[i] = strata.at(test.Truths[test.Candidates[i].Scan].Stratum);
+    }
+    k = static_cast<unsigned int>(strata.size());
+    if (k < 2)
+    {
+      throw UsageError("--leave-one-stratum-out: the cohort holds one stratum only");
+    }
+  }
+  const auto cv = CrossValidatedPredictions(o.Features, data.Rows, data.Labels, data.Groups, k, o.Training);
+  for (std::size_t i = 0; i < test.Candidates.size(); ++i)
+  {
+    test.Candidates[i].Score = cv[i];
+  }
+  return o.KindName +
+         (leaveOneStratumOut ? ", cross-validated by stratum (each left out)" : ", cross-validated by scan");
+}
+
+/** Scores by the chosen model (or the paper's rule) from the features, also candidates read from an earlier detect
+ * folder, whose score column is that of whatever model ran there. */
+void
+ScoreByChosenModel(LoadedCohort & test, const DetectSettings & settings)
+{
+  for (auto & c : test.Candidates)
+  {
+    if (settings.Parameters.Scoring == ScoringMode::Logistic)
+    {
+      const auto row = ModelTermValues(c.Features, settings.Parameters.Model.Features);
+      c.Score = settings.Parameters.Model.Predict(row);
     }
     else
     {
-      const auto data = MakeTrainingData(train.Candidates, features, {});
-      const auto model = LogisticModel::Train(features, data.Rows, data.Labels, training);
-      for (auto & c : test.Candidates)
-      {
-        const auto row = ModelTermValues(c.Features, features);
-        c.Score = model.Predict(row);
-      }
-      scoring = kindName + ", trained on the training cohort";
+      c.Score =
+        PaperRuleScore(c.Features, settings.Parameters.MinimumMeanRadius, settings.Parameters.MaximumMeanRadius);
     }
   }
-  else if (cli.Has("cross-validate"))
+}
+
+/** Trains the model --train-model writes on `source` (calibrated on its cross-validated FROC), records its
+ * provenance (and, with a separate training cohort, the held-out figures on `test`) and writes it. */
+void
+WriteTrainedModel(const std::string &    file,
+                  const LoadedCohort &   source,
+                  const LoadedCohort *   test,
+                  const StudyReport &    report,
+                  const std::string &    scoring,
+                  const StudyOptions &   o,
+                  const DetectSettings & settings)
+{
+  std::vector<double> cv;
+  auto                model = TrainCalibratedModel(o.Features,
+                                    MakeTrainingData(source.Candidates, o.Features, {}),
+                                    source.Candidates,
+                                    source.Truths,
+                                    o.Folds,
+                                    o.Training,
+                                    o.CalibrateFp,
+                                    &cv);
+  JsonValue           p = JsonValue::MakeObject();
+  p.Set("trained_by", JsonValue::MakeString("polyp-cad study --train-model"));
+  p.Set("termination", JsonValue::MakeString(o.Rule));
+  p.Set("hyperbolic_tolerance_per_mm", JsonValue::MakeNumber(settings.Parameters.HyperbolicTolerance));
+  p.Set("sigma_mm", JsonValue::MakeNumber(settings.Parameters.Sigma));
+  p.Set("iso_hu", JsonValue::MakeNumber(settings.Parameters.IsoValue));
+  p.Set("model_kind", JsonValue::MakeString(o.KindName));
+  p.Set("lambda", JsonValue::MakeNumber(o.Training.Lambda));
+  if (o.Training.Kind != ModelKind::Logistic)
   {
-    auto data = MakeTrainingData(test.Candidates, features, {});
-    auto k = folds;
-    if (cli.Has("leave-one-stratum-out"))
-    {
-      // One fold a stratum: each stratum is scored by a model that never saw it.
-      std::map<std::string, std::size_t> strata;
-      for (const auto & t : test.Truths)
-      {
-        strata.emplace(t.Stratum, strata.size());
-      }
-      for (std::size_t i = 0; i < test.Candidates.size(); ++i)
-      {
-        data.Groups[i] = strata.at(test.Truths[test.Candidates[i].Scan].Stratum);
-      }
-      k = static_cast<unsigned int>(strata.size());
-      if (k < 2)
-      {
-        throw UsageError("--leave-one-stratum-out: the cohort holds one stratum only");
-      }
-    }
-    const auto cv = CrossValidatedPredictions(features, data.Rows, data.Labels, data.Groups, k, training);
-    for (std::size_t i = 0; i < test.Candidates.size(); ++i)
-    {
-      test.Candidates[i].Score = cv[i];
-    }
-    scoring = kindName + (cli.Has("leave-one-stratum-out") ? ", cross-validated by stratum (each left out)"
-                                                           : ", cross-validated by scan");
+    p.Set("boost_rounds", JsonValue::MakeNumber(o.Training.Rounds));
+    p.Set("tree_depth", JsonValue::MakeNumber(o.Training.TreeDepth));
+    p.Set("shrinkage", JsonValue::MakeNumber(o.Training.Shrinkage));
+    p.Set("split_bins", JsonValue::MakeNumber(o.Training.Bins));
   }
-
-  else
+  p.Set("training_scans", ScanList(source.Scans));
+  std::size_t positives = 0;
+  for (const auto & c : source.Candidates)
   {
-    // Scored by the chosen model (or the paper's rule) from the features, also for candidates read from an earlier
-    // detect folder, whose score column is that of whatever model ran there.
-    for (auto & c : test.Candidates)
-    {
-      if (settings.Parameters.Scoring == ScoringMode::Logistic)
-      {
-        const auto row = ModelTermValues(c.Features, settings.Parameters.Model.Features);
-        c.Score = settings.Parameters.Model.Predict(row);
-      }
-      else
-      {
-        c.Score =
-          PaperRuleScore(c.Features, settings.Parameters.MinimumMeanRadius, settings.Parameters.MaximumMeanRadius);
-      }
-    }
+    positives += c.Polyp >= 0 ? 1 : 0;
   }
-
-  StudyReport report = ComputeStudy(test.Candidates, test.Truths, rule, comparisonRule, test.Failed);
-  report.FailedScans = test.Failures;
-
-  if (cli.Has("train-model"))
+  p.Set("training_candidates", JsonValue::MakeNumber(static_cast<double>(source.Candidates.size())));
+  p.Set("training_true_candidates", JsonValue::MakeNumber(static_cast<double>(positives)));
   {
-    const LoadedCohort & source = cli.Has("train-cohort") ? train : test;
-    std::vector<double>  cv;
-    auto                 model = TrainCalibratedModel(features,
-                                      MakeTrainingData(source.Candidates, features, {}),
-                                      source.Candidates,
-                                      source.Truths,
-                                      folds,
-                                      training,
-                                      calibrateFp,
-                                      &cv);
-    JsonValue            p = JsonValue::MakeObject();
-    p.Set("trained_by", JsonValue::MakeString("polyp-cad study --train-model"));
-    p.Set("termination", JsonValue::MakeString(rule));
-    p.Set("hyperbolic_tolerance_per_mm", JsonValue::MakeNumber(settings.Parameters.HyperbolicTolerance));
-    p.Set("sigma_mm", JsonValue::MakeNumber(settings.Parameters.Sigma));
-    p.Set("iso_hu", JsonValue::MakeNumber(settings.Parameters.IsoValue));
-    p.Set("model_kind", JsonValue::MakeString(kindName));
-    p.Set("lambda", JsonValue::MakeNumber(training.Lambda));
-    if (training.Kind != ModelKind::Logistic)
+    std::vector<StudyCandidate> scored = source.Candidates;
+    for (std::size_t i = 0; i < scored.size(); ++i)
     {
-      p.Set("boost_rounds", JsonValue::MakeNumber(training.Rounds));
-      p.Set("tree_depth", JsonValue::MakeNumber(training.TreeDepth));
-      p.Set("shrinkage", JsonValue::MakeNumber(training.Shrinkage));
-      p.Set("split_bins", JsonValue::MakeNumber(training.Bins));
+      scored[i].Score = cv[i];
     }
-    p.Set("training_scans", ScanList(source.Scans));
-    std::size_t positives = 0;
-    for (const auto & c : source.Candidates)
-    {
-      positives += c.Polyp >= 0 ? 1 : 0;
-    }
-    p.Set("training_candidates", JsonValue::MakeNumber(static_cast<double>(source.Candidates.size())));
-    p.Set("training_true_candidates", JsonValue::MakeNumber(static_cast<double>(positives)));
-    {
-      std::vector<StudyCandidate> scored = source.Candidates;
-      for (std::size_t i = 0; i < scored.size(); ++i)
-      {
-        scored[i].Score = cv[i];
-      }
-      const auto froc = StudyFroc(scored, source.Truths, 6.0);
-      JsonValue  c = JsonValue::MakeObject();
-      c.Set("folds", JsonValue::MakeNumber(folds));
-      c.Set("sensitivity_6mm_at_3_fp", JsonValue::MakeNumber(SensitivityAt(froc, 3.0).Sensitivity));
-      c.Set("false_positives_per_scan", JsonValue::MakeNumber(SensitivityAt(froc, 3.0).FalsePositivesPerScan));
-      p.Set("cross_validated_by_scan", c);
-    }
-    if (cli.Has("train-cohort"))
-    {
-      // The evaluated cohort is disjoint from the training one: its figures are held-out results.
-      JsonValue e = JsonValue::MakeObject();
-      e.Set("scans", ScanList(test.Scans));
-      e.Set("scoring", JsonValue::MakeString(scoring));
-      JsonValue strata = JsonValue::MakeArray();
-      for (const auto & t : report.Strata)
-      {
-        JsonValue q = JsonValue::MakeObject();
-        q.Set("stratum", JsonValue::MakeString(t.Name));
-        q.Set("sensitivity_6mm_at_3_fp", JsonValue::MakeNumber(t.At[2].Sensitivity));
-        q.Set("false_positives_per_scan", JsonValue::MakeNumber(t.At[2].FalsePositivesPerScan));
-        strata.Append(q);
-      }
-      e.Set("strata", strata);
-      p.Set("evaluation", e);
-    }
-    model.Provenance = p;
-    WriteTextFileAtomically(cli.Get("train-model"), model.ToJson().Write());
-    provenance = p;
+    const auto froc = StudyFroc(scored, source.Truths, 6.0);
+    JsonValue  c = JsonValue::MakeObject();
+    c.Set("folds", JsonValue::MakeNumber(o.Folds));
+    c.Set("sensitivity_6mm_at_3_fp", JsonValue::MakeNumber(SensitivityAt(froc, 3.0).Sensitivity));
+    c.Set("false_positives_per_scan", JsonValue::MakeNumber(SensitivityAt(froc, 3.0).FalsePositivesPerScan));
+    p.Set("cross_validated_by_scan", c);
   }
+  if (test != nullptr)
+  {
+    // The evaluated cohort is disjoint from the training one: its figures are held-out results.
+    JsonValue e = JsonValue::MakeObject();
+    e.Set("scans", ScanList(test->Scans));
+    e.Set("scoring", JsonValue::MakeString(scoring));
+    JsonValue strata = JsonValue::MakeArray();
+    for (const auto & t : report.Strata)
+    {
+      JsonValue q = JsonValue::MakeObject();
+      q.Set("stratum", JsonValue::MakeString(t.Name));
+      q.Set("sensitivity_6mm_at_3_fp", JsonValue::MakeNumber(t.At[2].Sensitivity));
+      q.Set("false_positives_per_scan", JsonValue::MakeNumber(t.At[2].FalsePositivesPerScan));
+      strata.Append(q);
+    }
+    e.Set("strata", strata);
+    p.Set("evaluation", e);
+  }
+  model.Provenance = p;
+  WriteTextFileAtomically(file, model.ToJson().Write());
+}
 
+/** study.json, table.txt, candidates.csv, the FROC curves and (unless --render none) the figures, into `folder`. */
+void
+WriteStudyOutputs(AtomicOutputFolder &   folder,
+                  const CommandLine &    cli,
+                  const LoadedCohort &   test,
+                  const LoadedCohort &   train,
+                  const StudyReport &    report,
+                  const std::string &    scoring,
+                  const StudyOptions &   o,
+                  const DetectSettings & settings)
+{
   JsonValue json = StudyReportJson(report);
   json.Set("scoring", JsonValue::MakeString(scoring));
   json.Set("features", [&] {
     JsonValue a = JsonValue::MakeArray();
-    for (const auto & f : features)
+    for (const auto & f : o.Features)
     {
       a.Append(JsonValue::MakeString(f));
     }
@@ -692,7 +715,7 @@ RunStudy(const std::vector<std::string> & arguments)
   WriteTextFileAtomically(folder.File("study.json"), json.Write());
   WriteTextFileAtomically(folder.File("table.txt"), StudyReportTable(report));
   WriteTextFileAtomically(folder.File("candidates.csv"),
-                          LabelledCsv(test.Candidates, test.Scans, test.Truths, comparisonRule));
+                          LabelledCsv(test.Candidates, test.Scans, test.Truths, o.ComparisonRule));
   WriteTextFileAtomically(folder.File("froc_6mm.csv"), FrocCsv(report.Froc6));
   WriteTextFileAtomically(folder.File("froc_10mm.csv"), FrocCsv(report.Froc10));
   if (settings.Render != "none")
@@ -714,6 +737,57 @@ RunStudy(const std::vector<std::string> & arguments)
     }
     WriteStudyFigures(folder.GetTemporaryPath(), figures);
   }
+}
+} // namespace
+
+int
+RunStudy(const std::vector<std::string> & arguments)
+{
+  CommandLine cli = StudyCommandLine();
+  if (!cli.Parse(arguments))
+  {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  DetectSettings     settings;
+  const StudyOptions o = ReadStudyOptions(cli, settings);
+  const std::string  cohort = cli.Require("cohort");
+
+  AtomicOutputFolder folder(cli.Require("out"), ResultFolderOptions(cli, "study", cohort));
+  fs::create_directory(folder.File("detect"));
+  LoadedCohort test = LoadCohort(cohort, cli.Has("rerun"), settings, cli, &folder, "detect", "study");
+  std::string  scoring =
+    settings.Parameters.Scoring == ScoringMode::Logistic ? "logistic (" + settings.ModelSource + ")" : "paper";
+
+  // The training cohort, when there is one: its candidates train the model(s) that score the evaluated cohort.
+  LoadedCohort train;
+  if (cli.Has("train-cohort"))
+  {
+    train = LoadCohort(cli.Get("train-cohort"), cli.Has("rerun"), settings, cli, nullptr, "", "training");
+    scoring = ScoreByTrainingCohort(train, test, o, cli.Has("leave-one-stratum-out"));
+  }
+  else if (cli.Has("cross-validate"))
+  {
+    scoring = ScoreByCrossValidation(test, o, cli.Has("leave-one-stratum-out"));
+  }
+  else
+  {
+    ScoreByChosenModel(test, settings);
+  }
+
+  StudyReport report = ComputeStudy(test.Candidates, test.Truths, o.Rule, o.ComparisonRule, test.Failed);
+  report.FailedScans = test.Failures;
+  if (cli.Has("train-model"))
+  {
+    WriteTrainedModel(cli.Get("train-model"),
+                      cli.Has("train-cohort") ? train : test,
+                      cli.Has("train-cohort") ? &test : nullptr,
+                      report,
+                      scoring,
+                      o,
+                      settings);
+  }
+  WriteStudyOutputs(folder, cli, test, train, report, scoring, o, settings);
   folder.Commit();
   std::cout << StudyReportTable(report);
   return 0;

@@ -595,20 +595,9 @@ CutsBetween(const LabelImage *          labels,
     cuts.begin(), cuts.end(), [](const LumenCut & a, const LumenCut & b) { return a.AreaMM2 > b.AreaMM2; });
   return cuts;
 }
-} // namespace
-
-LumenSegmentationResult
-SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParameters & p)
+void
+ValidateLumenParameters(const LumenSegmentationParameters & p)
 {
-  if (image == nullptr)
-  {
-    itkGenericExceptionMacro(<< "SegmentColonLumen: no input image");
-  }
-  const auto region = image->GetBufferedRegion();
-  if (region.GetNumberOfPixels() == 0 || region != image->GetLargestPossibleRegion())
-  {
-    itkGenericExceptionMacro(<< "SegmentColonLumen: the input image is empty or not fully buffered");
-  }
   if (!std::isfinite(p.AirThreshold) || !(p.MinimumComponentVolume >= 0.0) ||
       !std::isfinite(p.MinimumComponentVolume) || !(p.CoarseCellSize > 0.0) || !std::isfinite(p.CoarseCellSize) ||
       !std::isfinite(p.MaximumLumenRadius))
@@ -632,6 +621,270 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
     itkGenericExceptionMacro(<< "SegmentColonLumen: tagged fluid needs a threshold above the air threshold and a "
                                 "positive contact distance");
   }
+}
+
+/** What each air component reaches of the body's outline (BodyCells): the classes it touches, its voxels deep
+ * inside and their bounding box, and whether it touches a slice-border face of the image. */
+struct ComponentReach
+{
+  std::vector<unsigned char>       Reach;
+  std::vector<unsigned long>       DeepVoxels;
+  std::vector<std::array<long, 6>> DeepBox; // lo i, j, k, hi i, j, k
+  std::vector<bool>                AcrossFace;
+};
+
+ComponentReach
+MeasureComponentReach(const unsigned int *                label,
+                      std::size_t                         components,
+                      const std::vector<unsigned char> &  body,
+                      const CoarseGrid &                  grid,
+                      const Size3 &                       size,
+                      unsigned int                        axis,
+                      const LumenSegmentationParameters & p)
+{
+  ComponentReach r;
+  r.Reach.assign(components, 0);
+  r.DeepVoxels.assign(components, 0);
+  r.DeepBox.assign(components,
+                   { { std::numeric_limits<long>::max(),
+                       std::numeric_limits<long>::max(),
+                       std::numeric_limits<long>::max(),
+                       -1,
+                       -1,
+                       -1 } });
+  r.AcrossFace.assign(components, false);
+  std::size_t offset = 0;
+  for (std::size_t k = 0; k < size[2]; ++k)
+  {
+    for (std::size_t j = 0; j < size[1]; ++j)
+    {
+      const unsigned char * row = body.data() + grid.Of[2][k] + grid.Of[1][j];
+      const std::size_t     index[3] = { 0, j, k };
+      bool                  face = false;
+      if (p.RemoveSliceBorderComponents && axis != 0)
+      {
+        face = index[axis] == 0 || index[axis] + 1 == size[axis];
+      }
+      for (std::size_t i = 0; i < size[0]; ++i, ++offset)
+      {
+        const unsigned int l = label[offset];
+        if (l == 0)
+        {
+          continue;
+        }
+        const unsigned char cls = row[grid.Of[0][i]];
+        r.Reach[l - 1] |= cls;
+        if (cls == DeepInside)
+        {
+          ++r.DeepVoxels[l - 1];
+          auto & box = r.DeepBox[l - 1];
+          box[0] = std::min(box[0], static_cast<long>(i));
+          box[1] = std::min(box[1], static_cast<long>(j));
+          box[2] = std::min(box[2], static_cast<long>(k));
+          box[3] = std::max(box[3], static_cast<long>(i));
+          box[4] = std::max(box[4], static_cast<long>(j));
+          box[5] = std::max(box[5], static_cast<long>(k));
+        }
+        if (face || (p.RemoveSliceBorderComponents && axis == 0 && (i == 0 || i + 1 == size[0])))
+        {
+          r.AcrossFace[l - 1] = true;
+        }
+      }
+    }
+  }
+  return r;
+}
+
+/** A part cut from air that reaches outside the body: its label, the component it was cut from, its box. */
+struct CutPart
+{
+  unsigned int        Label;
+  unsigned int        From;
+  std::array<long, 3> Lo, Hi;
+};
+
+/** Cuts component c (outside air that also lies deep inside the body): its deep air, in face-connected parts (on
+ * its bounding box), each relabelled as a component of its own and judged by size; the rest keeps the component's
+ * label (outside air). */
+void
+CutDeepAir(std::size_t                         c,
+           const std::array<long, 6> &         box,
+           unsigned int *                      label,
+           const std::vector<unsigned char> &  body,
+           const CoarseGrid &                  grid,
+           const Size3 &                       size,
+           double                              voxelVolume,
+           const LumenSegmentationParameters & p,
+           LumenSegmentationResult &           result,
+           std::vector<bool> &                 candidates,
+           std::vector<CutPart> &              parts)
+{
+  const std::array<long, 3>      lo{ { box[0], box[1], box[2] } }, hi{ { box[3], box[4], box[5] } };
+  LumenMaskImageType::RegionType roi;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    roi.SetIndex(a, lo[a]);
+    roi.SetSize(a, static_cast<SizeValueType>(hi[a] - lo[a] + 1));
+  }
+  // The part mask and its labels (relabelled in place).
+  CheckMemoryBudget(static_cast<double>(roi.GetNumberOfPixels()) * (1.0 + 4.0),
+                    "lumen segmentation (cutting air that reaches outside the body)");
+  auto deep = LumenMaskImageType::New();
+  deep->SetRegions(roi);
+  deep->Allocate();
+  unsigned char *    m = deep->GetBufferPointer();
+  const unsigned int l = static_cast<unsigned int>(c + 1);
+  std::size_t        n = 0;
+  for (long k = lo[2]; k <= hi[2]; ++k)
+  {
+    for (long j = lo[1]; j <= hi[1]; ++j)
+    {
+      const std::size_t row = OffsetOf(size, 0, j, k);
+      for (long i = lo[0]; i <= hi[0]; ++i, ++n)
+      {
+        m[n] = label[row + i] == l && body[grid.Of[0][i] + grid.Of[1][j] + grid.Of[2][k]] == DeepInside ? 1 : 0;
+      }
+    }
+  }
+  using ComponentType = ConnectedComponentImageFilter<LumenMaskImageType, LabelImage>;
+  using RelabelType = RelabelComponentImageFilter<LabelImage, LabelImage>;
+  auto components = ComponentType::New();
+  components->SetInput(deep);
+  components->SetFullyConnected(false);
+  auto relabel = RelabelType::New();
+  relabel->SetInput(components->GetOutput());
+  relabel->SetSortByObjectSize(true);
+  relabel->InPlaceOn();
+  relabel->Update();
+  const auto &         partSizes = relabel->GetSizeOfObjectsInPixels();
+  const unsigned int * q = relabel->GetOutput()->GetBufferPointer();
+  const auto           first = static_cast<unsigned int>(result.Components.size());
+  n = 0;
+  for (long k = lo[2]; k <= hi[2]; ++k)
+  {
+    for (long j = lo[1]; j <= hi[1]; ++j)
+    {
+      const std::size_t row = OffsetOf(size, 0, j, k);
+      for (long i = lo[0]; i <= hi[0]; ++i, ++n)
+      {
+        if (q[n] > 0)
+        {
+          label[row + i] = first + q[n];
+        }
+      }
+    }
+  }
+  for (std::size_t s = 0; s < partSizes.size(); ++s)
+  {
+    LumenComponent part;
+    part.Voxels = partSizes[s];
+    part.VolumeMM3 = static_cast<double>(partSizes[s]) * voxelVolume;
+    part.CutFrom = l;
+    const bool big = part.VolumeMM3 >= p.MinimumComponentVolume;
+    part.Decision = big ? LumenComponentDecision::Kept : LumenComponentDecision::TooSmall;
+    result.Components.push_back(part);
+    candidates.push_back(big);
+    parts.push_back({ first + static_cast<unsigned int>(s) + 1, l, lo, hi });
+  }
+}
+
+/** 5b: the thickness of what is left: lungs and stomach are too thick; parts cut from outside air too thin.  The
+ * first `airComponents` components are the air's own, the rest parts cut from them. */
+void
+JudgeThickness(const LabelImage *                  labels,
+               std::size_t                         airComponents,
+               const CoarseGrid &                  grid,
+               const LumenSegmentationParameters & p,
+               LumenSegmentationResult &           result,
+               std::vector<bool> &                 candidates)
+{
+  bool thinTest = false;
+  for (std::size_t c = airComponents; c < result.Components.size(); ++c)
+  {
+    thinTest |= candidates[c] && p.MinimumCutRadius > 0.0;
+  }
+  if (!(p.MaximumLumenRadius > 0.0 || thinTest))
+  {
+    return;
+  }
+  const std::vector<double> radius = InscribedRadii(labels, candidates, grid);
+  for (std::size_t c = 0; c < result.Components.size(); ++c)
+  {
+    LumenComponent & comp = result.Components[c];
+    if (!candidates[c] || (comp.CutFrom == 0 && !(p.MaximumLumenRadius > 0.0)))
+    {
+      continue;
+    }
+    comp.InscribedRadiusMM = radius[c];
+    if (p.MaximumLumenRadius > 0.0 && radius[c] > p.MaximumLumenRadius)
+    {
+      comp.Decision = LumenComponentDecision::TooThick;
+      candidates[c] = false;
+    }
+    else if (comp.CutFrom > 0 && radius[c] < p.MinimumCutRadius)
+    {
+      comp.Decision = LumenComponentDecision::TooThin;
+      candidates[c] = false;
+    }
+  }
+}
+
+/** 6: tagged fluid that pools under the kept air (mask m), and the air-fluid layer between them, join the mask. */
+void
+AddTaggedFluid(const CTImage *                     image,
+               unsigned char *                     m,
+               const LumenSegmentationParameters & p,
+               LumenSegmentationResult &           result)
+{
+  const std::size_t          numberOfVoxels = image->GetLargestPossibleRegion().GetNumberOfPixels();
+  const auto                 radii = RadiiFor(p.FluidContactDistance, image->GetSpacing());
+  std::vector<unsigned char> nearAir(m, m + numberOfVoxels);
+  DilateBox(nearAir, image, radii);
+  std::vector<unsigned long> fluidSizes;
+  const float                fluidLower =
+    std::nextafter(static_cast<float>(p.TaggedFluidThreshold), std::numeric_limits<float>::max());
+  LabelImage::Pointer  fluidLabels = LabelRange(image, fluidLower, std::numeric_limits<float>::max(), fluidSizes);
+  const unsigned int * fl = fluidLabels->GetBufferPointer();
+  std::vector<bool>    joins(fluidSizes.size(), false);
+  for (std::size_t o = 0; o < numberOfVoxels; ++o)
+  {
+    if (fl[o] > 0 && nearAir[o])
+    {
+      joins[fl[o] - 1] = true;
+    }
+  }
+  std::vector<unsigned char> fluid(numberOfVoxels, 0);
+  for (std::size_t o = 0; o < numberOfVoxels; ++o)
+  {
+    fluid[o] = (fl[o] > 0 && joins[fl[o] - 1]) ? 1 : 0;
+  }
+  fluidLabels = nullptr;
+  std::vector<unsigned char> nearFluid(fluid);
+  DilateBox(nearFluid, image, radii);
+  for (std::size_t o = 0; o < numberOfVoxels; ++o)
+  {
+    if (!m[o] && (fluid[o] || (nearAir[o] && nearFluid[o])))
+    {
+      m[o] = 1;
+      ++result.FluidVoxels;
+    }
+  }
+}
+} // namespace
+
+LumenSegmentationResult
+SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParameters & p)
+{
+  if (image == nullptr)
+  {
+    itkGenericExceptionMacro(<< "SegmentColonLumen: no input image");
+  }
+  const auto region = image->GetBufferedRegion();
+  if (region.GetNumberOfPixels() == 0 || region != image->GetLargestPossibleRegion())
+  {
+    itkGenericExceptionMacro(<< "SegmentColonLumen: the input image is empty or not fully buffered");
+  }
+  ValidateLumenParameters(p);
   const auto        spacing = image->GetSpacing();
   const double      voxelVolume = spacing[0] * spacing[1] * spacing[2];
   const Size3       size{ { region.GetSize(0), region.GetSize(1), region.GetSize(2) } };
@@ -661,74 +914,20 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
   // 3: the body's outline in the transverse planes; what each component reaches.
   const unsigned int               axis = LongAxis(image);
   const std::vector<unsigned char> body = BodyCells(image, grid, axis, p);
-  std::vector<unsigned char>       reach(sizes.size(), 0);
-  std::vector<unsigned long>       deepVoxels(sizes.size(), 0);
-  std::vector<std::array<long, 6>> deepBox(sizes.size(),
-                                           { { std::numeric_limits<long>::max(),
-                                               std::numeric_limits<long>::max(),
-                                               std::numeric_limits<long>::max(),
-                                               -1,
-                                               -1,
-                                               -1 } });
-  std::vector<bool>                acrossFace(sizes.size(), false);
-  {
-    std::size_t offset = 0;
-    for (std::size_t k = 0; k < size[2]; ++k)
-    {
-      for (std::size_t j = 0; j < size[1]; ++j)
-      {
-        const unsigned char * row = body.data() + grid.Of[2][k] + grid.Of[1][j];
-        const std::size_t     index[3] = { 0, j, k };
-        bool                  face = false;
-        if (p.RemoveSliceBorderComponents && axis != 0)
-        {
-          face = index[axis] == 0 || index[axis] + 1 == size[axis];
-        }
-        for (std::size_t i = 0; i < size[0]; ++i, ++offset)
-        {
-          const unsigned int l = label[offset];
-          if (l == 0)
-          {
-            continue;
-          }
-          const unsigned char cls = row[grid.Of[0][i]];
-          reach[l - 1] |= cls;
-          if (cls == DeepInside)
-          {
-            ++deepVoxels[l - 1];
-            auto & box = deepBox[l - 1];
-            box[0] = std::min(box[0], static_cast<long>(i));
-            box[1] = std::min(box[1], static_cast<long>(j));
-            box[2] = std::min(box[2], static_cast<long>(k));
-            box[3] = std::max(box[3], static_cast<long>(i));
-            box[4] = std::max(box[4], static_cast<long>(j));
-            box[5] = std::max(box[5], static_cast<long>(k));
-          }
-          if (face || (p.RemoveSliceBorderComponents && axis == 0 && (i == 0 || i + 1 == size[0])))
-          {
-            acrossFace[l - 1] = true;
-          }
-        }
-      }
-    }
-  }
+  const ComponentReach             reached = MeasureComponentReach(label, sizes.size(), body, grid, size, axis, p);
 
   // 4-5a: outside air, cuts, size.
-  std::vector<bool>        candidates(sizes.size(), false);
-  std::vector<std::size_t> reachesOut; // components outside the body that also lie deep inside it
+  std::vector<bool>    candidates(sizes.size(), false);
+  std::vector<CutPart> parts;
   for (std::size_t c = 0; c < sizes.size(); ++c)
   {
     LumenComponent & comp = result.Components[c];
-    if (reach[c] & OutsideBody)
+    if (reached.Reach[c] & OutsideBody)
     {
       comp.Decision = LumenComponentDecision::OutsideAir;
       comp.ReachesOutside = true;
-      if ((reach[c] & DeepInside) && static_cast<double>(deepVoxels[c]) * voxelVolume >= p.MinimumComponentVolume)
-      {
-        reachesOut.push_back(c);
-      }
     }
-    else if (acrossFace[c])
+    else if (reached.AcrossFace[c])
     {
       comp.Decision = LumenComponentDecision::OutsideAir;
     }
@@ -741,117 +940,19 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
       candidates[c] = true;
     }
   }
-  // Parts of those cut off: the component's deep air, in face-connected parts (on its bounding box), each
-  // relabelled as a component of its own; the rest keeps the component's label (outside air).
-  struct Part
+  // Components outside the body that also lie deep inside it are cut.
+  for (std::size_t c = 0; c < sizes.size(); ++c)
   {
-    unsigned int        Label;
-    unsigned int        From;
-    std::array<long, 3> Lo, Hi;
-  };
-  std::vector<Part> parts;
-  for (const std::size_t c : reachesOut)
-  {
-    const auto &                   box = deepBox[c];
-    const std::array<long, 3>      lo{ { box[0], box[1], box[2] } }, hi{ { box[3], box[4], box[5] } };
-    LumenMaskImageType::RegionType roi;
-    for (unsigned int a = 0; a < 3; ++a)
+    if ((reached.Reach[c] & OutsideBody) && (reached.Reach[c] & DeepInside) &&
+        static_cast<double>(reached.DeepVoxels[c]) * voxelVolume >= p.MinimumComponentVolume)
     {
-      roi.SetIndex(a, lo[a]);
-      roi.SetSize(a, static_cast<SizeValueType>(hi[a] - lo[a] + 1));
-    }
-    // The part mask and its labels (relabelled in place).
-    CheckMemoryBudget(static_cast<double>(roi.GetNumberOfPixels()) * (1.0 + 4.0),
-                      "lumen segmentation (cutting air that reaches outside the body)");
-    auto deep = LumenMaskImageType::New();
-    deep->SetRegions(roi);
-    deep->Allocate();
-    unsigned char *    m = deep->GetBufferPointer();
-    const unsigned int l = static_cast<unsigned int>(c + 1);
-    std::size_t        n = 0;
-    for (long k = lo[2]; k <= hi[2]; ++k)
-    {
-      for (long j = lo[1]; j <= hi[1]; ++j)
-      {
-        const std::size_t row = OffsetOf(size, 0, j, k);
-        for (long i = lo[0]; i <= hi[0]; ++i, ++n)
-        {
-          m[n] = label[row + i] == l && body[grid.Of[0][i] + grid.Of[1][j] + grid.Of[2][k]] == DeepInside ? 1 : 0;
-        }
-      }
-    }
-    using ComponentType = ConnectedComponentImageFilter<LumenMaskImageType, LabelImage>;
-    using RelabelType = RelabelComponentImageFilter<LabelImage, LabelImage>;
-    auto components = ComponentType::New();
-    components->SetInput(deep);
-    components->SetFullyConnected(false);
-    auto relabel = RelabelType::New();
-    relabel->SetInput(components->GetOutput());
-    relabel->SetSortByObjectSize(true);
-    relabel->InPlaceOn();
-    relabel->Update();
-    const auto &         partSizes = relabel->GetSizeOfObjectsInPixels();
-    const unsigned int * q = relabel->GetOutput()->GetBufferPointer();
-    const auto           first = static_cast<unsigned int>(result.Components.size());
-    n = 0;
-    for (long k = lo[2]; k <= hi[2]; ++k)
-    {
-      for (long j = lo[1]; j <= hi[1]; ++j)
-      {
-        const std::size_t row = OffsetOf(size, 0, j, k);
-        for (long i = lo[0]; i <= hi[0]; ++i, ++n)
-        {
-          if (q[n] > 0)
-          {
-            label[row + i] = first + q[n];
-          }
-        }
-      }
-    }
-    for (std::size_t s = 0; s < partSizes.size(); ++s)
-    {
-      LumenComponent part;
-      part.Voxels = partSizes[s];
-      part.VolumeMM3 = static_cast<double>(partSizes[s]) * voxelVolume;
-      part.CutFrom = l;
-      const bool big = part.VolumeMM3 >= p.MinimumComponentVolume;
-      part.Decision = big ? LumenComponentDecision::Kept : LumenComponentDecision::TooSmall;
-      result.Components.push_back(part);
-      candidates.push_back(big);
-      parts.push_back({ first + static_cast<unsigned int>(s) + 1, l, lo, hi });
+      CutDeepAir(c, reached.DeepBox[c], label, body, grid, size, voxelVolume, p, result, candidates, parts);
     }
   }
 
-  // 5b: thickness of what is left: lungs and stomach are too thick; parts cut from outside air too thin.
-  bool thinTest = false;
-  for (std::size_t c = sizes.size(); c < result.Components.size(); ++c)
-  {
-    thinTest |= candidates[c] && p.MinimumCutRadius > 0.0;
-  }
-  if (p.MaximumLumenRadius > 0.0 || thinTest)
-  {
-    const std::vector<double> radius = InscribedRadii(labels, candidates, grid);
-    for (std::size_t c = 0; c < result.Components.size(); ++c)
-    {
-      LumenComponent & comp = result.Components[c];
-      if (!candidates[c] || (comp.CutFrom == 0 && !(p.MaximumLumenRadius > 0.0)))
-      {
-        continue;
-      }
-      comp.InscribedRadiusMM = radius[c];
-      if (p.MaximumLumenRadius > 0.0 && radius[c] > p.MaximumLumenRadius)
-      {
-        comp.Decision = LumenComponentDecision::TooThick;
-        candidates[c] = false;
-      }
-      else if (comp.CutFrom > 0 && radius[c] < p.MinimumCutRadius)
-      {
-        comp.Decision = LumenComponentDecision::TooThin;
-        candidates[c] = false;
-      }
-    }
-  }
-  for (const Part & part : parts)
+  // 5b: thickness; then the cuts of the parts kept.
+  JudgeThickness(labels, sizes.size(), grid, p, result, candidates);
+  for (const CutPart & part : parts)
   {
     if (candidates[part.Label - 1])
     {
@@ -876,41 +977,10 @@ SegmentColonLumen(const Image<float, 3> * image, const LumenSegmentationParamete
   }
   labels = nullptr; // free the air labels before the fluid pass
 
-  // 6: tagged fluid that pools under the kept air, and the air-fluid layer between them.
+  // 6: tagged fluid.
   if (p.IncludeTaggedFluid)
   {
-    const auto                 radii = RadiiFor(p.FluidContactDistance, spacing);
-    std::vector<unsigned char> nearAir(m, m + numberOfVoxels);
-    DilateBox(nearAir, image, radii);
-    std::vector<unsigned long> fluidSizes;
-    const float                fluidLower =
-      std::nextafter(static_cast<float>(p.TaggedFluidThreshold), std::numeric_limits<float>::max());
-    LabelImage::Pointer  fluidLabels = LabelRange(image, fluidLower, std::numeric_limits<float>::max(), fluidSizes);
-    const unsigned int * fl = fluidLabels->GetBufferPointer();
-    std::vector<bool>    joins(fluidSizes.size(), false);
-    for (std::size_t o = 0; o < numberOfVoxels; ++o)
-    {
-      if (fl[o] > 0 && nearAir[o])
-      {
-        joins[fl[o] - 1] = true;
-      }
-    }
-    std::vector<unsigned char> fluid(numberOfVoxels, 0);
-    for (std::size_t o = 0; o < numberOfVoxels; ++o)
-    {
-      fluid[o] = (fl[o] > 0 && joins[fl[o] - 1]) ? 1 : 0;
-    }
-    fluidLabels = nullptr;
-    std::vector<unsigned char> nearFluid(fluid);
-    DilateBox(nearFluid, image, radii);
-    for (std::size_t o = 0; o < numberOfVoxels; ++o)
-    {
-      if (!m[o] && (fluid[o] || (nearAir[o] && nearFluid[o])))
-      {
-        m[o] = 1;
-        ++result.FluidVoxels;
-      }
-    }
+    AddTaggedFluid(image, m, p, result);
   }
   for (std::size_t o = 0; o < numberOfVoxels; ++o)
   {
