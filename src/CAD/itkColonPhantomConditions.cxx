@@ -540,39 +540,22 @@ PhantomDirection(PhantomPlane plane, bool prone, bool feetFirst)
   return d;
 }
 
-ColonPhantomConditions
-DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, double maximumVoxels)
+namespace {
+/** Whether the scan's stratum is the one named. */
+struct StratumIs
 {
-  if (!(maximumVoxels >= 1.0e6 && maximumVoxels <= 100.0e6))
+  std::string Name;
+  bool
+  operator()(const char * name) const
   {
-    itkGenericExceptionMacro(<< "phantom voxel budget must be 1..100 M voxels, got " << maximumVoxels);
+    return Name == name;
   }
-  std::string stratum = stratumName;
-  bool        known = false;
-  std::string names;
-  for (const auto & r : Rules)
-  {
-    known |= stratum == r.Name;
-    names += std::string(names.empty() ? "" : ", ") + r.Name;
-  }
-  if (!known)
-  {
-    itkGenericExceptionMacro(<< "unknown phantom stratum \"" << stratumName << "\" (known: " << names << ")");
-  }
-  PortableRandom random(seed ^ 0x436F6E646974ULL);
-  if (stratum == "any")
-  {
-    const auto count = AnyCount;
-    stratum = Rules[std::min<std::size_t>(count - 1, static_cast<std::size_t>(random.Uniform() * count))].Name;
-  }
-  const auto is = [&stratum](const char * name) { return stratum == name; };
+};
 
-  ColonPhantomConditions c;
-  c.Seed = seed;
-  c.Stratum = stratum;
-  c.GeneratorVersion = Version;
-
-  // Acquisition.
+// The acquisition: plane, position, sampling, kernel (blur) and noise.
+void
+DrawAcquisition(PortableRandom & random, const StratumIs & is, ColonPhantomConditions & c)
+{
   c.Plane =
     is("coronal") ? PhantomPlane::Coronal
     : is("sagittal")
@@ -623,8 +606,12 @@ DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, doubl
   c.NoiseHU = is("low-dose") ? random.Uniform(50.0, 80.0) : random.Uniform(10.0, 80.0);
   // The peak stays below 0.7 of the in-plane Nyquist frequency.
   c.NoisePeak = c.NoiseKind == PhantomNoiseKind::White ? 0.0 : std::min(c.NoisePeak, 0.35 / pixel);
+}
 
-  // Body and tissue.
+// The body, its tissue, the lumen (with its narrowing) and the folds.
+void
+DrawAnatomy(PortableRandom & random, const StratumIs & is, ColonPhantomConditions & c)
+{
   c.BodySemiAxisX = random.Uniform(120.0, 170.0);
   c.BodySemiAxisY = random.Uniform(95.0, std::min(135.0, c.BodySemiAxisX - 10.0));
   c.FatHU = random.Uniform(-120.0, -80.0);
@@ -654,9 +641,13 @@ DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, doubl
   c.FoldHalfWidth[1] = random.Uniform(3.0, 4.5);
   c.FoldKnobProbability = random.Uniform(0.2, 0.5);
   c.FoldTips = static_cast<unsigned>(random.Uniform(2.0, 6.0));
+}
 
-  // The grid: the body's cross-section (plus a margin) and the segment, cut to at most 30 M voxels by
-  // shortening the segment first, then narrowing the field of view, then shortening further.
+// The grid: the body's cross-section (plus a margin) and the segment, cut to at most 30 M voxels by
+// shortening the segment first, then narrowing the field of view, then shortening further.
+double
+DrawGrid(PortableRandom & random, double maximumVoxels, ColonPhantomConditions & c)
+{
   const double outer = c.LumenRadius + c.LumenRadiusAmplitude + c.WallThickness;
   double       length = random.Uniform(150.0, 260.0);
   double       fov[2] = { c.BodySemiAxisX + 12.0, c.BodySemiAxisY + 12.0 };
@@ -704,8 +695,13 @@ DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, doubl
       }
     }
   }
+  return length;
+}
 
-  // Polyps: about one per 30 mm of colon, at least four.
+// Polyps: about one per 30 mm of colon, at least four.
+void
+DrawPolypConditions(PortableRandom & random, const StratumIs & is, double length, ColonPhantomConditions & c)
+{
   const unsigned polyps = std::max(4u, static_cast<unsigned>(length / 30.0 + random.Uniform(0.0, 2.0)));
   for (unsigned n = 0; n < polyps; ++n)
   {
@@ -752,8 +748,12 @@ DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, doubl
     }
     c.Polyps.push_back(p);
   }
+}
 
-  // Stool.
+// Stool: untagged, tagged or coated pieces, dependent or adherent.
+void
+DrawStoolConditions(PortableRandom & random, const StratumIs & is, ColonPhantomConditions & c)
+{
   const bool tagged = is("tagged");
   const auto stool = static_cast<unsigned>(tagged ? random.Uniform(8.0, 13.0) : random.Uniform(4.0, 11.0));
   for (unsigned n = 0; n < stool; ++n)
@@ -781,8 +781,14 @@ DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, doubl
     }
     c.Stool.push_back(s);
   }
+}
 
-  // Other mimics.
+// Bumps, the rectal tube and its balloon, the ileocecal valve, and the tagged fluid (last: a fluid stratum
+// changes nothing drawn before it).
+void
+DrawMimicsAndFluid(PortableRandom & random, const StratumIs & is, ColonPhantomConditions & c)
+{
+  const bool tagged = is("tagged");
   c.Bumps = static_cast<unsigned>(random.Uniform(4.0, 11.0));
   c.RectalTube = random.Uniform() < 0.7;
   c.RectalTubeOpen = c.RectalTube && random.Uniform() < 0.5;
@@ -820,6 +826,47 @@ DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, doubl
       }
     }
   }
+}
+} // namespace
+
+ColonPhantomConditions
+DrawPhantomConditions(std::uint64_t seed, const std::string & stratumName, double maximumVoxels)
+{
+  if (!(maximumVoxels >= 1.0e6 && maximumVoxels <= 100.0e6))
+  {
+    itkGenericExceptionMacro(<< "phantom voxel budget must be 1..100 M voxels, got " << maximumVoxels);
+  }
+  std::string stratum = stratumName;
+  bool        known = false;
+  std::string names;
+  for (const auto & r : Rules)
+  {
+    known |= stratum == r.Name;
+    names += std::string(names.empty() ? "" : ", ") + r.Name;
+  }
+  if (!known)
+  {
+    itkGenericExceptionMacro(<< "unknown phantom stratum \"" << stratumName << "\" (known: " << names << ")");
+  }
+  PortableRandom random(seed ^ 0x436F6E646974ULL);
+  if (stratum == "any")
+  {
+    const auto count = AnyCount;
+    stratum = Rules[std::min<std::size_t>(count - 1, static_cast<std::size_t>(random.Uniform() * count))].Name;
+  }
+  const StratumIs is{ stratum };
+
+  ColonPhantomConditions c;
+  c.Seed = seed;
+  c.Stratum = stratum;
+  c.GeneratorVersion = Version;
+  // The draws, in this order: it is part of every seed's scan.
+  DrawAcquisition(random, is, c);
+  DrawAnatomy(random, is, c);
+  const double length = DrawGrid(random, maximumVoxels, c);
+  DrawPolypConditions(random, is, length, c);
+  DrawStoolConditions(random, is, c);
+  DrawMimicsAndFluid(random, is, c);
   CheckPhantomConditions(c);
   return c;
 }
