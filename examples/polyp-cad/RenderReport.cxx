@@ -271,52 +271,22 @@ CollectStudyImages(const std::string & detectFolder,
   return images;
 }
 
-void
-WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
+namespace {
+double
+FeatureOf(const StudyCandidate & c, const std::string & name)
+{
+  const auto f = c.Features.find(name);
+  return f == c.Features.end() ? 0.0 : f->second;
+}
+
+// The logistic model's decision boundary in this plane: the other features at their cohort medians, the
+// linear predictor equal to logit(threshold), solved for the mean radius along the winding axis (a model with
+// boosted trees has no straight boundary: none is drawn).
+Series
+LogisticBoundary(const StudyFigures & figures, double maxWinding, double maxRadius)
 {
   const auto & candidates = figures.Candidates;
-  auto         feature = [](const StudyCandidate & c, const std::string & name) {
-    const auto f = c.Features.find(name);
-    return f == c.Features.end() ? 0.0 : f->second;
-  };
-
-  // Fig. 11: mean radius against winding angle, true vs false positives, the two-feature rule.
-  Series truePositives, falsePositives, boundary;
-  truePositives.Name = "true positives (polyps)";
-  truePositives.Line = false;
-  truePositives.Colour[0] = 220;
-  truePositives.Colour[1] = 30;
-  truePositives.Colour[2] = 30;
-  truePositives.Width = 7.0f;
-  falsePositives.Name = "false positives";
-  falsePositives.Line = false;
-  falsePositives.Colour[0] = 40;
-  falsePositives.Colour[1] = 90;
-  falsePositives.Colour[2] = 200;
-  falsePositives.Marker = vtkPlotPoints::CROSS;
-  falsePositives.Width = 7.0f;
-  double maxWinding = figures.WindingThreshold * 1.5, maxRadius = figures.MaximumMeanRadius * 1.2;
-  for (const auto & c : candidates)
-  {
-    const double w = feature(c, "winding_angle"), r = feature(c, "mean_radius_mm");
-    Series &     s = c.Polyp >= 0 ? truePositives : falsePositives;
-    s.X.push_back(w);
-    s.Y.push_back(r);
-    maxWinding = std::max(maxWinding, w);
-    maxRadius = std::max(maxRadius, r);
-  }
-  maxWinding *= 1.05;
-  maxRadius *= 1.05;
-  boundary.Name = "two-feature rule: winding >= " + Format("%.3g", figures.WindingThreshold) + " rad, radius " +
-                  Format("%.3g", figures.MinimumMeanRadius) + "-" + Format("%.3g", figures.MaximumMeanRadius) + " mm";
-  boundary.X = { maxWinding, figures.WindingThreshold, figures.WindingThreshold, maxWinding };
-  boundary.Y = {
-    figures.MinimumMeanRadius, figures.MinimumMeanRadius, figures.MaximumMeanRadius, figures.MaximumMeanRadius
-  };
-  // The logistic model's decision boundary in this plane: the other features at their cohort medians, the
-  // linear predictor equal to logit(threshold), solved for the mean radius along the winding axis (a model with
-  // boosted trees has no straight boundary: none is drawn).
-  Series logistic;
+  Series       logistic;
   if (figures.Model != nullptr && figures.Model->Trees.empty() && !candidates.empty())
   {
     const auto & m = *figures.Model;
@@ -340,7 +310,7 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
         std::vector<double> values;
         for (const auto & c : candidates)
         {
-          values.push_back(feature(c, m.Features[i]));
+          values.push_back(FeatureOf(c, m.Features[i]));
         }
         constant += weight * (ComputeMedianIQR(values).Median - m.Mean[i]);
       }
@@ -373,6 +343,47 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
     logistic.Colour[1] = 150;
     logistic.Colour[2] = 60;
   }
+  return logistic;
+}
+
+// Fig. 11: mean radius against winding angle, true vs false positives, the two-feature rule (scatter.png).
+void
+WriteScatterFigure(const std::string & folder, const StudyFigures & figures)
+{
+  const auto & candidates = figures.Candidates;
+  Series       truePositives, falsePositives, boundary;
+  truePositives.Name = "true positives (polyps)";
+  truePositives.Line = false;
+  truePositives.Colour[0] = 220;
+  truePositives.Colour[1] = 30;
+  truePositives.Colour[2] = 30;
+  truePositives.Width = 7.0f;
+  falsePositives.Name = "false positives";
+  falsePositives.Line = false;
+  falsePositives.Colour[0] = 40;
+  falsePositives.Colour[1] = 90;
+  falsePositives.Colour[2] = 200;
+  falsePositives.Marker = vtkPlotPoints::CROSS;
+  falsePositives.Width = 7.0f;
+  double maxWinding = figures.WindingThreshold * 1.5, maxRadius = figures.MaximumMeanRadius * 1.2;
+  for (const auto & c : candidates)
+  {
+    const double w = FeatureOf(c, "winding_angle"), r = FeatureOf(c, "mean_radius_mm");
+    Series &     s = c.Polyp >= 0 ? truePositives : falsePositives;
+    s.X.push_back(w);
+    s.Y.push_back(r);
+    maxWinding = std::max(maxWinding, w);
+    maxRadius = std::max(maxRadius, r);
+  }
+  maxWinding *= 1.05;
+  maxRadius *= 1.05;
+  boundary.Name = "two-feature rule: winding >= " + Format("%.3g", figures.WindingThreshold) + " rad, radius " +
+                  Format("%.3g", figures.MinimumMeanRadius) + "-" + Format("%.3g", figures.MaximumMeanRadius) + " mm";
+  boundary.X = { maxWinding, figures.WindingThreshold, figures.WindingThreshold, maxWinding };
+  boundary.Y = {
+    figures.MinimumMeanRadius, figures.MinimumMeanRadius, figures.MaximumMeanRadius, figures.MaximumMeanRadius
+  };
+  const Series logistic = LogisticBoundary(figures, maxWinding, maxRadius);
   PlotPNG(folder + "/scatter.png",
           "Mean radius vs winding angle of the selected streamline (paper Fig. 11)",
           "winding angle (rad)",
@@ -382,8 +393,12 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
           800,
           600,
           true);
+}
 
-  // FROC.
+// FROC curves for polyps >= 6 mm and >= 10 mm (froc.png).
+void
+WriteFrocFigure(const std::string & folder, const StudyFigures & figures)
+{
   auto froc = [](const std::vector<FrocPoint> & curve,
                  const std::string &            name,
                  unsigned char                  r,
@@ -419,8 +434,13 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
           { { 0.0, maxFp * 1.02, 0.0, 1.02 } },
           800,
           600);
+}
 
-  // ROC per feature and for the score.
+// ROC per feature and for the score (roc-NAME.png); returns the names and files drawn.
+std::vector<std::pair<std::string, std::string>>
+WriteRocFigures(const std::string & folder, const StudyFigures & figures)
+{
+  const auto &                                     candidates = figures.Candidates;
   std::vector<std::pair<std::string, std::string>> rocs; // name, file
   std::vector<std::string>                         names = CandidateFeatureNames();
   names.insert(names.begin(), "score");
@@ -429,7 +449,7 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
     std::vector<double> positives, negatives;
     for (const auto & c : candidates)
     {
-      (c.Polyp >= 0 ? positives : negatives).push_back(name == "score" ? c.Score : feature(c, name));
+      (c.Polyp >= 0 ? positives : negatives).push_back(name == "score" ? c.Score : FeatureOf(c, name));
     }
     if (positives.empty() || negatives.empty())
     {
@@ -462,8 +482,13 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
             400);
     rocs.emplace_back(name, file);
   }
+  return rocs;
+}
 
-  // index.html: relative links only, no scripts, no external assets.
+// index.html: relative links only, no scripts, no external assets.
+std::string
+StudyIndexHtml(const StudyFigures & figures, const std::vector<std::pair<std::string, std::string>> & rocs)
+{
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>polyp-cad study</title>\n"
        << "<style>body{font-family:sans-serif;margin:2em;max-width:1400px}pre{background:#f4f4f4;padding:1em}"
@@ -513,7 +538,17 @@ WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
     html << "</figcaption></figure>\n";
   }
   html << "</body></html>\n";
-  WriteTextFileAtomically(folder + "/index.html", html.str());
+  return html.str();
+}
+} // namespace
+
+void
+WriteStudyFigures(const std::string & folder, const StudyFigures & figures)
+{
+  WriteScatterFigure(folder, figures);
+  WriteFrocFigure(folder, figures);
+  const auto rocs = WriteRocFigures(folder, figures);
+  WriteTextFileAtomically(folder + "/index.html", StudyIndexHtml(figures, rocs));
 }
 
 } // namespace polypcad
