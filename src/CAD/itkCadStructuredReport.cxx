@@ -443,6 +443,221 @@ CheckCadReportSource(const CTImageType * image, const std::string & source)
   ReadSource(image, source);
 }
 
+namespace {
+/** The concept names both reports use. */
+struct ReportConcepts
+{
+  DSRCodedEntryValue Name{ "111001", "DCM", "Algorithm Name" };
+  DSRCodedEntryValue Version{ "111003", "DCM", "Algorithm Version" };
+  DSRCodedEntryValue Parameters{ "111002", "DCM", "Algorithm Parameters" };
+  DSRCodedEntryValue TrackingId{ "112039", "DCM", "Tracking Identifier" };
+  DSRCodedEntryValue TrackingUid{ "112040", "DCM", "Tracking Unique Identifier" };
+  DSRCodedEntryValue Certainty{ "111012", "DCM", "Certainty of Finding" };
+  DSRCodedEntryValue Language{ "121049", "DCM", "Language of Content Item and Descendants" };
+  DSRCodedEntryValue StudyUid{ "110180", "DCM", "Study Instance UID" };
+  DSRCodedEntryValue SeriesUid{ "112002", "DCM", "Series Instance UID" };
+  DSRCodedEntryValue FrameUid{ "112227", "DCM", "Frame of Reference UID" };
+  DSRCodedEntryValue Modality{ "121139", "DCM", "Modality" };
+  DSRCodedEntryValue Ct{ "CT", "DCM", "Computed Tomography" };
+};
+
+std::string
+CertaintyOf(const CadReportFinding & f)
+{
+  return Decimal(100.0 * f.Score, 4);
+}
+
+std::string
+DiameterOf(const CadReportFinding & f)
+{
+  return Decimal(std::round(f.DiameterMm * 100.0) / 100.0, 2);
+}
+
+/** The Colon CAD SR (TID 4120): image set properties, one Single Image Finding (TID 4127) per mark, the summaries
+ * of detections and analyses. */
+void
+WriteColonCadReport(const CTImageType *                   image,
+                    const SourceSeries &                  source,
+                    const std::vector<CadReportFinding> & findings,
+                    const std::vector<std::string> &      tracking,
+                    const std::string &                   colonCadFile,
+                    const CadStructuredReportOptions &    options,
+                    CadStructuredReportFiles &            files)
+{
+  const ReportConcepts codes;
+  const std::string    report = itksys::SystemTools::GetFilenameName(colonCadFile);
+  DSRDocument          document(DSRTypes::DT_ColonCadSR);
+  FillDocument(
+    document, image, source, options, options.ColonCadSeriesDescription, options.ColonCadSeriesNumber, report);
+  TreeBuilder       tree(document.getTree(), report);
+  const std::size_t root = tree.Root(DSRCodedEntryValue("112220", "DCM", "Colon CAD Report"), "4120");
+  tree.Code(root, DSRTypes::RT_hasConceptMod, codes.Language, EnglishUS);
+  // Image Set Properties (TID 4122).
+  const std::size_t set =
+    tree.Container(root, DSRTypes::RT_contains, DSRCodedEntryValue("112224", "DCM", "Image Set Properties"));
+  tree.Uid(set, DSRTypes::RT_contains, codes.FrameUid, source.FrameOfReferenceUID);
+  tree.Uid(set, DSRTypes::RT_contains, codes.StudyUid, source.StudyUID);
+  tree.Uid(set, DSRTypes::RT_contains, codes.SeriesUid, source.SeriesUID);
+  tree.Code(set, DSRTypes::RT_contains, codes.Modality, codes.Ct);
+  AddGeometry(tree, set, source, DSRTypes::RT_contains);
+  const std::string & position = source.PatientPosition;
+  if (position.size() >= 3 && (position.back() == 'S' || position.back() == 'P'))
+  {
+    tree.Code(set,
+              DSRTypes::RT_contains,
+              DSRCodedEntryValue("112228", "DCM", "Recumbent Patient Position with respect to gravity"),
+              position.back() == 'S' ? DSRCodedEntryValue("40199007", "SCT", "Supine body position")
+                                     : DSRCodedEntryValue("1240000", "SCT", "Prone body position"));
+  }
+  // CAD Processing and Findings Summary (TID 4121): one Single Image Finding (TID 4127) per mark.
+  const std::size_t summary =
+    tree.Code(root,
+              DSRTypes::RT_contains,
+              DSRCodedEntryValue("111017", "DCM", "CAD Processing and Findings Summary"),
+              findings.empty() ? DSRCodedEntryValue("111241", "DCM", "All algorithms succeeded; without findings")
+                               : DSRCodedEntryValue("111242", "DCM", "All algorithms succeeded; with findings"));
+  for (std::size_t n = 0; n < findings.size(); ++n)
+  {
+    const CadReportFinding & f = findings[n];
+    const std::size_t        finding = tree.Code(
+      summary, DSRTypes::RT_inferredFrom, DSRCodedEntryValue("111059", "DCM", "Single Image Finding"), PolypOfColon);
+    tree.Code(finding,
+              DSRTypes::RT_hasConceptMod,
+              DSRCodedEntryValue("111056", "DCM", "Rendering Intent"),
+              DSRCodedEntryValue("111150", "DCM", "Presentation Required: Rendering device is expected to present"));
+    tree.Text(finding, DSRTypes::RT_hasObsContext, codes.TrackingId, Rank(n));
+    tree.Uid(finding, DSRTypes::RT_hasObsContext, codes.TrackingUid, tracking[n]);
+    tree.Text(finding, DSRTypes::RT_hasObsContext, codes.Name, options.AlgorithmName);
+    tree.Text(finding, DSRTypes::RT_hasObsContext, codes.Version, options.AlgorithmVersion);
+    if (!options.AlgorithmParameters.empty())
+    {
+      tree.Text(finding, DSRTypes::RT_hasObsContext, codes.Parameters, options.AlgorithmParameters);
+    }
+    tree.Number(finding, DSRTypes::RT_hasProperties, codes.Certainty, CertaintyOf(f), Percent);
+    tree.Point(finding,
+               DSRTypes::RT_hasProperties,
+               DSRCodedEntryValue("111010", "DCM", "Center"),
+               f.Position,
+               source.FrameOfReferenceUID);
+    tree.Number(finding, DSRTypes::RT_hasProperties, Diameter, DiameterOf(f), Millimetre);
+  }
+  // Summary of Detections (the series analysed) and of Analyses (none attempted).
+  const std::size_t detections = tree.Code(root,
+                                           DSRTypes::RT_contains,
+                                           DSRCodedEntryValue("111064", "DCM", "Summary of Detections"),
+                                           DSRCodedEntryValue("111222", "DCM", "Succeeded"));
+  const std::size_t successful =
+    tree.Container(detections, DSRTypes::RT_inferredFrom, DSRCodedEntryValue("111063", "DCM", "Successful Detections"));
+  const std::size_t performed = tree.Code(
+    successful, DSRTypes::RT_contains, DSRCodedEntryValue("111022", "DCM", "Detection Performed"), PolypOfColon);
+  tree.Text(performed, DSRTypes::RT_hasProperties, codes.Name, options.AlgorithmName);
+  tree.Text(performed, DSRTypes::RT_hasProperties, codes.Version, options.AlgorithmVersion);
+  tree.Uid(performed, DSRTypes::RT_hasProperties, codes.SeriesUid, source.SeriesUID);
+  tree.Code(root,
+            DSRTypes::RT_contains,
+            DSRCodedEntryValue("111065", "DCM", "Summary of Analyses"),
+            DSRCodedEntryValue("111225", "DCM", "Not Attempted"));
+  Check(document.completeDocument(), report + ": completion flag");
+  files.ColonCadSOPInstanceUID = SOPInstanceUID(document);
+  Save(document, colonCadFile, report);
+  files.ColonCadFile = colonCadFile;
+}
+
+/** The Imaging Measurement Report (TID 1500) in a Comprehensive 3D SR: the device observer, the image library of the
+ * CT series, one Measurement Group (TID 1410) per mark. */
+void
+WriteMeasurementReport(const CTImageType *                   image,
+                       const SourceSeries &                  source,
+                       const std::vector<CadReportFinding> & findings,
+                       const std::vector<std::string> &      tracking,
+                       const std::string &                   measurementFile,
+                       const CadStructuredReportOptions &    options,
+                       CadStructuredReportFiles &            files)
+{
+  const ReportConcepts codes;
+  const std::string    report = itksys::SystemTools::GetFilenameName(measurementFile);
+  DSRDocument          document(DSRTypes::DT_Comprehensive3DSR);
+  FillDocument(document,
+               image,
+               source,
+               options,
+               options.MeasurementReportSeriesDescription,
+               options.MeasurementReportSeriesNumber,
+               report);
+  TreeBuilder       tree(document.getTree(), report);
+  const std::size_t root = tree.Root(DSRCodedEntryValue("126000", "DCM", "Imaging Measurement Report"), "1500");
+  tree.Code(root, DSRTypes::RT_hasConceptMod, codes.Language, EnglishUS);
+  // Device observer context (TID 1001, TID 1004).
+  tree.Code(root,
+            DSRTypes::RT_hasObsContext,
+            DSRCodedEntryValue("121005", "DCM", "Observer Type"),
+            DSRCodedEntryValue("121007", "DCM", "Device"));
+  tree.Uid(
+    root, DSRTypes::RT_hasObsContext, DSRCodedEntryValue("121012", "DCM", "Device Observer UID"), DeviceUID(options));
+  tree.Text(root,
+            DSRTypes::RT_hasObsContext,
+            DSRCodedEntryValue("121013", "DCM", "Device Observer Name"),
+            options.ManufacturerModelName);
+  tree.Text(root,
+            DSRTypes::RT_hasObsContext,
+            DSRCodedEntryValue("121014", "DCM", "Device Observer Manufacturer"),
+            options.Manufacturer);
+  tree.Text(root,
+            DSRTypes::RT_hasObsContext,
+            DSRCodedEntryValue("121015", "DCM", "Device Observer Model Name"),
+            options.ManufacturerModelName);
+  tree.Text(root,
+            DSRTypes::RT_hasObsContext,
+            DSRCodedEntryValue("121016", "DCM", "Device Observer Serial Number"),
+            options.DeviceSerialNumber);
+  tree.Code(root,
+            DSRTypes::RT_hasConceptMod,
+            DSRCodedEntryValue("121058", "DCM", "Procedure reported"),
+            DSRCodedEntryValue("25045-6", "LN", "CT unspecified body region"));
+  // Image Library (TID 1600): one group for the CT series, its descriptors, every instance.
+  const std::size_t library =
+    tree.Container(root, DSRTypes::RT_contains, DSRCodedEntryValue("111028", "DCM", "Image Library"));
+  const std::size_t group =
+    tree.Container(library, DSRTypes::RT_contains, DSRCodedEntryValue("126200", "DCM", "Image Library Group"));
+  tree.Code(group, DSRTypes::RT_hasAcqContext, codes.Modality, codes.Ct);
+  tree.Uid(group, DSRTypes::RT_hasAcqContext, codes.FrameUid, source.FrameOfReferenceUID);
+  AddGeometry(tree, group, source, DSRTypes::RT_hasAcqContext);
+  for (const auto & slice : source.Slices)
+  {
+    tree.Image(group, slice);
+  }
+  // Imaging Measurements: one Measurement Group (TID 1410) per mark.
+  const std::size_t measurements =
+    tree.Container(root, DSRTypes::RT_contains, DSRCodedEntryValue("126010", "DCM", "Imaging Measurements"));
+  for (std::size_t n = 0; n < findings.size(); ++n)
+  {
+    const CadReportFinding & f = findings[n];
+    const std::size_t        group =
+      tree.Container(measurements, DSRTypes::RT_contains, DSRCodedEntryValue("125007", "DCM", "Measurement Group"));
+    tree.Text(group, DSRTypes::RT_hasObsContext, codes.TrackingId, Rank(n));
+    tree.Uid(group, DSRTypes::RT_hasObsContext, codes.TrackingUid, tracking[n]);
+    tree.Code(group, DSRTypes::RT_contains, DSRCodedEntryValue("121071", "DCM", "Finding"), PolypOfColon);
+    tree.Code(group,
+              DSRTypes::RT_hasConceptMod,
+              DSRCodedEntryValue("363698007", "SCT", "Finding Site"),
+              DSRCodedEntryValue("71854001", "SCT", "Colon structure"));
+    tree.Point(group,
+               DSRTypes::RT_contains,
+               DSRCodedEntryValue("111030", "DCM", "Image Region"),
+               f.Position,
+               source.FrameOfReferenceUID);
+    tree.Number(group, DSRTypes::RT_contains, Diameter, DiameterOf(f), Millimetre);
+    const std::size_t probability = tree.Number(group, DSRTypes::RT_contains, codes.Certainty, CertaintyOf(f), Percent);
+    tree.Text(probability, DSRTypes::RT_hasConceptMod, codes.Name, options.AlgorithmName);
+    tree.Text(probability, DSRTypes::RT_hasConceptMod, codes.Version, options.AlgorithmVersion);
+  }
+  Check(document.completeDocument(), report + ": completion flag");
+  files.MeasurementReportSOPInstanceUID = SOPInstanceUID(document);
+  Save(document, measurementFile, report);
+  files.MeasurementReportFile = measurementFile;
+}
+} // namespace
+
 CadStructuredReportFiles
 WriteCadStructuredReports(const CTImageType *                   image,
                           const std::vector<CadReportFinding> & findings,
@@ -474,180 +689,9 @@ WriteCadStructuredReports(const CTImageType *                   image,
   {
     tracking.push_back(NewUID());
   }
-  const DSRCodedEntryValue name("111001", "DCM", "Algorithm Name"), version("111003", "DCM", "Algorithm Version"),
-    parameters("111002", "DCM", "Algorithm Parameters"), trackingId("112039", "DCM", "Tracking Identifier"),
-    trackingUid("112040", "DCM", "Tracking Unique Identifier"), certainty("111012", "DCM", "Certainty of Finding"),
-    language("121049", "DCM", "Language of Content Item and Descendants"),
-    studyUid("110180", "DCM", "Study Instance UID"), seriesUid("112002", "DCM", "Series Instance UID"),
-    frameUid("112227", "DCM", "Frame of Reference UID"), modality("121139", "DCM", "Modality"),
-    ct("CT", "DCM", "Computed Tomography");
-  auto score = [](const CadReportFinding & f) { return Decimal(100.0 * f.Score, 4); };
-  auto diameter = [](const CadReportFinding & f) { return Decimal(std::round(f.DiameterMm * 100.0) / 100.0, 2); };
   CadStructuredReportFiles files;
-
-  // Colon CAD SR (TID 4120).
-  {
-    const std::string report = itksys::SystemTools::GetFilenameName(colonCadFile);
-    DSRDocument       document(DSRTypes::DT_ColonCadSR);
-    FillDocument(
-      document, image, source, options, options.ColonCadSeriesDescription, options.ColonCadSeriesNumber, report);
-    TreeBuilder       tree(document.getTree(), report);
-    const std::size_t root = tree.Root(DSRCodedEntryValue("112220", "DCM", "Colon CAD Report"), "4120");
-    tree.Code(root, DSRTypes::RT_hasConceptMod, language, EnglishUS);
-    // Image Set Properties (TID 4122).
-    const std::size_t set =
-      tree.Container(root, DSRTypes::RT_contains, DSRCodedEntryValue("112224", "DCM", "Image Set Properties"));
-    tree.Uid(set, DSRTypes::RT_contains, frameUid, source.FrameOfReferenceUID);
-    tree.Uid(set, DSRTypes::RT_contains, studyUid, source.StudyUID);
-    tree.Uid(set, DSRTypes::RT_contains, seriesUid, source.SeriesUID);
-    tree.Code(set, DSRTypes::RT_contains, modality, ct);
-    AddGeometry(tree, set, source, DSRTypes::RT_contains);
-    const std::string & position = source.PatientPosition;
-    if (position.size() >= 3 && (position.back() == 'S' || position.back() == 'P'))
-    {
-      tree.Code(set,
-                DSRTypes::RT_contains,
-                DSRCodedEntryValue("112228", "DCM", "Recumbent Patient Position with respect to gravity"),
-                position.back() == 'S' ? DSRCodedEntryValue("40199007", "SCT", "Supine body position")
-                                       : DSRCodedEntryValue("1240000", "SCT", "Prone body position"));
-    }
-    // CAD Processing and Findings Summary (TID 4121): one Single Image Finding (TID 4127) per mark.
-    const std::size_t summary =
-      tree.Code(root,
-                DSRTypes::RT_contains,
-                DSRCodedEntryValue("111017", "DCM", "CAD Processing and Findings Summary"),
-                findings.empty() ? DSRCodedEntryValue("111241", "DCM", "All algorithms succeeded; without findings")
-                                 : DSRCodedEntryValue("111242", "DCM", "All algorithms succeeded; with findings"));
-    for (std::size_t n = 0; n < findings.size(); ++n)
-    {
-      const CadReportFinding & f = findings[n];
-      const std::size_t        finding = tree.Code(
-        summary, DSRTypes::RT_inferredFrom, DSRCodedEntryValue("111059", "DCM", "Single Image Finding"), PolypOfColon);
-      tree.Code(finding,
-                DSRTypes::RT_hasConceptMod,
-                DSRCodedEntryValue("111056", "DCM", "Rendering Intent"),
-                DSRCodedEntryValue("111150", "DCM", "Presentation Required: Rendering device is expected to present"));
-      tree.Text(finding, DSRTypes::RT_hasObsContext, trackingId, Rank(n));
-      tree.Uid(finding, DSRTypes::RT_hasObsContext, trackingUid, tracking[n]);
-      tree.Text(finding, DSRTypes::RT_hasObsContext, name, options.AlgorithmName);
-      tree.Text(finding, DSRTypes::RT_hasObsContext, version, options.AlgorithmVersion);
-      if (!options.AlgorithmParameters.empty())
-      {
-        tree.Text(finding, DSRTypes::RT_hasObsContext, parameters, options.AlgorithmParameters);
-      }
-      tree.Number(finding, DSRTypes::RT_hasProperties, certainty, score(f), Percent);
-      tree.Point(finding,
-                 DSRTypes::RT_hasProperties,
-                 DSRCodedEntryValue("111010", "DCM", "Center"),
-                 f.Position,
-                 source.FrameOfReferenceUID);
-      tree.Number(finding, DSRTypes::RT_hasProperties, Diameter, diameter(f), Millimetre);
-    }
-    // Summary of Detections (the series analysed) and of Analyses (none attempted).
-    const std::size_t detections = tree.Code(root,
-                                             DSRTypes::RT_contains,
-                                             DSRCodedEntryValue("111064", "DCM", "Summary of Detections"),
-                                             DSRCodedEntryValue("111222", "DCM", "Succeeded"));
-    const std::size_t successful = tree.Container(
-      detections, DSRTypes::RT_inferredFrom, DSRCodedEntryValue("111063", "DCM", "Successful Detections"));
-    const std::size_t performed = tree.Code(
-      successful, DSRTypes::RT_contains, DSRCodedEntryValue("111022", "DCM", "Detection Performed"), PolypOfColon);
-    tree.Text(performed, DSRTypes::RT_hasProperties, name, options.AlgorithmName);
-    tree.Text(performed, DSRTypes::RT_hasProperties, version, options.AlgorithmVersion);
-    tree.Uid(performed, DSRTypes::RT_hasProperties, seriesUid, source.SeriesUID);
-    tree.Code(root,
-              DSRTypes::RT_contains,
-              DSRCodedEntryValue("111065", "DCM", "Summary of Analyses"),
-              DSRCodedEntryValue("111225", "DCM", "Not Attempted"));
-    Check(document.completeDocument(), report + ": completion flag");
-    files.ColonCadSOPInstanceUID = SOPInstanceUID(document);
-    Save(document, colonCadFile, report);
-    files.ColonCadFile = colonCadFile;
-  }
-
-  // Imaging Measurement Report (TID 1500) in a Comprehensive 3D SR.
-  {
-    const std::string report = itksys::SystemTools::GetFilenameName(measurementFile);
-    DSRDocument       document(DSRTypes::DT_Comprehensive3DSR);
-    FillDocument(document,
-                 image,
-                 source,
-                 options,
-                 options.MeasurementReportSeriesDescription,
-                 options.MeasurementReportSeriesNumber,
-                 report);
-    TreeBuilder       tree(document.getTree(), report);
-    const std::size_t root = tree.Root(DSRCodedEntryValue("126000", "DCM", "Imaging Measurement Report"), "1500");
-    tree.Code(root, DSRTypes::RT_hasConceptMod, language, EnglishUS);
-    // Device observer context (TID 1001, TID 1004).
-    tree.Code(root,
-              DSRTypes::RT_hasObsContext,
-              DSRCodedEntryValue("121005", "DCM", "Observer Type"),
-              DSRCodedEntryValue("121007", "DCM", "Device"));
-    tree.Uid(
-      root, DSRTypes::RT_hasObsContext, DSRCodedEntryValue("121012", "DCM", "Device Observer UID"), DeviceUID(options));
-    tree.Text(root,
-              DSRTypes::RT_hasObsContext,
-              DSRCodedEntryValue("121013", "DCM", "Device Observer Name"),
-              options.ManufacturerModelName);
-    tree.Text(root,
-              DSRTypes::RT_hasObsContext,
-              DSRCodedEntryValue("121014", "DCM", "Device Observer Manufacturer"),
-              options.Manufacturer);
-    tree.Text(root,
-              DSRTypes::RT_hasObsContext,
-              DSRCodedEntryValue("121015", "DCM", "Device Observer Model Name"),
-              options.ManufacturerModelName);
-    tree.Text(root,
-              DSRTypes::RT_hasObsContext,
-              DSRCodedEntryValue("121016", "DCM", "Device Observer Serial Number"),
-              options.DeviceSerialNumber);
-    tree.Code(root,
-              DSRTypes::RT_hasConceptMod,
-              DSRCodedEntryValue("121058", "DCM", "Procedure reported"),
-              DSRCodedEntryValue("25045-6", "LN", "CT unspecified body region"));
-    // Image Library (TID 1600): one group for the CT series, its descriptors, every instance.
-    const std::size_t library =
-      tree.Container(root, DSRTypes::RT_contains, DSRCodedEntryValue("111028", "DCM", "Image Library"));
-    const std::size_t group =
-      tree.Container(library, DSRTypes::RT_contains, DSRCodedEntryValue("126200", "DCM", "Image Library Group"));
-    tree.Code(group, DSRTypes::RT_hasAcqContext, modality, ct);
-    tree.Uid(group, DSRTypes::RT_hasAcqContext, frameUid, source.FrameOfReferenceUID);
-    AddGeometry(tree, group, source, DSRTypes::RT_hasAcqContext);
-    for (const auto & slice : source.Slices)
-    {
-      tree.Image(group, slice);
-    }
-    // Imaging Measurements: one Measurement Group (TID 1410) per mark.
-    const std::size_t measurements =
-      tree.Container(root, DSRTypes::RT_contains, DSRCodedEntryValue("126010", "DCM", "Imaging Measurements"));
-    for (std::size_t n = 0; n < findings.size(); ++n)
-    {
-      const CadReportFinding & f = findings[n];
-      const std::size_t        group =
-        tree.Container(measurements, DSRTypes::RT_contains, DSRCodedEntryValue("125007", "DCM", "Measurement Group"));
-      tree.Text(group, DSRTypes::RT_hasObsContext, trackingId, Rank(n));
-      tree.Uid(group, DSRTypes::RT_hasObsContext, trackingUid, tracking[n]);
-      tree.Code(group, DSRTypes::RT_contains, DSRCodedEntryValue("121071", "DCM", "Finding"), PolypOfColon);
-      tree.Code(group,
-                DSRTypes::RT_hasConceptMod,
-                DSRCodedEntryValue("363698007", "SCT", "Finding Site"),
-                DSRCodedEntryValue("71854001", "SCT", "Colon structure"));
-      tree.Point(group,
-                 DSRTypes::RT_contains,
-                 DSRCodedEntryValue("111030", "DCM", "Image Region"),
-                 f.Position,
-                 source.FrameOfReferenceUID);
-      tree.Number(group, DSRTypes::RT_contains, Diameter, diameter(f), Millimetre);
-      const std::size_t probability = tree.Number(group, DSRTypes::RT_contains, certainty, score(f), Percent);
-      tree.Text(probability, DSRTypes::RT_hasConceptMod, name, options.AlgorithmName);
-      tree.Text(probability, DSRTypes::RT_hasConceptMod, version, options.AlgorithmVersion);
-    }
-    Check(document.completeDocument(), report + ": completion flag");
-    files.MeasurementReportSOPInstanceUID = SOPInstanceUID(document);
-    Save(document, measurementFile, report);
-    files.MeasurementReportFile = measurementFile;
-  }
+  WriteColonCadReport(image, source, findings, tracking, colonCadFile, options, files);
+  WriteMeasurementReport(image, source, findings, tracking, measurementFile, options, files);
   return files;
 }
 

@@ -290,6 +290,213 @@ MeanStd(const std::vector<double> & values, std::size_t minimum, double & mean, 
   return true;
 }
 
+/** InteriorAirFraction (below): the fraction of air outside the lumen among the tissue and such air within 0.4 of
+ * the candidate's extent (at least 2 mm) of its centre; 0 with fewer than 10 such voxels. */
+double
+SealedAirFraction(const Image<float, 3> *    image,
+                  const LumenMaskImageType * lumen,
+                  double                     airThreshold,
+                  double                     isoValue,
+                  const PolypCandidate &     candidate)
+{
+  const auto & c = candidate.Center;
+  const double radius = std::max(2.0, 0.4 * candidate.ExtentMM);
+  // The sphere's box in index space: radius / spacing about the centre's index along each axis (whatever the
+  // direction cosines).
+  Image<float, 3>::PointType centre;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    centre[a] = c[a];
+  }
+  const auto                      region = image->GetLargestPossibleRegion();
+  const auto                      spacing = image->GetSpacing();
+  itk::ContinuousIndex<double, 3> at;
+  image->TransformPhysicalPointToContinuousIndex(centre, at);
+  Image<float, 3>::IndexType from, to;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    const double first = std::floor(at[a] - radius / spacing[a]);
+    const double last = std::ceil(at[a] + radius / spacing[a]);
+    from[a] = static_cast<IndexValueType>(std::max<double>(first, region.GetIndex(a)));
+    to[a] = static_cast<IndexValueType>(
+      std::min<double>(last, region.GetIndex(a) + static_cast<double>(region.GetSize(a)) - 1.0));
+  }
+  std::size_t tissue = 0, pockets = 0;
+  for (IndexValueType k = from[2]; k <= to[2]; ++k)
+  {
+    for (IndexValueType j = from[1]; j <= to[1]; ++j)
+    {
+      for (IndexValueType i = from[0]; i <= to[0]; ++i)
+      {
+        const Image<float, 3>::IndexType index{ { i, j, k } };
+        Image<float, 3>::PointType       p;
+        image->TransformIndexToPhysicalPoint(index, p);
+        if ((p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) + (p[2] - c[2]) * (p[2] - c[2]) >
+            radius * radius)
+        {
+          continue;
+        }
+        const double x = image->GetPixel(index);
+        if (x > isoValue)
+        {
+          ++tissue;
+        }
+        else if (x < airThreshold && lumen->GetPixel(index) == 0)
+        {
+          ++pockets;
+        }
+      }
+    }
+  }
+  return tissue + pockets >= 10 ? static_cast<double>(pockets) / static_cast<double>(tissue + pockets) : 0.0;
+}
+
+/** A frame at a surface point: the normal (into the air) and two tangents. */
+struct SurfaceFrame
+{
+  std::array<double, 3> O, N, U, V;
+  std::array<double, 3>
+  At(const std::array<double, 3> & o, double a, double b, double depth) const
+  {
+    return std::array<double, 3>{ { o[0] + a * U[0] + b * V[0] + depth * N[0],
+                                    o[1] + a * U[1] + b * V[1] + depth * N[1],
+                                    o[2] + a * U[2] + b * V[2] + depth * N[2] } };
+  }
+};
+
+/** The noise of the air in front of the candidate: the standard deviation of the voxels below -500 HU 3-6 mm in
+ * front of the surface point, on 9 columns 2 mm apart (voxels the cleansing changed left out); false with fewer than
+ * 12 samples. */
+bool
+AirNoiseInFront(const SurfaceFrame &    frame,
+                const Image<float, 3> * image,
+                const Image<float, 3> * original,
+                double &                noise)
+{
+  std::vector<double> air;
+  for (int k = 0; k < 9; ++k)
+  {
+    const double a = k == 0 ? 0.0 : 2.0 * std::cos(k * 0.7853981633974483);
+    const double b = k == 0 ? 0.0 : 2.0 * std::sin(k * 0.7853981633974483);
+    for (double height = 3.0; height <= 6.0 + 1e-9; height += 0.5)
+    {
+      const auto   q = frame.At(frame.O, a, b, height);
+      const double x = NearestVoxel(image, q);
+      if (std::isfinite(x) && x < -500.0 && (original == nullptr || NearestVoxel(original, q) == x))
+      {
+        air.push_back(x);
+      }
+    }
+  }
+  double airMean = 0.0;
+  return MeanStd(air, 12, airMean, noise) && noise > 0.0;
+}
+
+/** The wall around the candidate: 16 points on a ring beyond its extent, each moved onto the surface, and the values
+ * under them at the depths of the interior. */
+struct WallRing
+{
+  std::vector<double>                Wall;
+  std::array<double, 3>              Sum{ { 0.0, 0.0, 0.0 } }, NormalSum{ { 0.0, 0.0, 0.0 } };
+  unsigned int                       Points{ 0 };
+  std::vector<std::array<double, 3>> At;    // the points on the surface
+  std::vector<std::size_t>           Index; // their places on the ring (0..15)
+};
+
+WallRing
+SampleWallRing(const IsoSurfaceEvaluator &           evaluator,
+               const Image<float, 3> *               image,
+               const SurfaceFrame &                  frame,
+               double                                ring,
+               double                                centreDepth,
+               const CurvatureLineTracerParameters & tracing)
+{
+  WallRing r;
+  for (int k = 0; k < 16; ++k)
+  {
+    const double theta = k * 0.39269908169872414;
+    const auto   projected = evaluator.Project(frame.At(frame.O, ring * std::cos(theta), ring * std::sin(theta), 0.0),
+                                             tracing.IsoValue,
+                                             tracing.ProjectionStep,
+                                             tracing.InitialSeedSearch);
+    if (!projected.Success)
+    {
+      continue;
+    }
+    const SurfaceGeometry w = evaluator.Evaluate(projected.Point);
+    if (w.Status == GeometryStatus::Outside || w.Status == GeometryStatus::Flat)
+    {
+      continue;
+    }
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      r.Sum[a] += projected.Point[a];
+      r.NormalSum[a] += w.Normal[a];
+    }
+    ++r.Points;
+    r.At.push_back({ { projected.Point[0], projected.Point[1], projected.Point[2] } });
+    r.Index.push_back(static_cast<std::size_t>(k));
+    for (int step = 0; step < 5; ++step)
+    {
+      const double          depth = centreDepth + 0.5 + 0.625 * step; // as InteriorIntensity samples
+      std::array<double, 3> q{};
+      for (unsigned int a = 0; a < 3; ++a)
+      {
+        q[a] = projected.Point[a] - depth * w.Normal[a];
+      }
+      const double x = NearestVoxel(image, q);
+      if (std::isfinite(x))
+      {
+        r.Wall.push_back(x);
+      }
+    }
+  }
+  return r;
+}
+
+/** ProtrusionMM and RingFoldMM from the ring (with at least 8 points): the surface point's height over the ring's
+ * plane, and the largest rise of two opposite ring points over the ring's median height. */
+void
+RingHeights(const std::array<double, 3> & s0, const WallRing & r, PolypCandidateFeatures & f)
+{
+  const double normalLength =
+    std::sqrt(r.NormalSum[0] * r.NormalSum[0] + r.NormalSum[1] * r.NormalSum[1] + r.NormalSum[2] * r.NormalSum[2]);
+  if (r.Points < 8 || !(normalLength > 0.0))
+  {
+    return;
+  }
+  double height = 0.0;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    height += (s0[a] - r.Sum[a] / r.Points) * r.NormalSum[a] / normalLength;
+  }
+  f.ProtrusionMM = height;
+  std::array<double, 16> heights;
+  heights.fill(std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> valid;
+  for (std::size_t k = 0; k < r.At.size(); ++k)
+  {
+    double h = 0.0;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      h += (r.At[k][a] - r.Sum[a] / r.Points) * r.NormalSum[a] / normalLength;
+    }
+    heights[r.Index[k]] = h;
+    valid.push_back(h);
+  }
+  std::nth_element(valid.begin(), valid.begin() + valid.size() / 2, valid.end());
+  const double median = valid[valid.size() / 2];
+  double       rise = 0.0;
+  for (std::size_t k = 0; k < 8; ++k)
+  {
+    if (std::isfinite(heights[k]) && std::isfinite(heights[k + 8]))
+    {
+      rise = std::max(rise, std::min(heights[k], heights[k + 8]) - median);
+    }
+  }
+  f.RingFoldMM = rise;
+}
+
 /** The features measured against the candidate's surroundings, which do not depend on the scanner's noise level or
  * the patient's wall: the candidate's interior mean less the HU of the wall around it, the interior's standard
  * deviation over the noise's, and how far the candidate's surface stands above the wall around it (protrusion: the
@@ -326,61 +533,9 @@ SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
   f.RingFoldMM = 0.0;
   f.InteriorAirFraction = 0.0;
   const auto & c = candidate.Center;
-  // Air pockets inside the candidate's tissue: the voxels within 0.4 of its extent of its centre.
   if (lumen != nullptr)
   {
-    const double radius = std::max(2.0, 0.4 * candidate.ExtentMM);
-    // The sphere's box in index space: radius / spacing about the centre's index along each axis (whatever the
-    // direction cosines).
-    Image<float, 3>::PointType centre;
-    for (unsigned int a = 0; a < 3; ++a)
-    {
-      centre[a] = c[a];
-    }
-    const auto                      region = image->GetLargestPossibleRegion();
-    const auto                      spacing = image->GetSpacing();
-    itk::ContinuousIndex<double, 3> at;
-    image->TransformPhysicalPointToContinuousIndex(centre, at);
-    Image<float, 3>::IndexType from, to;
-    for (unsigned int a = 0; a < 3; ++a)
-    {
-      const double first = std::floor(at[a] - radius / spacing[a]);
-      const double last = std::ceil(at[a] + radius / spacing[a]);
-      from[a] = static_cast<IndexValueType>(std::max<double>(first, region.GetIndex(a)));
-      to[a] = static_cast<IndexValueType>(
-        std::min<double>(last, region.GetIndex(a) + static_cast<double>(region.GetSize(a)) - 1.0));
-    }
-    std::size_t tissue = 0, pockets = 0;
-    for (IndexValueType k = from[2]; k <= to[2]; ++k)
-    {
-      for (IndexValueType j = from[1]; j <= to[1]; ++j)
-      {
-        for (IndexValueType i = from[0]; i <= to[0]; ++i)
-        {
-          const Image<float, 3>::IndexType index{ { i, j, k } };
-          Image<float, 3>::PointType       p;
-          image->TransformIndexToPhysicalPoint(index, p);
-          if ((p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) + (p[2] - c[2]) * (p[2] - c[2]) >
-              radius * radius)
-          {
-            continue;
-          }
-          const double x = image->GetPixel(index);
-          if (x > tracing.IsoValue)
-          {
-            ++tissue;
-          }
-          else if (x < airThreshold && lumen->GetPixel(index) == 0)
-          {
-            ++pockets;
-          }
-        }
-      }
-    }
-    if (tissue + pockets >= 10)
-    {
-      f.InteriorAirFraction = static_cast<double>(pockets) / static_cast<double>(tissue + pockets);
-    }
+    f.InteriorAirFraction = SealedAirFraction(image, lumen, airThreshold, tracing.IsoValue, candidate);
   }
   auto surface = evaluator.Project(c, tracing.IsoValue, tracing.ProjectionStep, tracing.InitialSeedSearch);
   if (!surface.Success)
@@ -399,87 +554,21 @@ SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
   const auto & s0 = surface.Point;
   const double centreDepth =
     std::sqrt((c[0] - s0[0]) * (c[0] - s0[0]) + (c[1] - s0[1]) * (c[1] - s0[1]) + (c[2] - s0[2]) * (c[2] - s0[2]));
-  // A frame at the surface point: the normal (into the air) and two tangents.
-  const std::array<double, 3> n{ { g.Normal[0], g.Normal[1], g.Normal[2] } };
-  const std::array<double, 3> u{ { g.E1[0], g.E1[1], g.E1[2] } };
-  const std::array<double, 3> v{ { g.E2[0], g.E2[1], g.E2[2] } };
-  auto                        at = [&](const std::array<double, 3> & o, double a, double b, double depth) {
-    return std::array<double, 3>{ { o[0] + a * u[0] + b * v[0] + depth * n[0],
-                                    o[1] + a * u[1] + b * v[1] + depth * n[1],
-                                    o[2] + a * u[2] + b * v[2] + depth * n[2] } };
-  };
-  // Noise: the air in front of the candidate.
-  std::vector<double> air;
-  for (int k = 0; k < 9; ++k)
-  {
-    const double a = k == 0 ? 0.0 : 2.0 * std::cos(k * 0.7853981633974483);
-    const double b = k == 0 ? 0.0 : 2.0 * std::sin(k * 0.7853981633974483);
-    for (double height = 3.0; height <= 6.0 + 1e-9; height += 0.5)
-    {
-      const auto   q = at(s0, a, b, height);
-      const double x = NearestVoxel(image, q);
-      if (std::isfinite(x) && x < -500.0 && (original == nullptr || NearestVoxel(original, q) == x))
-      {
-        air.push_back(x);
-      }
-    }
-  }
-  double airMean = 0.0, noise = 0.0;
-  bool   haveNoise = MeanStd(air, 12, airMean, noise) && noise > 0.0;
+  const SurfaceFrame frame{ { { s0[0], s0[1], s0[2] } },
+                            { { g.Normal[0], g.Normal[1], g.Normal[2] } },
+                            { { g.E1[0], g.E1[1], g.E1[2] } },
+                            { { g.E2[0], g.E2[1], g.E2[2] } } };
+  double             noise = 0.0;
+  bool               haveNoise = AirNoiseInFront(frame, image, original, noise);
   if (!haveNoise && original != nullptr && scanNoise > 0.0)
   {
     noise = scanNoise;
     haveNoise = true;
   }
-  // The wall around the candidate: a ring beyond its extent, each point moved onto the surface, sampled at the depths
-  // of the interior.
-  std::vector<double>                wall;
-  std::array<double, 3>              ringSum{ { 0.0, 0.0, 0.0 } }, normalSum{ { 0.0, 0.0, 0.0 } };
-  unsigned int                       ringPoints = 0;
-  std::vector<std::array<double, 3>> ringAt;
-  std::vector<std::size_t>           ringIndex;
-  const double                       ring = 0.5 * candidate.ExtentMM + 3.0;
-  for (int k = 0; k < 16; ++k)
+  WallRing ring = SampleWallRing(evaluator, image, frame, 0.5 * candidate.ExtentMM + 3.0, centreDepth, tracing);
+  if (ring.Wall.size() >= 20)
   {
-    const double theta = k * 0.39269908169872414;
-    const auto   projected = evaluator.Project(at(s0, ring * std::cos(theta), ring * std::sin(theta), 0.0),
-                                             tracing.IsoValue,
-                                             tracing.ProjectionStep,
-                                             tracing.InitialSeedSearch);
-    if (!projected.Success)
-    {
-      continue;
-    }
-    const SurfaceGeometry w = evaluator.Evaluate(projected.Point);
-    if (w.Status == GeometryStatus::Outside || w.Status == GeometryStatus::Flat)
-    {
-      continue;
-    }
-    for (unsigned int a = 0; a < 3; ++a)
-    {
-      ringSum[a] += projected.Point[a];
-      normalSum[a] += w.Normal[a];
-    }
-    ++ringPoints;
-    ringAt.push_back({ { projected.Point[0], projected.Point[1], projected.Point[2] } });
-    ringIndex.push_back(static_cast<std::size_t>(k));
-    for (int step = 0; step < 5; ++step)
-    {
-      const double          depth = centreDepth + 0.5 + 0.625 * step; // as InteriorIntensity samples
-      std::array<double, 3> q{};
-      for (unsigned int a = 0; a < 3; ++a)
-      {
-        q[a] = projected.Point[a] - depth * w.Normal[a];
-      }
-      const double x = NearestVoxel(image, q);
-      if (std::isfinite(x))
-      {
-        wall.push_back(x);
-      }
-    }
-  }
-  if (wall.size() >= 20)
-  {
+    auto & wall = ring.Wall;
     std::nth_element(wall.begin(), wall.begin() + wall.size() / 2, wall.end());
     f.InteriorContrastHU = f.InteriorMeanHU - wall[wall.size() / 2];
   }
@@ -488,41 +577,7 @@ SurroundingFeatures(const IsoSurfaceEvaluator &           evaluator,
     f.NoiseHU = noise;
     f.InteriorTexture = f.InteriorStdHU / noise;
   }
-  const double normalLength =
-    std::sqrt(normalSum[0] * normalSum[0] + normalSum[1] * normalSum[1] + normalSum[2] * normalSum[2]);
-  if (ringPoints >= 8 && normalLength > 0.0)
-  {
-    double height = 0.0;
-    for (unsigned int a = 0; a < 3; ++a)
-    {
-      height += (s0[a] - ringSum[a] / ringPoints) * normalSum[a] / normalLength;
-    }
-    f.ProtrusionMM = height;
-    std::array<double, 16> heights;
-    heights.fill(std::numeric_limits<double>::quiet_NaN());
-    std::vector<double> valid;
-    for (std::size_t k = 0; k < ringAt.size(); ++k)
-    {
-      double h = 0.0;
-      for (unsigned int a = 0; a < 3; ++a)
-      {
-        h += (ringAt[k][a] - ringSum[a] / ringPoints) * normalSum[a] / normalLength;
-      }
-      heights[ringIndex[k]] = h;
-      valid.push_back(h);
-    }
-    std::nth_element(valid.begin(), valid.begin() + valid.size() / 2, valid.end());
-    const double median = valid[valid.size() / 2];
-    double       rise = 0.0;
-    for (std::size_t k = 0; k < 8; ++k)
-    {
-      if (std::isfinite(heights[k]) && std::isfinite(heights[k + 8]))
-      {
-        rise = std::max(rise, std::min(heights[k], heights[k + 8]) - median);
-      }
-    }
-    f.RingFoldMM = rise;
-  }
+  RingHeights(frame.O, ring, f);
 }
 
 /** The §5 features of a candidate's lines (PolypCandidateFeatureCalculator with the run's selection parameters and
@@ -573,6 +628,138 @@ MarkDiameter(const PolypCadCandidate & c)
   return c.Features.BestStreamline >= 0 ? 2.0 * c.Features.MeanRadius : c.Candidate.ExtentMM;
 }
 
+namespace {
+/** Steps 1-2 of RunPolypCad: the lumen, electronic cleansing, and the candidates on the volume they leave (`work`,
+ * `lumenMask`: the input's, or the cleansed ones). */
+std::vector<PolypCandidate>
+FindCandidatesOnScan(const Image<float, 3> *            image,
+                     const PolypCadParameters &         parameters,
+                     const PolypCadProgress &           report,
+                     const PolypCadLumenReport &        lumenReport,
+                     PolypCadResult &                   result,
+                     Image<float, 3>::ConstPointer &    work,
+                     LumenMaskImageType::ConstPointer & lumenMask)
+{
+  std::vector<PolypCandidate> candidates;
+  // 1. Lumen.
+  report("lumen", 0.0);
+  auto t0 = std::chrono::steady_clock::now();
+  result.Lumen = SegmentColonLumen(image, parameters.Lumen);
+  result.Timings.Lumen = Since(t0);
+  if (lumenReport)
+  {
+    lumenReport(result.Lumen);
+  }
+  if (result.Lumen.LumenVoxels == 0)
+  {
+    itkGenericExceptionMacro(<< "no colon lumen: " << DescribeMissingLumen(result.Lumen, parameters.Lumen));
+  }
+  lumenMask = result.Lumen.Mask;
+
+  // 1b. Electronic cleansing: tagged material touching the lumen becomes air, and the lumen grows with it.
+  if (parameters.Cleansing != CleansingMode::Off)
+  {
+    report("cleansing", 0.05);
+    ElectronicCleansingParameters cleansing = parameters.CleansingParameters;
+    cleansing.LumenAirThreshold = parameters.Lumen.AirThreshold;
+    cleansing.DenseCeiling = std::min(cleansing.DenseCeiling, parameters.DenseCeiling);
+    result.Cleansing = CleanseTaggedMaterial(image, result.Lumen.Mask, cleansing);
+    result.CleansingRan = true;
+    result.Timings.Cleansing = result.Cleansing.Seconds;
+    if (result.Cleansing.AnyCleansed())
+    {
+      work = result.Cleansing.Image;
+      lumenMask = result.Cleansing.Lumen;
+    }
+  }
+
+  // 2. Candidates.
+  report("candidates", 0.1);
+  t0 = std::chrono::steady_clock::now();
+  using DetectorType = PolypCandidateDetector<Image<float, 3>>;
+  auto detector = DetectorType::New();
+  detector->SetInput(work);
+  detector->SetLumenMask(lumenMask);
+  detector->SetSigma(parameters.Sigma);
+  detector->SetIsoValue(parameters.IsoValue);
+  if (parameters.Threads > 0)
+  {
+    detector->SetNumberOfWorkUnits(parameters.Threads);
+  }
+  detector->Update();
+  candidates = detector->GetCandidates();
+  detector = nullptr;
+  result.Timings.Candidates = Since(t0);
+  return candidates;
+}
+
+/** Step 3 for one candidate (out.Candidate set): its lines of curvature in both families, the §5 features, the
+ * interior and surrounding measures, the features under the other termination rule when asked, and its score. */
+void
+MeasureCandidate(const IsoSurfaceEvaluator &           evaluator,
+                 const CurvatureLineTracerParameters & tracing,
+                 const PolypCadParameters &            parameters,
+                 const Image<float, 3> *               image,
+                 const Image<float, 3> *               work,
+                 const LumenMaskImageType *            lumenMask,
+                 const PolypCadResult &                result,
+                 PolypCadCandidate &                   out)
+{
+  const bool                    cleansed = work != image;
+  CurvatureLineTracerParameters local = tracing;
+  local.PatchCenter = out.Candidate.Center;
+  const CurvatureLineTracer tracer(evaluator, local);
+  auto                      maximum = tracer.TraceFamily(StreamlineFamily::Maximum, { out.Candidate.Center });
+  auto                      minimum = tracer.TraceFamily(StreamlineFamily::Minimum, { out.Candidate.Center });
+  out.MaximumSummary = maximum.Summary;
+  out.MinimumSummary = minimum.Summary;
+  out.Streamlines = std::move(maximum.Streamlines);
+  out.Streamlines.insert(out.Streamlines.end(), minimum.Streamlines.begin(), minimum.Streamlines.end());
+
+  out.Features = CandidateFeatures(out.Candidate, out.Streamlines, parameters, local);
+  InteriorIntensity(evaluator, out.Candidate.Center, out.Features);
+  SurroundingFeatures(evaluator,
+                      work,
+                      cleansed ? image : nullptr,
+                      cleansed ? result.Cleansing.LumenAirNoiseHU : 0.0,
+                      lumenMask,
+                      parameters.Lumen.AirThreshold,
+                      out.Candidate,
+                      local,
+                      out.Features);
+  if (parameters.CompareTerminations)
+  {
+    CurvatureLineTracerParameters other = local;
+    other.Termination = local.Termination == TerminationRule::Paper ? TerminationRule::Closure : TerminationRule::Paper;
+    const CurvatureLineTracer otherTracer(evaluator, other);
+    const auto lines = otherTracer.TraceFamily(StreamlineFamily::Maximum, { out.Candidate.Center }).Streamlines;
+    out.ComparisonFeatures = CandidateFeatures(out.Candidate, lines, parameters, other);
+    out.ComparisonFeatures.InteriorMeanHU = out.Features.InteriorMeanHU;
+    out.ComparisonFeatures.InteriorStdHU = out.Features.InteriorStdHU;
+    out.ComparisonFeatures.InteriorContrastHU = out.Features.InteriorContrastHU;
+    out.ComparisonFeatures.InteriorTexture = out.Features.InteriorTexture;
+    out.ComparisonFeatures.NoiseHU = out.Features.NoiseHU;
+    out.ComparisonFeatures.ProtrusionMM = out.Features.ProtrusionMM;
+    out.ComparisonFeatures.RingFoldMM = out.Features.RingFoldMM;
+    out.ComparisonFeatures.InteriorAirFraction = out.Features.InteriorAirFraction;
+    out.HasComparison = true;
+  }
+
+  if (parameters.Scoring == ScoringMode::Features)
+  {
+    const bool inRange = out.Features.MeanRadius >= parameters.MinimumMeanRadius &&
+                         out.Features.MeanRadius <= parameters.MaximumMeanRadius;
+    out.Score = inRange ? out.Features.MaximumWindingAngle : 0.0;
+    out.Mark = out.Score >= parameters.WindingThreshold;
+  }
+  else
+  {
+    out.Score = parameters.Model.Predict(ModelRow(parameters.Model, out.Features));
+    out.Mark = out.Score >= parameters.ProbabilityThreshold;
+  }
+}
+} // namespace
+
 PolypCadResult
 RunPolypCad(const Image<float, 3> *     image,
             const PolypCadParameters &  parameters,
@@ -617,55 +804,7 @@ RunPolypCad(const Image<float, 3> *     image,
   }
   else
   {
-    // 1. Lumen.
-    report("lumen", 0.0);
-    auto t0 = std::chrono::steady_clock::now();
-    result.Lumen = SegmentColonLumen(image, parameters.Lumen);
-    result.Timings.Lumen = Since(t0);
-    if (lumenReport)
-    {
-      lumenReport(result.Lumen);
-    }
-    if (result.Lumen.LumenVoxels == 0)
-    {
-      itkGenericExceptionMacro(<< "no colon lumen: " << DescribeMissingLumen(result.Lumen, parameters.Lumen));
-    }
-    lumenMask = result.Lumen.Mask;
-
-    // 1b. Electronic cleansing: tagged material touching the lumen becomes air, and the lumen grows with it.
-    if (parameters.Cleansing != CleansingMode::Off)
-    {
-      report("cleansing", 0.05);
-      ElectronicCleansingParameters cleansing = parameters.CleansingParameters;
-      cleansing.LumenAirThreshold = parameters.Lumen.AirThreshold;
-      cleansing.DenseCeiling = std::min(cleansing.DenseCeiling, parameters.DenseCeiling);
-      result.Cleansing = CleanseTaggedMaterial(image, result.Lumen.Mask, cleansing);
-      result.CleansingRan = true;
-      result.Timings.Cleansing = result.Cleansing.Seconds;
-      if (result.Cleansing.AnyCleansed())
-      {
-        work = result.Cleansing.Image;
-        lumenMask = result.Cleansing.Lumen;
-      }
-    }
-
-    // 2. Candidates.
-    report("candidates", 0.1);
-    t0 = std::chrono::steady_clock::now();
-    using DetectorType = PolypCandidateDetector<Image<float, 3>>;
-    auto detector = DetectorType::New();
-    detector->SetInput(work);
-    detector->SetLumenMask(lumenMask);
-    detector->SetSigma(parameters.Sigma);
-    detector->SetIsoValue(parameters.IsoValue);
-    if (parameters.Threads > 0)
-    {
-      detector->SetNumberOfWorkUnits(parameters.Threads);
-    }
-    detector->Update();
-    candidates = detector->GetCandidates();
-    detector = nullptr;
-    result.Timings.Candidates = Since(t0);
+    candidates = FindCandidatesOnScan(image, parameters, report, lumenReport, result, work, lumenMask);
   }
   if (result.Input.DenseVoxels > 0)
   {
@@ -675,7 +814,6 @@ RunPolypCad(const Image<float, 3> *     image,
 
   // 3. Lines of curvature and features per candidate, in parallel over candidates.
   report("streamlines", 0.3);
-  const bool                    cleansed = work.GetPointer() != image;
   const auto                    t0 = std::chrono::steady_clock::now();
   const VolumeGeometry          geometry = MakeVolumeGeometry(work.GetPointer());
   GaussianDerivativeField       field(work->GetBufferPointer(), geometry, parameters.Sigma);
@@ -699,58 +837,7 @@ RunPolypCad(const Image<float, 3> *     image,
     [&](SizeValueType c) {
       PolypCadCandidate & out = result.Candidates[c];
       out.Candidate = candidates[c];
-      CurvatureLineTracerParameters local = tracing;
-      local.PatchCenter = out.Candidate.Center;
-      const CurvatureLineTracer tracer(evaluator, local);
-      auto                      maximum = tracer.TraceFamily(StreamlineFamily::Maximum, { out.Candidate.Center });
-      auto                      minimum = tracer.TraceFamily(StreamlineFamily::Minimum, { out.Candidate.Center });
-      out.MaximumSummary = maximum.Summary;
-      out.MinimumSummary = minimum.Summary;
-      out.Streamlines = std::move(maximum.Streamlines);
-      out.Streamlines.insert(out.Streamlines.end(), minimum.Streamlines.begin(), minimum.Streamlines.end());
-
-      out.Features = CandidateFeatures(out.Candidate, out.Streamlines, parameters, local);
-      InteriorIntensity(evaluator, out.Candidate.Center, out.Features);
-      SurroundingFeatures(evaluator,
-                          work,
-                          cleansed ? image : nullptr,
-                          cleansed ? result.Cleansing.LumenAirNoiseHU : 0.0,
-                          lumenMask,
-                          parameters.Lumen.AirThreshold,
-                          out.Candidate,
-                          local,
-                          out.Features);
-      if (parameters.CompareTerminations)
-      {
-        CurvatureLineTracerParameters other = local;
-        other.Termination =
-          local.Termination == TerminationRule::Paper ? TerminationRule::Closure : TerminationRule::Paper;
-        const CurvatureLineTracer otherTracer(evaluator, other);
-        const auto lines = otherTracer.TraceFamily(StreamlineFamily::Maximum, { out.Candidate.Center }).Streamlines;
-        out.ComparisonFeatures = CandidateFeatures(out.Candidate, lines, parameters, other);
-        out.ComparisonFeatures.InteriorMeanHU = out.Features.InteriorMeanHU;
-        out.ComparisonFeatures.InteriorStdHU = out.Features.InteriorStdHU;
-        out.ComparisonFeatures.InteriorContrastHU = out.Features.InteriorContrastHU;
-        out.ComparisonFeatures.InteriorTexture = out.Features.InteriorTexture;
-        out.ComparisonFeatures.NoiseHU = out.Features.NoiseHU;
-        out.ComparisonFeatures.ProtrusionMM = out.Features.ProtrusionMM;
-        out.ComparisonFeatures.RingFoldMM = out.Features.RingFoldMM;
-        out.ComparisonFeatures.InteriorAirFraction = out.Features.InteriorAirFraction;
-        out.HasComparison = true;
-      }
-
-      if (parameters.Scoring == ScoringMode::Features)
-      {
-        const bool inRange = out.Features.MeanRadius >= parameters.MinimumMeanRadius &&
-                             out.Features.MeanRadius <= parameters.MaximumMeanRadius;
-        out.Score = inRange ? out.Features.MaximumWindingAngle : 0.0;
-        out.Mark = out.Score >= parameters.WindingThreshold;
-      }
-      else
-      {
-        out.Score = parameters.Model.Predict(ModelRow(parameters.Model, out.Features));
-        out.Mark = out.Score >= parameters.ProbabilityThreshold;
-      }
+      MeasureCandidate(evaluator, tracing, parameters, image, work, lumenMask, result, out);
       std::lock_guard<std::mutex> lock(progressMutex);
       ++done;
       report("streamlines", 0.3 + 0.7 * static_cast<double>(done) / static_cast<double>(candidates.size()));
