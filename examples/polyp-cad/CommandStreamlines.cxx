@@ -22,11 +22,12 @@
 
 namespace polypcad {
 
-int
-RunStreamlines(const std::vector<std::string> & arguments)
+namespace {
+using namespace itk::LinesOfCurvature;
+
+CommandLine
+StreamlinesCommandLine()
 {
-  using namespace itk::LinesOfCurvature;
-  using SourceType = itk::CurvatureStreamlineSource<CTImageType>;
   CommandLine cli("streamlines",
                   "Lines of curvature on the iso-surface in a patch about a centre (paper 4.2.2-4.2.3), with\n"
                   "curvature-controlled seeding; prints one JSON object (streamlines, points and closed ones per\n"
@@ -53,30 +54,22 @@ RunStreamlines(const std::vector<std::string> & arguments)
                 "order steps; --sigma, --integrator and --interpolation apply to implicit only)",
                 "implicit");
   cli.AddOption("nvv-radius", "MM", "mesh surface: geodesic radius of the NVV neighbourhoods", "4");
-  if (!cli.Parse(arguments))
-  {
-    std::cout << cli.Usage();
-    return 0;
-  }
-  const auto   center = cli.GetTriple("center");
-  const double radius = cli.GetDouble("radius", 1e-3, 1000.0);
-  const double sigma = cli.GetDouble("sigma", 1e-3, 100.0);
-  const double iso = cli.GetDouble("iso");
-  const auto   familyName = cli.GetChoice("family", ChoiceNames(FamilySelectionNames()));
-  const auto   family = ValueOfName(FamilySelectionNames(), familyName, "--family");
-  const auto   integrator = GetNamed(cli, "integrator", IntegratorNames());
-  const auto   termination = ReadTerminationOption(cli);
-  const auto   interpolation = GetNamed(cli, "interpolation", InterpolationNames());
-  const auto   spacing = cli.Get("spacing");
-  const auto   surface = cli.GetChoice("surface", { "implicit", "mesh" });
-  const double nvvRadius = cli.GetDouble("nvv-radius", 1e-3, 100.0);
-  if (surface == "mesh" && (integrator != IntegratorType::Euler || interpolation != InterpolationMode::Linear))
-  {
-    throw UsageError("--surface mesh traces with first-order steps on the mesh: --integrator and --interpolation "
-                     "apply to --surface implicit only");
-  }
-  double evenSpacing = 2.0;
-  bool   even = false;
+  return cli;
+}
+
+/** --spacing: curvature-controlled (the paper's), or even with one fixed separation (even, even:MM; default 2 mm). */
+struct SpacingChoice
+{
+  bool   Even{ false };
+  double EvenSpacing{ 2.0 };
+};
+
+SpacingChoice
+ParseSpacingOption(const std::string & spacing)
+{
+  SpacingChoice choice;
+  double &      evenSpacing = choice.EvenSpacing;
+  bool &        even = choice.Even;
   if (spacing == "even" || spacing.rfind("even:", 0) == 0)
   {
     even = true;
@@ -101,8 +94,108 @@ RunStreamlines(const std::vector<std::string> & arguments)
   {
     throw UsageError("--spacing: expected curvature, even or even:MM, got '" + spacing + "'");
   }
-  const std::string out = cli.Get("out");
-  const auto        endsWith = [&](const char * suffix) {
+  return choice;
+}
+
+/** The lines on a flying-edges mesh of the patch with NVV curvature (paper 4.1). */
+MeshPatchResult
+TraceOnMesh(const CTImageType *           image,
+            double                        iso,
+            const std::array<double, 3> & center,
+            double                        radius,
+            double                        nvvRadius,
+            const SpacingChoice &         spacing,
+            TerminationRule               termination,
+            StreamlineFamilySelection     family)
+{
+  const auto & sp = image->GetSpacing();
+  auto tracing = CurvatureLineTracerParameters::Defaults(std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]));
+  tracing.IsoValue = iso;
+  tracing.Seeding = spacing.Even ? SeedingMode::EvenlySpaced : SeedingMode::CurvatureControlled;
+  tracing.EvenSpacing = spacing.EvenSpacing;
+  tracing.Termination = termination;
+  NormalVectorVotingParameters nvv;
+  nvv.GeodesicRadius = nvvRadius;
+  std::vector<StreamlineFamily> families;
+  if (family != StreamlineFamilySelection::Minimum)
+  {
+    families.push_back(StreamlineFamily::Maximum);
+  }
+  if (family != StreamlineFamilySelection::Maximum)
+  {
+    families.push_back(StreamlineFamily::Minimum);
+  }
+  return TraceMeshPatch(image, iso, center, radius, nvv, tracing, families);
+}
+
+/** The JSON line printed: per family traced, its streamlines, points and closed ones (and why it is empty). */
+JsonValue
+StreamlinesSummaryJson(const itk::StreamlineSet & set,
+                       const std::string &        familyName,
+                       const std::string &        surface,
+                       double                     seconds,
+                       std::string &              emptyReason)
+{
+  JsonValue json = JsonValue::MakeObject();
+  json.Set("family", JsonValue::MakeString(familyName));
+  json.Set("surface", JsonValue::MakeString(surface));
+  for (const StreamlineFamily f : { StreamlineFamily::Maximum, StreamlineFamily::Minimum })
+  {
+    const auto & summary = set.GetSummary(f);
+    if (!summary.Traced)
+    {
+      continue;
+    }
+    JsonValue entry = JsonValue::MakeObject();
+    entry.Set("streamlines", JsonValue::MakeNumber(static_cast<double>(set.GetNumberOfStreamlines(f))));
+    entry.Set("points", JsonValue::MakeNumber(static_cast<double>(set.GetNumberOfPoints(f))));
+    entry.Set("closed", JsonValue::MakeNumber(static_cast<double>(set.GetNumberOfClosedStreamlines(f))));
+    if (summary.ReachedMaximumStreamlines)
+    {
+      entry.Set("reached_maximum_streamlines", JsonValue::MakeBoolean(true));
+    }
+    if (!summary.EmptyReason.empty())
+    {
+      entry.Set("empty_reason", JsonValue::MakeString(summary.EmptyReason));
+      emptyReason = summary.EmptyReason;
+    }
+    json.Set(StreamlineFamilyName(f), entry);
+  }
+  json.Set("seconds", JsonValue::MakeNumber(seconds));
+  return json;
+}
+} // namespace
+
+int
+RunStreamlines(const std::vector<std::string> & arguments)
+{
+  using SourceType = itk::CurvatureStreamlineSource<CTImageType>;
+  CommandLine cli = StreamlinesCommandLine();
+  if (!cli.Parse(arguments))
+  {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  const auto   center = cli.GetTriple("center");
+  const double radius = cli.GetDouble("radius", 1e-3, 1000.0);
+  const double sigma = cli.GetDouble("sigma", 1e-3, 100.0);
+  const double iso = cli.GetDouble("iso");
+  const auto   familyName = cli.GetChoice("family", ChoiceNames(FamilySelectionNames()));
+  const auto   family = ValueOfName(FamilySelectionNames(), familyName, "--family");
+  const auto   integrator = GetNamed(cli, "integrator", IntegratorNames());
+  const auto   termination = ReadTerminationOption(cli);
+  const auto   interpolation = GetNamed(cli, "interpolation", InterpolationNames());
+  const auto   spacing = cli.Get("spacing");
+  const auto   surface = cli.GetChoice("surface", { "implicit", "mesh" });
+  const double nvvRadius = cli.GetDouble("nvv-radius", 1e-3, 100.0);
+  if (surface == "mesh" && (integrator != IntegratorType::Euler || interpolation != InterpolationMode::Linear))
+  {
+    throw UsageError("--surface mesh traces with first-order steps on the mesh: --integrator and --interpolation "
+                     "apply to --surface implicit only");
+  }
+  const SpacingChoice spacingChoice = ParseSpacingOption(spacing);
+  const std::string   out = cli.Get("out");
+  const auto          endsWith = [&](const char * suffix) {
     const std::string s(suffix);
     return out.size() > s.size() && out.compare(out.size() - s.size(), s.size(), s) == 0;
   };
@@ -120,8 +213,8 @@ RunStreamlines(const std::vector<std::string> & arguments)
   source->SetFamilies(family);
   source->SetIntegrator(integrator);
   source->SetInterpolation(interpolation);
-  source->SetSeeding(even ? SeedingMode::EvenlySpaced : SeedingMode::CurvatureControlled);
-  source->SetEvenSpacing(evenSpacing);
+  source->SetSeeding(spacingChoice.Even ? SeedingMode::EvenlySpaced : SeedingMode::CurvatureControlled);
+  source->SetEvenSpacing(spacingChoice.EvenSpacing);
   source->SetTermination(termination);
   SourceType::PointType c;
   for (unsigned int a = 0; a < 3; ++a)
@@ -135,24 +228,7 @@ RunStreamlines(const std::vector<std::string> & arguments)
   double                           seconds = 0.0;
   if (surface == "mesh")
   {
-    const auto & sp = image->GetSpacing();
-    auto tracing = CurvatureLineTracerParameters::Defaults(std::sqrt(sp[0] * sp[0] + sp[1] * sp[1] + sp[2] * sp[2]));
-    tracing.IsoValue = iso;
-    tracing.Seeding = even ? SeedingMode::EvenlySpaced : SeedingMode::CurvatureControlled;
-    tracing.EvenSpacing = evenSpacing;
-    tracing.Termination = termination;
-    NormalVectorVotingParameters nvv;
-    nvv.GeodesicRadius = nvvRadius;
-    std::vector<StreamlineFamily> families;
-    if (family != StreamlineFamilySelection::Minimum)
-    {
-      families.push_back(StreamlineFamily::Maximum);
-    }
-    if (family != StreamlineFamilySelection::Maximum)
-    {
-      families.push_back(StreamlineFamily::Minimum);
-    }
-    const auto result = TraceMeshPatch(image, iso, center, radius, nvv, tracing, families);
+    const auto result = TraceOnMesh(image, iso, center, radius, nvvRadius, spacingChoice, termination, family);
     seconds = result.ExtractSeconds + result.CurvatureSeconds + result.TraceSeconds;
     set = result.Streamlines.GetPointer();
   }
@@ -164,33 +240,8 @@ RunStreamlines(const std::vector<std::string> & arguments)
     set = source->GetOutput();
   }
 
-  JsonValue   json = JsonValue::MakeObject();
-  std::string emptyReason;
-  json.Set("family", JsonValue::MakeString(familyName));
-  json.Set("surface", JsonValue::MakeString(surface));
-  for (const StreamlineFamily f : { StreamlineFamily::Maximum, StreamlineFamily::Minimum })
-  {
-    const auto & summary = set->GetSummary(f);
-    if (!summary.Traced)
-    {
-      continue;
-    }
-    JsonValue entry = JsonValue::MakeObject();
-    entry.Set("streamlines", JsonValue::MakeNumber(static_cast<double>(set->GetNumberOfStreamlines(f))));
-    entry.Set("points", JsonValue::MakeNumber(static_cast<double>(set->GetNumberOfPoints(f))));
-    entry.Set("closed", JsonValue::MakeNumber(static_cast<double>(set->GetNumberOfClosedStreamlines(f))));
-    if (summary.ReachedMaximumStreamlines)
-    {
-      entry.Set("reached_maximum_streamlines", JsonValue::MakeBoolean(true));
-    }
-    if (!summary.EmptyReason.empty())
-    {
-      entry.Set("empty_reason", JsonValue::MakeString(summary.EmptyReason));
-      emptyReason = summary.EmptyReason;
-    }
-    json.Set(StreamlineFamilyName(f), entry);
-  }
-  json.Set("seconds", JsonValue::MakeNumber(seconds));
+  std::string     emptyReason;
+  const JsonValue json = StreamlinesSummaryJson(*set, familyName, surface, seconds, emptyReason);
   std::cout << json.Write(false) << std::endl;
   if (set->GetStreamlines().empty())
   {
