@@ -23,10 +23,13 @@
 
 namespace polypcad {
 
-int
-RunPhantom(const std::vector<std::string> & arguments)
+namespace {
+using namespace itk::LinesOfCurvature;
+using PhantomSource = itk::ColonPhantomImageSource<CTImageType>;
+
+CommandLine
+PhantomCommandLine()
 {
-  using namespace itk::LinesOfCurvature;
   CommandLine cli("phantom",
                   "A synthetic CT colonography scan: a colon segment with haustral folds, sessile, pedunculated and\n"
                   "flat polyps, stool balls (some tagged), wall bumps and a rectal tube, partial volume and noise.\n"
@@ -56,6 +59,113 @@ RunPhantom(const std::vector<std::string> & arguments)
               "with --randomize: the same scan without any oral contrast (no fluid; tagged and coated stool and "
               "coated polyps plain)");
   AddMemoryOption(cli);
+  return cli;
+}
+
+/** Refuses a --stratum the randomized family does not have, naming those it has. */
+void
+CheckStratumName(const std::string & stratum)
+{
+  bool known = false;
+  for (const auto & s : PhantomStrata())
+  {
+    known |= s.Name == stratum;
+  }
+  if (!known)
+  {
+    std::string names;
+    for (const auto & s : PhantomStrata())
+    {
+      names += (names.empty() ? "" : ", ") + s.Name;
+    }
+    throw UsageError("unknown --stratum \"" + stratum + "\" (known: " + names + "; see --list-strata)");
+  }
+}
+
+/** The conditions of a randomized scan: drawn from the seed within the stratum, then (--dry, --untagged) without its
+ * fluid, or without any oral contrast. */
+ColonPhantomConditions
+RandomizedConditions(const CommandLine & cli, long seed, const std::string & stratum, double budget)
+{
+  auto conditions = DrawPhantomConditions(static_cast<std::uint64_t>(seed), stratum, budget * 1e6);
+  if (cli.Has("dry") || cli.Has("untagged"))
+  {
+    conditions.FluidDepth = 0.0;
+    conditions.FilledLength = 0.0;
+  }
+  if (cli.Has("untagged"))
+  {
+    for (auto & st : conditions.Stool)
+    {
+      if (st.Composition != StoolComposition::Untagged)
+      {
+        st.Composition = StoolComposition::Untagged;
+        st.HU = 0.0;
+        st.CoatHU = st.CoatThickness = st.CoatHalfAngle = 0.0;
+      }
+    }
+    for (auto & polyp : conditions.Polyps)
+    {
+      polyp.CoatHU = polyp.CoatThickness = polyp.CoatHalfAngle = 0.0;
+    }
+  }
+  return conditions;
+}
+
+/** The volume into the folder: a DICOM series (dicom/) or a compressed NRRD file (volume.nrrd). */
+void
+WritePhantomVolume(PhantomSource & source, AtomicOutputFolder & folder, const std::string & format, long seed)
+{
+  if (format == "dicom")
+  {
+    DicomSeriesOptions options;
+    options.PatientID = "LOC-PHANTOM-" + std::to_string(seed);
+    options.SeriesDescription = "colon phantom seed " + std::to_string(seed);
+    if (const auto * conditions = source.GetModel().GetConditions())
+    {
+      options.SliceThickness = conditions->SliceThickness;
+      options.PatientPosition = std::string(conditions->FeetFirst ? "FF" : "HF") + (conditions->Prone ? "P" : "S");
+      options.SeriesDescription += " " + conditions->Stratum;
+    }
+    WriteCTDicomSeries(source.GetOutput(), folder.File("dicom"), options);
+  }
+  else
+  {
+    AtomicFileWriter file(folder.File("volume.nrrd"));
+    auto             writer = itk::ImageFileWriter<CTImageType>::New();
+    writer->SetInput(source.GetOutput());
+    writer->SetFileName(file.GetTemporaryPath());
+    writer->SetImageIO(itk::ImageIOFactory::CreateImageIO("x.nrrd", itk::ImageIOFactory::IOFileModeEnum::WriteMode));
+    writer->UseCompressionOn();
+    writer->Update();
+    file.Commit();
+  }
+}
+
+/** The one line on standard error: grid, stratum and position, polyps and mimics, time, files. */
+void
+PrintPhantomSummary(PhantomSource & source, const std::string & out, const std::string & format, double seconds)
+{
+  const auto & model = source.GetModel();
+  const auto   grid = source.GetOutput()->GetLargestPossibleRegion().GetSize();
+  std::cerr << "polyp-cad phantom: " << grid[0] << " x " << grid[1] << " x " << grid[2] << " voxels";
+  if (const auto * conditions = model.GetConditions())
+  {
+    std::cerr << " (stratum " << conditions->Stratum << ", " << PhantomPlaneName(conditions->Plane) << ", "
+              << (conditions->Prone ? "prone" : "supine") << ", " << (conditions->FeetFirst ? "feet" : "head")
+              << "-first)";
+  }
+  std::cerr << ", " << model.GetPolyps().size() << " polyps, " << model.GetMimics().size() << " mimics in " << seconds
+            << " s -> " << out << (format == "dicom" ? "/dicom/" : "/volume.nrrd") << " and " << out << "/truth.json"
+            << std::endl;
+}
+} // namespace
+
+
+int
+RunPhantom(const std::vector<std::string> & arguments)
+{
+  CommandLine cli = PhantomCommandLine();
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -75,20 +185,7 @@ RunPhantom(const std::vector<std::string> & arguments)
   {
     throw UsageError("--stratum needs --randomize");
   }
-  bool known = false;
-  for (const auto & s : PhantomStrata())
-  {
-    known |= s.Name == stratum;
-  }
-  if (!known)
-  {
-    std::string names;
-    for (const auto & s : PhantomStrata())
-    {
-      names += (names.empty() ? "" : ", ") + s.Name;
-    }
-    throw UsageError("unknown --stratum \"" + stratum + "\" (known: " + names + "; see --list-strata)");
-  }
+  CheckStratumName(stratum);
   const double      budget = cli.GetDouble("max-voxels", 1.0, 100.0);
   const std::string out = cli.Require("out");
   const long        seed = cli.GetInteger("seed", 0, 2147483647L);
@@ -101,7 +198,7 @@ RunPhantom(const std::vector<std::string> & arguments)
   const std::string format = cli.GetChoice("format", { "dicom", "nrrd" });
   ApplyMemoryOption(cli);
 
-  using Source = itk::ColonPhantomImageSource<CTImageType>;
+  using Source = PhantomSource;
   auto                source = Source::New();
   Source::SizeType    sz;
   Source::SpacingType sp;
@@ -134,29 +231,7 @@ RunPhantom(const std::vector<std::string> & arguments)
   }
   if (randomize)
   {
-    auto conditions = DrawPhantomConditions(static_cast<std::uint64_t>(seed), stratum, budget * 1e6);
-    if (cli.Has("dry") || cli.Has("untagged"))
-    {
-      conditions.FluidDepth = 0.0;
-      conditions.FilledLength = 0.0;
-    }
-    if (cli.Has("untagged"))
-    {
-      for (auto & st : conditions.Stool)
-      {
-        if (st.Composition != StoolComposition::Untagged)
-        {
-          st.Composition = StoolComposition::Untagged;
-          st.HU = 0.0;
-          st.CoatHU = st.CoatThickness = st.CoatHalfAngle = 0.0;
-        }
-      }
-      for (auto & polyp : conditions.Polyps)
-      {
-        polyp.CoatHU = polyp.CoatThickness = polyp.CoatHalfAngle = 0.0;
-      }
-    }
-    source->SetConditions(conditions);
+    source->SetConditions(RandomizedConditions(cli, seed, stratum, budget));
   }
 
   // The folder's parents are made now; the folder itself appears whole at the end.
@@ -171,44 +246,10 @@ RunPhantom(const std::vector<std::string> & arguments)
   source->Update();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  if (format == "dicom")
-  {
-    DicomSeriesOptions options;
-    options.PatientID = "LOC-PHANTOM-" + std::to_string(seed);
-    options.SeriesDescription = "colon phantom seed " + std::to_string(seed);
-    if (const auto * conditions = source->GetModel().GetConditions())
-    {
-      options.SliceThickness = conditions->SliceThickness;
-      options.PatientPosition = std::string(conditions->FeetFirst ? "FF" : "HF") + (conditions->Prone ? "P" : "S");
-      options.SeriesDescription += " " + conditions->Stratum;
-    }
-    WriteCTDicomSeries(source->GetOutput(), folder.File("dicom"), options);
-  }
-  else
-  {
-    AtomicFileWriter file(folder.File("volume.nrrd"));
-    auto             writer = itk::ImageFileWriter<CTImageType>::New();
-    writer->SetInput(source->GetOutput());
-    writer->SetFileName(file.GetTemporaryPath());
-    writer->SetImageIO(itk::ImageIOFactory::CreateImageIO("x.nrrd", itk::ImageIOFactory::IOFileModeEnum::WriteMode));
-    writer->UseCompressionOn();
-    writer->Update();
-    file.Commit();
-  }
+  WritePhantomVolume(*source, folder, format, seed);
   source->WriteTruth(folder.File("truth.json"));
   folder.Commit();
-  const auto & model = source->GetModel();
-  const auto   grid = source->GetOutput()->GetLargestPossibleRegion().GetSize();
-  std::cerr << "polyp-cad phantom: " << grid[0] << " x " << grid[1] << " x " << grid[2] << " voxels";
-  if (const auto * conditions = model.GetConditions())
-  {
-    std::cerr << " (stratum " << conditions->Stratum << ", " << PhantomPlaneName(conditions->Plane) << ", "
-              << (conditions->Prone ? "prone" : "supine") << ", " << (conditions->FeetFirst ? "feet" : "head")
-              << "-first)";
-  }
-  std::cerr << ", " << model.GetPolyps().size() << " polyps, " << model.GetMimics().size() << " mimics in " << seconds
-            << " s -> " << out << (format == "dicom" ? "/dicom/" : "/volume.nrrd") << " and " << out << "/truth.json"
-            << std::endl;
+  PrintPhantomSummary(*source, out, format, seconds);
   return 0;
 }
 
