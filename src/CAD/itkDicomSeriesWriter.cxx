@@ -45,10 +45,12 @@ NewUID()
   return generator.Generate();
 }
 
-} // namespace
+using ShortImage = Image<short, 3>;
 
-std::string
-WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const DicomSeriesOptions & options)
+/** Refuses what a DICOM series cannot hold: no image, a partly buffered one, direction cosines that are not
+ * orthonormal. */
+void
+CheckSeriesImage(const CTImageType * image, const std::string & folder)
 {
   if (image == nullptr || image->GetBufferedRegion().GetNumberOfPixels() == 0)
   {
@@ -74,16 +76,21 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
       }
     }
   }
+}
 
-  // HU as signed 16 bit; GDCMImageIO subtracts the intercept when it stores them.
+/** HU as signed 16 bit (rounded, clamped to what the rescale intercept lets 16 bits hold; not-a-number as the lowest);
+ * GDCMImageIO subtracts the intercept when it stores them. */
+ShortImage::Pointer
+StoredValues(const CTImageType * image, double rescaleIntercept)
+{
   using ShortImage = Image<short, 3>;
   auto stored = ShortImage::New();
   stored->CopyInformation(image);
   stored->SetRegions(image->GetLargestPossibleRegion());
   stored->Allocate();
   {
-    const double                          lo = -32768.0 + options.RescaleIntercept;
-    const double                          hi = 32767.0 + options.RescaleIntercept;
+    const double                          lo = -32768.0 + rescaleIntercept;
+    const double                          hi = 32767.0 + rescaleIntercept;
     ImageRegionConstIterator<CTImageType> in(image, image->GetLargestPossibleRegion());
     ImageRegionIterator<ShortImage>       out(stored, stored->GetLargestPossibleRegion());
     for (; !in.IsAtEnd(); ++in, ++out)
@@ -92,11 +99,16 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
       out.Set(static_cast<short>(std::min(std::max(v, std::max(lo, -32768.0)), std::min(hi, 32767.0))));
     }
   }
+  return stored;
+}
 
-  const std::string study = options.StudyInstanceUID.empty() ? NewUID() : options.StudyInstanceUID;
-  const std::string series = options.SeriesInstanceUID.empty() ? NewUID() : options.SeriesInstanceUID;
-  const std::string frame = options.FrameOfReferenceUID.empty() ? NewUID() : options.FrameOfReferenceUID;
-  std::string       date, time;
+/** The series' date and time (DA, TM): options.SeriesDateTime (YYYYMMDDHHMMSS), or now (UTC). */
+void
+SeriesDateAndTime(const DicomSeriesOptions & options,
+                  const std::string &        folder,
+                  std::string &              date,
+                  std::string &              time)
+{
   if (options.SeriesDateTime.empty())
   {
     char              text[16];
@@ -117,9 +129,85 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
     date = t.substr(0, 8);
     time = t.substr(8);
   }
+}
 
-  const auto size = image->GetLargestPossibleRegion().GetSize();
+/** What every slice of the series shares. */
+struct SeriesIdentity
+{
+  std::string Study, Series, Frame, Date, Time, Orientation;
+  bool        Axial{ true };
+};
+
+/** The attributes of slice k. */
+void
+FillSliceDictionary(MetaDataDictionary &       d,
+                    const CTImageType *        image,
+                    unsigned int               k,
+                    const DicomSeriesOptions & options,
+                    const SeriesIdentity &     id)
+{
+  const auto direction = image->GetDirection();
   const auto spacing = image->GetSpacing();
+  auto set = [&d](const char * tag, const std::string & value) { EncapsulateMetaData<std::string>(d, tag, value); };
+  CTImageType::IndexType index{ { 0, 0, static_cast<IndexValueType>(k) } };
+  CTImageType::PointType position;
+  image->TransformIndexToPhysicalPoint(index, position);
+  double location = 0.0;
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    location += position[r] * direction(r, 2);
+  }
+  set("0008|0008", id.Axial ? "ORIGINAL\\PRIMARY\\AXIAL" : "DERIVED\\SECONDARY\\REFORMATTED");
+  set("0008|0016", "1.2.840.10008.5.1.4.1.1.2"); // CT Image Storage
+  set("0008|0018",
+      options.SOPInstanceUIDRoot.empty() ? NewUID() : options.SOPInstanceUIDRoot + "." + std::to_string(k + 1));
+  set("0008|0020", id.Date);
+  set("0008|0021", id.Date);
+  set("0008|0030", id.Time);
+  set("0008|0031", id.Time);
+  set("0008|0060", options.Modality);
+  set("0008|0070", "LinesOfCurvature");
+  set("0008|1030", options.StudyDescription);
+  set("0008|103e", options.SeriesDescription);
+  set("0010|0010", options.PatientName);
+  set("0010|0020", options.PatientID);
+  set("0018|0015", "COLON");
+  set("0018|0050", Format("%.4f", options.SliceThickness > 0.0 ? options.SliceThickness : spacing[2], 0, 0));
+  if (!options.PatientPosition.empty())
+  {
+    set("0018|5100", options.PatientPosition);
+  }
+  set("0018|0060", "120");
+  set("0018|0088", Format("%.4f", spacing[2], 0, 0));
+  set("0020|000d", id.Study);
+  set("0020|000e", id.Series);
+  set("0020|0010", "1");
+  set("0020|0011", std::to_string(options.SeriesNumber));
+  set("0020|0013", std::to_string(k + 1));
+  set("0020|0032", Format("%.6f\\%.6f\\%.6f", position[0], position[1], position[2]));
+  set("0020|0037", id.Orientation);
+  set("0020|0052", id.Frame);
+  set("0020|1041", Format("%.6f", location, 0, 0));
+  set("0028|0004", "MONOCHROME2");
+  set("0028|0030", Format("%.6f\\%.6f", spacing[1], spacing[0], 0));
+  set("0028|1052", std::to_string(options.RescaleIntercept));
+  set("0028|1053", "1");
+  set("0028|1054", "HU");
+}
+} // namespace
+
+std::string
+WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const DicomSeriesOptions & options)
+{
+  CheckSeriesImage(image, folder);
+  const auto                direction = image->GetDirection();
+  const ShortImage::Pointer stored = StoredValues(image, options.RescaleIntercept);
+  SeriesIdentity            id;
+  id.Study = options.StudyInstanceUID.empty() ? NewUID() : options.StudyInstanceUID;
+  id.Series = options.SeriesInstanceUID.empty() ? NewUID() : options.SeriesInstanceUID;
+  id.Frame = options.FrameOfReferenceUID.empty() ? NewUID() : options.FrameOfReferenceUID;
+  SeriesDateAndTime(options, folder, id.Date, id.Time);
+  const auto size = image->GetLargestPossibleRegion().GetSize();
   using DictionaryArray = std::vector<MetaDataDictionary *>;
   std::vector<MetaDataDictionary> dictionaries(size[2]);
   DictionaryArray                 pointers;
@@ -135,57 +223,13 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
   OutputFolderOptions seriesFolder;
   seriesFolder.WriteManifest = false;
   AtomicOutputFolder temporary(folder, seriesFolder);
-  const std::string orientation = Format("%.6f\\%.6f\\%.6f", direction(0, 0), direction(1, 0), direction(2, 0)) + "\\" +
-                                  Format("%.6f\\%.6f\\%.6f", direction(0, 1), direction(1, 1), direction(2, 1));
-  const bool axial = std::abs(std::abs(direction(2, 2)) - 1.0) < 1e-6;
+  id.Orientation = Format("%.6f\\%.6f\\%.6f", direction(0, 0), direction(1, 0), direction(2, 0)) + "\\" +
+                   Format("%.6f\\%.6f\\%.6f", direction(0, 1), direction(1, 1), direction(2, 1));
+  id.Axial = std::abs(std::abs(direction(2, 2)) - 1.0) < 1e-6;
   for (unsigned int k = 0; k < size[2]; ++k)
   {
     MetaDataDictionary & d = dictionaries[k];
-    auto set = [&d](const char * tag, const std::string & value) { EncapsulateMetaData<std::string>(d, tag, value); };
-    CTImageType::IndexType index{ { 0, 0, static_cast<IndexValueType>(k) } };
-    CTImageType::PointType position;
-    image->TransformIndexToPhysicalPoint(index, position);
-    double location = 0.0;
-    for (unsigned int r = 0; r < 3; ++r)
-    {
-      location += position[r] * direction(r, 2);
-    }
-    set("0008|0008", axial ? "ORIGINAL\\PRIMARY\\AXIAL" : "DERIVED\\SECONDARY\\REFORMATTED");
-    set("0008|0016", "1.2.840.10008.5.1.4.1.1.2"); // CT Image Storage
-    set("0008|0018",
-        options.SOPInstanceUIDRoot.empty() ? NewUID() : options.SOPInstanceUIDRoot + "." + std::to_string(k + 1));
-    set("0008|0020", date);
-    set("0008|0021", date);
-    set("0008|0030", time);
-    set("0008|0031", time);
-    set("0008|0060", options.Modality);
-    set("0008|0070", "LinesOfCurvature");
-    set("0008|1030", options.StudyDescription);
-    set("0008|103e", options.SeriesDescription);
-    set("0010|0010", options.PatientName);
-    set("0010|0020", options.PatientID);
-    set("0018|0015", "COLON");
-    set("0018|0050", Format("%.4f", options.SliceThickness > 0.0 ? options.SliceThickness : spacing[2], 0, 0));
-    if (!options.PatientPosition.empty())
-    {
-      set("0018|5100", options.PatientPosition);
-    }
-    set("0018|0060", "120");
-    set("0018|0088", Format("%.4f", spacing[2], 0, 0));
-    set("0020|000d", study);
-    set("0020|000e", series);
-    set("0020|0010", "1");
-    set("0020|0011", std::to_string(options.SeriesNumber));
-    set("0020|0013", std::to_string(k + 1));
-    set("0020|0032", Format("%.6f\\%.6f\\%.6f", position[0], position[1], position[2]));
-    set("0020|0037", orientation);
-    set("0020|0052", frame);
-    set("0020|1041", Format("%.6f", location, 0, 0));
-    set("0028|0004", "MONOCHROME2");
-    set("0028|0030", Format("%.6f\\%.6f", spacing[1], spacing[0], 0));
-    set("0028|1052", std::to_string(options.RescaleIntercept));
-    set("0028|1053", "1");
-    set("0028|1054", "HU");
+    FillSliceDictionary(d, image, k, options, id);
     pointers.push_back(&d);
     char name[32];
     std::snprintf(name, sizeof(name), "/IM%05u.dcm", k + 1);
@@ -210,7 +254,7 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
     itkGenericExceptionMacro(<< folder << ": writing the DICOM series failed: " << e.GetDescription());
   }
   temporary.Commit();
-  return series;
+  return id.Series;
 }
 
 } // end namespace LinesOfCurvature
