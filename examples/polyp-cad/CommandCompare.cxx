@@ -28,6 +28,7 @@
 namespace polypcad {
 
 namespace {
+using namespace itk::LinesOfCurvature;
 struct PatchFigures
 {
   double Streamlines{ 0.0 };
@@ -66,13 +67,9 @@ Figures(const itk::StreamlineSet * set, const std::array<double, 3> & centre, do
   }
   return f;
 }
-} // namespace
-
-int
-RunCompare(const std::vector<std::string> & arguments)
+CommandLine
+CompareCommandLine()
 {
-  using namespace itk::LinesOfCurvature;
-  using SourceType = itk::CurvatureStreamlineSource<CTImageType>;
   CommandLine cli("compare",
                   "Paper Table 1 (4.3): lines of curvature of both families per patch on the triangle mesh (flying\n"
                   "edges + Normal Vector Voting, 4.1) and on the implicit iso-surface (4.2), the same patches in one\n"
@@ -94,6 +91,115 @@ RunCompare(const std::vector<std::string> & arguments)
                 "ground truth (polyp-cad phantom): the CSV's polyp column names the polyp a centre detects (within\n"
                 "its diameter), -1 for a false candidate");
   AddForceOption(cli, "replace an existing --out file");
+  return cli;
+}
+
+/** The time a mesh patch took, by stage, summed over the patches, and its triangles. */
+struct MeshTimes
+{
+  double Extract{ 0.0 }, Curvature{ 0.0 }, Trace{ 0.0 }, Triangles{ 0.0 };
+};
+
+/** Table 1: the averages per patch on both surfaces beside the paper's row, then the mesh's time by stage. */
+void
+PrintTable1(const std::vector<PatchFigures> & mesh,
+            const std::vector<PatchFigures> & implicit,
+            const MeshTimes &                 times,
+            double                            radius)
+{
+  const std::size_t patches = mesh.size();
+  const double      n = static_cast<double>(patches);
+  const auto        mean = [&](const std::vector<PatchFigures> & v, double PatchFigures::*field) {
+    double s = 0.0;
+    for (const auto & f : v)
+    {
+      s += f.*field;
+    }
+    return s / n;
+  };
+  char line[256];
+  std::cout << "Table 1 (paper 4.3): lines of curvature per patch (radius " << radius << " mm, both families), "
+            << patches << " patches\n";
+  std::snprintf(
+    line, sizeof(line), "%-30s %14s %14s %14s %14s\n", "", "triangle mesh", "iso-surface", "paper: mesh", "paper: iso");
+  std::cout << line;
+  // One row: our two averages with `ours` decimals beside the paper's with `paper` decimals.
+  auto row =
+    [&](const char * label, double PatchFigures::*member, int ours, double paperMesh, double paperIso, int paper) {
+      std::snprintf(line,
+                    sizeof(line),
+                    "%-30s %14.*f %14.*f %14.*f %14.*f\n",
+                    label,
+                    ours,
+                    mean(mesh, member),
+                    ours,
+                    mean(implicit, member),
+                    paper,
+                    paperMesh,
+                    paper,
+                    paperIso);
+      std::cout << line;
+    };
+  row("average number of streamlines", &PatchFigures::Streamlines, 1, 43.3, 41.2, 1);
+  row("average number of points", &PatchFigures::Points, 0, 1781.0, 1072.0, 0);
+  row("average computation time (s)", &PatchFigures::Seconds, 3, 6.60, 3.78, 2);
+  std::snprintf(line,
+                sizeof(line),
+                "%-30s %14.1f %14.1f\n",
+                "closed streamlines",
+                mean(mesh, &PatchFigures::Closed),
+                mean(implicit, &PatchFigures::Closed));
+  std::cout << line;
+  std::snprintf(line,
+                sizeof(line),
+                "mesh time per patch: flying edges %.3f s, NVV %.3f s, tracing %.3f s; %.0f triangles per patch\n",
+                times.Extract / n,
+                times.Curvature / n,
+                times.Trace / n,
+                times.Triangles / n);
+  std::cout << line;
+  std::cout << "paper: 2.6 GHz Pentium 4, curvature estimation excluded (preprocessing); here: everything from the "
+               "volume, the two families in parallel on both surfaces\n";
+}
+
+/** --out: per patch and surface its figures and the polyp it detects. */
+void
+WritePatchCsv(const std::string &                        file,
+              const std::vector<std::array<double, 3>> & centres,
+              const std::vector<PatchFigures> &          mesh,
+              const std::vector<PatchFigures> &          implicit,
+              const std::vector<long> &                  polyp)
+{
+  AtomicFileWriter writer(file);
+  {
+    std::ofstream out(writer.GetTemporaryPath());
+    out << "id,x,y,z,surface,streamlines,points,closed,seconds,winding_angle,mean_radius,polyp\n";
+    out.precision(10);
+    for (std::size_t i = 0; i < centres.size(); ++i)
+    {
+      for (const auto * which : { &mesh, &implicit })
+      {
+        const PatchFigures & f = (*which)[i];
+        out << i << "," << centres[i][0] << "," << centres[i][1] << "," << centres[i][2] << ","
+            << (which == &mesh ? "mesh" : "implicit") << "," << f.Streamlines << "," << f.Points << "," << f.Closed
+            << "," << f.Seconds << "," << f.WindingAngle << "," << f.MeanRadius << "," << polyp[i] << "\n";
+      }
+    }
+    if (!out)
+    {
+      throw std::runtime_error("cannot write " + file);
+    }
+  }
+  writer.Commit();
+}
+} // namespace
+
+int
+RunCompare(const std::vector<std::string> & arguments)
+{
+  using namespace itk::LinesOfCurvature;
+  using SourceType = itk::CurvatureStreamlineSource<CTImageType>;
+  CommandLine cli = CompareCommandLine();
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -131,7 +237,7 @@ RunCompare(const std::vector<std::string> & arguments)
 
   using Clock = std::chrono::steady_clock;
   std::vector<PatchFigures> mesh, implicit;
-  double                    extract = 0.0, curvature = 0.0, trace = 0.0, triangles = 0.0;
+  MeshTimes                 times;
   for (const auto & centre : centres)
   {
     auto source = SourceType::New();
@@ -155,88 +261,17 @@ RunCompare(const std::vector<std::string> & arguments)
     const auto m = TraceMeshPatch(
       image, iso, centre, radius, nvv, tracing, { StreamlineFamily::Maximum, StreamlineFamily::Minimum });
     mesh.push_back(Figures(m.Streamlines, centre, m.ExtractSeconds + m.CurvatureSeconds + m.TraceSeconds));
-    extract += m.ExtractSeconds;
-    curvature += m.CurvatureSeconds;
-    trace += m.TraceSeconds;
-    triangles += static_cast<double>(m.Triangles);
+    times.Extract += m.ExtractSeconds;
+    times.Curvature += m.CurvatureSeconds;
+    times.Trace += m.TraceSeconds;
+    times.Triangles += static_cast<double>(m.Triangles);
   }
 
-  const double n = static_cast<double>(centres.size());
-  const auto   mean = [&](const std::vector<PatchFigures> & v, double PatchFigures::*field) {
-    double s = 0.0;
-    for (const auto & f : v)
-    {
-      s += f.*field;
-    }
-    return s / n;
-  };
-  char line[256];
-  std::cout << "Table 1 (paper 4.3): lines of curvature per patch (radius " << radius << " mm, both families), "
-            << centres.size() << " patches\n";
-  std::snprintf(
-    line, sizeof(line), "%-30s %14s %14s %14s %14s\n", "", "triangle mesh", "iso-surface", "paper: mesh", "paper: iso");
-  std::cout << line;
-  // One row: our two averages with `ours` decimals beside the paper's with `paper` decimals.
-  auto row =
-    [&](const char * label, double PatchFigures::*member, int ours, double paperMesh, double paperIso, int paper) {
-      std::snprintf(line,
-                    sizeof(line),
-                    "%-30s %14.*f %14.*f %14.*f %14.*f\n",
-                    label,
-                    ours,
-                    mean(mesh, member),
-                    ours,
-                    mean(implicit, member),
-                    paper,
-                    paperMesh,
-                    paper,
-                    paperIso);
-      std::cout << line;
-    };
-  row("average number of streamlines", &PatchFigures::Streamlines, 1, 43.3, 41.2, 1);
-  row("average number of points", &PatchFigures::Points, 0, 1781.0, 1072.0, 0);
-  row("average computation time (s)", &PatchFigures::Seconds, 3, 6.60, 3.78, 2);
-  std::snprintf(line,
-                sizeof(line),
-                "%-30s %14.1f %14.1f\n",
-                "closed streamlines",
-                mean(mesh, &PatchFigures::Closed),
-                mean(implicit, &PatchFigures::Closed));
-  std::cout << line;
-  std::snprintf(line,
-                sizeof(line),
-                "mesh time per patch: flying edges %.3f s, NVV %.3f s, tracing %.3f s; %.0f triangles per patch\n",
-                extract / n,
-                curvature / n,
-                trace / n,
-                triangles / n);
-  std::cout << line;
-  std::cout << "paper: 2.6 GHz Pentium 4, curvature estimation excluded (preprocessing); here: everything from the "
-               "volume, the two families in parallel on both surfaces\n";
+  PrintTable1(mesh, implicit, times, radius);
 
   if (cli.Has("out") && !cli.Get("out").empty())
   {
-    AtomicFileWriter writer(cli.Get("out"));
-    {
-      std::ofstream out(writer.GetTemporaryPath());
-      out << "id,x,y,z,surface,streamlines,points,closed,seconds,winding_angle,mean_radius,polyp\n";
-      out.precision(10);
-      for (std::size_t i = 0; i < centres.size(); ++i)
-      {
-        for (const auto * which : { &mesh, &implicit })
-        {
-          const PatchFigures & f = (*which)[i];
-          out << i << "," << centres[i][0] << "," << centres[i][1] << "," << centres[i][2] << ","
-              << (which == &mesh ? "mesh" : "implicit") << "," << f.Streamlines << "," << f.Points << "," << f.Closed
-              << "," << f.Seconds << "," << f.WindingAngle << "," << f.MeanRadius << "," << polyp[i] << "\n";
-        }
-      }
-      if (!out)
-      {
-        throw std::runtime_error("cannot write " + cli.Get("out"));
-      }
-    }
-    writer.Commit();
+    WritePatchCsv(cli.Get("out"), centres, mesh, implicit, polyp);
   }
   return 0;
 }
