@@ -262,19 +262,18 @@ RunDetectOn(const CTImageType * image, DetectSettings & settings, const std::str
   return result;
 }
 
-void
-WriteDetectFolder(AtomicOutputFolder &   folder,
-                  const PolypCadResult & result,
-                  const CTImageType *    image,
-                  const DetectSettings & settings,
-                  const std::string &    source)
+namespace {
+/** marks.json: the scan's identity, the scoring, and the marks, highest score first. */
+JsonValue
+MarksJson(const PolypCadResult & result,
+          const CTImageType *    image,
+          const DetectSettings & settings,
+          const std::string &    source)
 {
   const PolypCadParameters & parameters = settings.Parameters;
-  WriteTextFileAtomically(folder.File("candidates.csv"), CandidatesCsv(result));
-  // marks.json
-  const auto &       dictionary = image->GetMetaDataDictionary();
-  JsonValue          marks = JsonValue::MakeObject();
-  const ScanIdentity scan = ScanIdentityOf(dictionary);
+  const auto &               dictionary = image->GetMetaDataDictionary();
+  JsonValue                  marks = JsonValue::MakeObject();
+  const ScanIdentity         scan = ScanIdentityOf(dictionary);
   marks.Set("patient_id", JsonValue::MakeString(scan.PatientID));
   marks.Set("study_instance_uid", JsonValue::MakeString(scan.StudyInstanceUID));
   marks.Set("series_instance_uid", JsonValue::MakeString(scan.SeriesInstanceUID));
@@ -298,32 +297,38 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
     list.Append(m);
   }
   marks.Set("marks", list);
-  WriteTextFileAtomically(folder.File("marks.json"), marks.Write());
+  return marks;
+}
 
-  // streamlines.vtp: every candidate's lines, with the candidate id and the selection as cell data.
+/** streamlines.vtp: every candidate's lines, with the candidate id and the selection as cell data. */
+void
+WriteAllStreamlines(AtomicOutputFolder & folder, const PolypCadResult & result)
+{
+  std::vector<Streamline> all;
+  StreamlineCellArray     candidateIds{ "candidate", {} }, selected{ "selected", {} };
+  for (const auto & c : result.Candidates)
   {
-    std::vector<Streamline> all;
-    StreamlineCellArray     candidateIds{ "candidate", {} }, selected{ "selected", {} };
-    for (const auto & c : result.Candidates)
+    for (std::size_t s = 0; s < c.Streamlines.size(); ++s)
     {
-      for (std::size_t s = 0; s < c.Streamlines.size(); ++s)
+      all.push_back(c.Streamlines[s]);
+      candidateIds.Values.push_back(static_cast<double>(c.Candidate.Id));
+      bool isSelected = false;
+      for (std::size_t index : c.Features.Selected)
       {
-        all.push_back(c.Streamlines[s]);
-        candidateIds.Values.push_back(static_cast<double>(c.Candidate.Id));
-        bool isSelected = false;
-        for (std::size_t index : c.Features.Selected)
-        {
-          isSelected = isSelected || index == s;
-        }
-        selected.Values.push_back(isSelected ? (static_cast<long>(s) == c.Features.BestStreamline ? 2.0 : 1.0) : 0.0);
+        isSelected = isSelected || index == s;
       }
+      selected.Values.push_back(isSelected ? (static_cast<long>(s) == c.Features.BestStreamline ? 2.0 : 1.0) : 0.0);
     }
-    WriteStreamlinesVTPFile(folder.File("streamlines.vtp"), all, { candidateIds, selected });
   }
+  WriteStreamlinesVTPFile(folder.File("streamlines.vtp"), all, { candidateIds, selected });
+}
 
-  // summary.json
-  JsonValue summary = JsonValue::MakeObject();
-  JsonValue p = JsonValue::MakeObject();
+/** summary.json's parameters: those of the run that change its result. */
+JsonValue
+ParametersJson(const DetectSettings & settings)
+{
+  const PolypCadParameters & parameters = settings.Parameters;
+  JsonValue                  p = JsonValue::MakeObject();
   p.Set("sigma_mm", Number(parameters.Sigma));
   p.Set("iso_hu", Number(parameters.IsoValue));
   p.Set("patch_radius_mm", Number(parameters.Tracer.PatchRadius));
@@ -354,7 +359,13 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
       return r;
     }());
   }
-  summary.Set("parameters", p);
+  return p;
+}
+
+/** summary.json's counts: lumen voxels, candidates, marks, streamlines and their points. */
+JsonValue
+CountsJson(const PolypCadResult & result)
+{
   JsonValue counts = JsonValue::MakeObject();
   counts.Set("lumen_voxels", Number(static_cast<double>(result.Lumen.LumenVoxels)));
   counts.Set("candidates", Number(static_cast<double>(result.Candidates.size())));
@@ -370,7 +381,13 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   }
   counts.Set("streamlines", Number(static_cast<double>(lines)));
   counts.Set("streamline_points", Number(static_cast<double>(points)));
-  summary.Set("counts", counts);
+  return counts;
+}
+
+/** summary.json's input check: the HU range, air fraction and dense material. */
+JsonValue
+InputJson(const PolypCadResult & result, const PolypCadParameters & parameters)
+{
   JsonValue input = JsonValue::MakeObject();
   input.Set("minimum_hu", Number(result.Input.MinimumHU));
   input.Set("maximum_hu", Number(result.Input.MaximumHU));
@@ -378,8 +395,13 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   input.Set("dense_ceiling_hu", Number(parameters.DenseCeiling));
   input.Set("dense_voxels", Number(static_cast<double>(result.Input.DenseVoxels)));
   input.Set("candidates_dropped_on_dense_material", Number(static_cast<double>(result.DenseCandidatesDropped)));
-  summary.Set("input", input);
-  // Where the lumen was cut from air that reaches outside the body (a rectal catheter's open channel).
+  return input;
+}
+
+/** Where the lumen was cut from air that reaches outside the body (a rectal catheter's open channel). */
+JsonValue
+LumenCutsJson(const PolypCadResult & result)
+{
   JsonValue lumen = JsonValue::MakeObject();
   JsonValue cuts = JsonValue::MakeArray();
   for (const auto & cut : result.Lumen.Cuts)
@@ -395,8 +417,13 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
     cuts.Append(c);
   }
   lumen.Set("channel_cuts", cuts);
-  summary.Set("lumen", lumen);
-  // Electronic cleansing: what was turned from tagged material into air.
+  return lumen;
+}
+
+/** Electronic cleansing: what was turned from tagged material into air. */
+JsonValue
+CleansingJson(const PolypCadResult & result, const PolypCadParameters & parameters)
+{
   JsonValue cleansing = JsonValue::MakeObject();
   cleansing.Set("mode", JsonValue::MakeString(CleansingModeName(parameters.Cleansing)));
   cleansing.Set("ran", JsonValue::MakeBoolean(result.CleansingRan));
@@ -412,14 +439,42 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   cleansing.Set("blur_sigma_mm", Number(result.Cleansing.BlurSigma));
   cleansing.Set("lumen_air_hu", Number(result.Cleansing.LumenAirHU));
   cleansing.Set("lumen_air_noise_hu", Number(result.Cleansing.LumenAirNoiseHU));
-  summary.Set("cleansing", cleansing);
+  return cleansing;
+}
+
+/** The time of each step. */
+JsonValue
+SecondsJson(const PolypCadResult & result)
+{
   JsonValue seconds = JsonValue::MakeObject();
   seconds.Set("lumen", Number(result.Timings.Lumen));
   seconds.Set("cleansing", Number(result.Timings.Cleansing));
   seconds.Set("candidates", Number(result.Timings.Candidates));
   seconds.Set("streamlines_and_features", Number(result.Timings.Streamlines));
   seconds.Set("total", Number(result.Timings.Total));
-  summary.Set("seconds", seconds);
+  return seconds;
+}
+
+} // namespace
+
+void
+WriteDetectFolder(AtomicOutputFolder &   folder,
+                  const PolypCadResult & result,
+                  const CTImageType *    image,
+                  const DetectSettings & settings,
+                  const std::string &    source)
+{
+  const PolypCadParameters & parameters = settings.Parameters;
+  WriteTextFileAtomically(folder.File("candidates.csv"), CandidatesCsv(result));
+  WriteTextFileAtomically(folder.File("marks.json"), MarksJson(result, image, settings, source).Write());
+  WriteAllStreamlines(folder, result);
+  JsonValue summary = JsonValue::MakeObject();
+  summary.Set("parameters", ParametersJson(settings));
+  summary.Set("counts", CountsJson(result));
+  summary.Set("input", InputJson(result, parameters));
+  summary.Set("lumen", LumenCutsJson(result));
+  summary.Set("cleansing", CleansingJson(result, parameters));
+  summary.Set("seconds", SecondsJson(result));
   WriteTextFileAtomically(folder.File("summary.json"), summary.Write());
   if (settings.Render != "none")
   {
