@@ -23,11 +23,12 @@
 
 namespace polypcad {
 
-int
-RunRender(const std::vector<std::string> & arguments)
+namespace {
+using namespace itk::LinesOfCurvature;
+
+CommandLine
+RenderCommandLine()
 {
-  using namespace itk::LinesOfCurvature;
-  using SourceType = itk::CurvatureStreamlineSource<CTImageType>;
   CommandLine cli("render",
                   "Off-screen VTK rendering of the patch about a centre: the colon wall's iso-surface (flying\n"
                   "edges, Phong-shaded) seen from the lumen along the wall normal, the lines of curvature traced as\n"
@@ -54,6 +55,57 @@ RunRender(const std::vector<std::string> & arguments)
   cli.AddOption("surface", "SURFACE.vtp", "also write the patch's iso-surface as VTK XML polydata");
   cli.AddOption("lines", "LINES.vtp", "also write the drawn streamlines as VTK XML polydata");
   AddForceOption(cli, "replace existing --out, --surface and --lines files");
+  return cli;
+}
+
+/** The surface detect analyses: with cleansing, tagged material touching the lumen cleansed (a volume without a
+ * lumen, such as an analytic test shape, is shown as it is). */
+CTImageType::ConstPointer
+ShownVolume(CTImageType::ConstPointer image, CleansingMode cleansingMode)
+{
+  if (cleansingMode != itk::LinesOfCurvature::CleansingMode::Off)
+  {
+    const auto lumen = itk::LinesOfCurvature::SegmentColonLumen(image);
+    if (lumen.LumenVoxels > 0)
+    {
+      const auto cleansed = itk::LinesOfCurvature::CleanseTaggedMaterial(image, lumen.Mask);
+      if (cleansed.AnyCleansed())
+      {
+        image = cleansed.Image;
+      }
+      else if (cleansingMode == itk::LinesOfCurvature::CleansingMode::On)
+      {
+        std::cerr << "polyp-cad render: warning: cleansing on, but no tagged material touches the lumen: nothing "
+                     "cleansed"
+                  << std::endl;
+      }
+    }
+  }
+  return image;
+}
+
+/** --lines: the streamlines of the families drawn. */
+void
+WriteDrawnLines(const std::string & file, const PatchView & view)
+{
+  std::vector<Streamline> drawn;
+  for (const auto & s : view.Streamlines)
+  {
+    if ((s.Family == StreamlineFamily::Maximum && view.ShowMaximum) ||
+        (s.Family == StreamlineFamily::Minimum && view.ShowMinimum))
+    {
+      drawn.push_back(s);
+    }
+  }
+  WriteStreamlinesVTPFile(file, drawn);
+}
+} // namespace
+
+int
+RunRender(const std::vector<std::string> & arguments)
+{
+  using SourceType = itk::CurvatureStreamlineSource<CTImageType>;
+  CommandLine cli = RenderCommandLine();
   if (!cli.Parse(arguments))
   {
     std::cout << cli.Usage();
@@ -88,26 +140,7 @@ RunRender(const std::vector<std::string> & arguments)
   const auto cleansingMode = GetNamed(cli, "cleansing", itk::LinesOfCurvature::CleansingNames());
   CheckOutputs(cli, { "out", "surface", "lines" });
   CTImageType::ConstPointer image = ReadVolume(cli);
-  if (cleansingMode != itk::LinesOfCurvature::CleansingMode::Off)
-  {
-    // The surface detect analyses: tagged material touching the lumen cleansed (a volume without a lumen, such as
-    // an analytic test shape, is shown as it is).
-    const auto lumen = itk::LinesOfCurvature::SegmentColonLumen(image);
-    if (lumen.LumenVoxels > 0)
-    {
-      const auto cleansed = itk::LinesOfCurvature::CleanseTaggedMaterial(image, lumen.Mask);
-      if (cleansed.AnyCleansed())
-      {
-        image = cleansed.Image;
-      }
-      else if (cleansingMode == itk::LinesOfCurvature::CleansingMode::On)
-      {
-        std::cerr << "polyp-cad render: warning: cleansing on, but no tagged material touches the lumen: nothing "
-                     "cleansed"
-                  << std::endl;
-      }
-    }
-  }
+  image = ShownVolume(image, cleansingMode);
 
   // The lines, traced exactly as `polyp-cad streamlines` traces them (the selection needs the e1 family).
   auto source = SourceType::New();
@@ -158,16 +191,7 @@ RunRender(const std::vector<std::string> & arguments)
   }
   if (cli.Has("lines"))
   {
-    std::vector<Streamline> drawn;
-    for (const auto & s : view.Streamlines)
-    {
-      if ((s.Family == StreamlineFamily::Maximum && view.ShowMaximum) ||
-          (s.Family == StreamlineFamily::Minimum && view.ShowMinimum))
-      {
-        drawn.push_back(s);
-      }
-    }
-    WriteStreamlinesVTPFile(cli.Get("lines"), drawn);
+    WriteDrawnLines(cli.Get("lines"), view);
   }
   std::cout << "{\"out\": \"" << out << "\", \"width\": " << size[0] << ", \"height\": " << size[1]
             << ", \"streamlines_max\": " << set->GetNumberOfStreamlines(StreamlineFamily::Maximum)
