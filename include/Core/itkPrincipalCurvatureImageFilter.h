@@ -167,50 +167,36 @@ private:
   SizeValueType m_NumberOfComputedVoxels{ 0 };
 };
 
-/** Per-pixel shape index of a (k1, k2) pixel: LinesOfCurvature::ShapeIndex. */
 namespace Functor {
-template <typename TCurvature, typename TOutput = float>
-class ShapeIndex
+/** Per-pixel measure of a (k1, k2) pixel: TMeasure(k1, k2), e.g. LinesOfCurvature::ShapeIndex. */
+template <typename TCurvature, typename TOutput, double (*TMeasure)(double, double)>
+class CurvatureMeasure
 {
 public:
   bool
-  operator==(const ShapeIndex &) const
+  operator==(const CurvatureMeasure &) const
   {
     return true;
   }
   bool
-  operator!=(const ShapeIndex &) const
+  operator!=(const CurvatureMeasure &) const
   {
     return false;
   }
   TOutput
   operator()(const TCurvature & k) const
   {
-    return static_cast<TOutput>(LinesOfCurvature::ShapeIndex(k[0], k[1]));
+    return static_cast<TOutput>(TMeasure(k[0], k[1]));
   }
 };
 
+/** Per-pixel shape index of a (k1, k2) pixel: LinesOfCurvature::ShapeIndex. */
+template <typename TCurvature, typename TOutput = float>
+using ShapeIndex = CurvatureMeasure<TCurvature, TOutput, &LinesOfCurvature::ShapeIndex>;
+
 /** Per-pixel curvedness of a (k1, k2) pixel (1/mm): LinesOfCurvature::Curvedness. */
 template <typename TCurvature, typename TOutput = float>
-class Curvedness
-{
-public:
-  bool
-  operator==(const Curvedness &) const
-  {
-    return true;
-  }
-  bool
-  operator!=(const Curvedness &) const
-  {
-    return false;
-  }
-  TOutput
-  operator()(const TCurvature & k) const
-  {
-    return static_cast<TOutput>(LinesOfCurvature::Curvedness(k[0], k[1]));
-  }
-};
+using Curvedness = CurvatureMeasure<TCurvature, TOutput, &LinesOfCurvature::Curvedness>;
 } // end namespace Functor
 
 } // end namespace itk
