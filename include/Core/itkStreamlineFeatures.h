@@ -13,6 +13,7 @@
 #define itkStreamlineFeatures_h
 
 #include "LinesOfCurvatureExport.h"
+#include "itkPointArithmetic.h"
 
 #include <array>
 #include <cstddef>
@@ -23,8 +24,7 @@ namespace LinesOfCurvature {
 
 /** The features of paper §5 on one streamline of curvature, as plain functions of its samples.
  * Points in mm (LPS), in tracing order (one continuous polyline, both halves of a line traced
- * backwards and forwards from its seed joined end to end); normals unit, pointing into the lumen. */
-using Point3 = std::array<double, 3>;
+ * backwards and forwards from its seed joined end to end); normals unit, pointing into the lumen (Point3). */
 
 /** A point is hyperbolic when its principal curvatures have opposite signs (paper §5.1), each at least `tolerance`
  * (1/mm, >= 0) away from zero: k1 > tolerance and k2 < -tolerance (k1 >= k2).  With tolerance 0 this is

@@ -9,11 +9,12 @@
  *         http://www.apache.org/licenses/LICENSE-2.0.txt
  *
  *=========================================================================*/
-// Small vector and distance helpers shared by the colon phantom's sources (not installed).
+// Distance helpers shared by the colon phantom's sources (not installed).
 #ifndef itkColonPhantomGeometry_h
 #define itkColonPhantomGeometry_h
 
 #include "itkColonPhantomModel.h"
+#include "itkPointArithmetic.h"
 
 #include <algorithm>
 #include <array>
@@ -41,46 +42,14 @@ SplitMix(std::uint64_t z)
   return z ^ (z >> 31);
 }
 
-inline P3
-Add(const P3 & a, const P3 & b)
-{
-  return { a[0] + b[0], a[1] + b[1], a[2] + b[2] };
-}
-inline P3
-Sub(const P3 & a, const P3 & b)
-{
-  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
-}
-inline P3
-Scale(const P3 & a, double s)
-{
-  return { a[0] * s, a[1] * s, a[2] * s };
-}
-inline double
-Dot(const P3 & a, const P3 & b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-inline double
-Norm(const P3 & a)
-{
-  return std::sqrt(Dot(a, a));
-}
+using namespace PointArithmetic;
+
+/** The unit vector along a; (1, 0, 0) for a zero vector. */
 inline P3
 Normalized(const P3 & a)
 {
   const double n = Norm(a);
   return n > 0 ? Scale(a, 1.0 / n) : P3{ 1, 0, 0 };
-}
-inline P3
-Cross(const P3 & a, const P3 & b)
-{
-  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-}
-inline P3
-Lerp(const P3 & a, const P3 & b, double u)
-{
-  return { a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]), a[2] + u * (b[2] - a[2]) };
 }
 /** Angle difference wrapped into (-pi, pi]. */
 inline double

@@ -11,16 +11,15 @@
  *=========================================================================*/
 #include "itkCurvatureLineTracer.h"
 #include "itkLineSelfApproach.h"
+#include "itkPointArithmetic.h"
 #include "itkStreamlineSeedingEngine.h"
 #include "itkMacro.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <deque>
 #include <limits>
 #include <sstream>
-#include <unordered_map>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -190,31 +189,8 @@ CurvatureLineTracer::HasDirections(const SurfaceGeometry & g) const
 namespace {
 using Point = std::array<double, 3>;
 
-inline Point
-Add(const Point & a, const Point & b, double t)
-{
-  return { { a[0] + t * b[0], a[1] + t * b[1], a[2] + t * b[2] } };
-}
-inline Point
-Sub(const Point & a, const Point & b)
-{
-  return { { a[0] - b[0], a[1] - b[1], a[2] - b[2] } };
-}
-inline double
-Dot(const Point & a, const Point & b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-inline double
-Norm(const Point & a)
-{
-  return std::sqrt(Dot(a, a));
-}
-inline Point
-Cross(const Point & a, const Point & b)
-{
-  return { { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] } };
-}
+using namespace PointArithmetic;
+
 inline Point
 ToPoint(const Vector<double, 3> & v)
 {
@@ -375,8 +351,8 @@ public:
       return;
     }
     v = { { v[0] / n, v[1] / n, v[2] / n } };
-    engine.QueueCandidate({ Add(p, v, ds), m_P.ProjectionSearch, false, false, dv });
-    engine.QueueCandidate({ Add(p, v, -ds), m_P.ProjectionSearch, false, false, dv });
+    engine.QueueCandidate({ AddScaled(p, v, ds), m_P.ProjectionSearch, false, false, dv });
+    engine.QueueCandidate({ AddScaled(p, v, -ds), m_P.ProjectionSearch, false, false, dv });
   }
 
   /** Traces one half from the seed along t0 (sign +1 forward, -1 backward); `self` applies the termination rule
@@ -498,7 +474,7 @@ private:
                                 std::cos(a) * u[1] + std::sin(a) * v[1],
                                 std::cos(a) * u[2] + std::sin(a) * v[2] } };
       const double search = std::min(m_P.InitialSeedSearch, std::max(m_P.ProjectionSearch, ring * step));
-      engine.QueueFallback({ Add(seed, offset, ring * step), search, true, true, 0.0 });
+      engine.QueueFallback({ AddScaled(seed, offset, ring * step), search, true, true, 0.0 });
     });
   }
 
@@ -535,21 +511,22 @@ private:
     switch (m_P.Integrator)
     {
       case IntegratorType::Euler:
-        out = Add(p, t, L);
+        out = AddScaled(p, t, L);
         return true;
       case IntegratorType::RungeKutta2: {
         Point k2;
-        if (!StageDirection(Add(p, t, 0.5 * L), t, k2, reason))
+        if (!StageDirection(AddScaled(p, t, 0.5 * L), t, k2, reason))
         {
           return false;
         }
-        out = Add(p, k2, L);
+        out = AddScaled(p, k2, L);
         return true;
       }
       case IntegratorType::RungeKutta4: {
         Point k2, k3, k4;
-        if (!StageDirection(Add(p, t, 0.5 * L), t, k2, reason) || !StageDirection(Add(p, k2, 0.5 * L), t, k3, reason) ||
-            !StageDirection(Add(p, k3, L), t, k4, reason))
+        if (!StageDirection(AddScaled(p, t, 0.5 * L), t, k2, reason) ||
+            !StageDirection(AddScaled(p, k2, 0.5 * L), t, k3, reason) ||
+            !StageDirection(AddScaled(p, k3, L), t, k4, reason))
         {
           return false;
         }
@@ -558,7 +535,7 @@ private:
         {
           sum[a] = (t[a] + 2.0 * k2[a] + 2.0 * k3[a] + k4[a]) / 6.0;
         }
-        out = Add(p, sum, L);
+        out = AddScaled(p, sum, L);
         return true;
       }
     }

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkLineSelfApproach.h"
+#include "itkPointArithmetic.h"
 #include "itkStreamlineFeatures.h"
 
 #include <algorithm>
@@ -21,24 +22,8 @@ namespace LinesOfCurvature {
 
 namespace {
 using Point = LineSelfApproach::PointType;
+using namespace PointArithmetic;
 
-Point
-Sub(const Point & a, const Point & b)
-{
-  return { { a[0] - b[0], a[1] - b[1], a[2] - b[2] } };
-}
-double
-Dot(const Point & a, const Point & b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-double
-Distance(const Point & a, const Point & b)
-{
-  const Point d = Sub(a, b);
-  return std::sqrt(Dot(d, d));
-}
-/** Distance from q to the segment [a, b]. */
 double
 SegmentDistance(const Point & q, const Point & a, const Point & b)
 {

@@ -22,26 +22,8 @@ namespace itk {
 namespace LinesOfCurvature {
 
 namespace {
-Point3
-Sub(const Point3 & a, const Point3 & b)
-{
-  return { { a[0] - b[0], a[1] - b[1], a[2] - b[2] } };
-}
-double
-Dot(const Point3 & a, const Point3 & b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-Point3
-Cross(const Point3 & a, const Point3 & b)
-{
-  return { { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] } };
-}
-double
-Norm(const Point3 & a)
-{
-  return std::sqrt(Dot(a, a));
-}
+using namespace PointArithmetic;
+
 /** a minus its component along the unit vector n. */
 Point3
 Tangential(const Point3 & a, const Point3 & n)
