@@ -874,9 +874,11 @@ ColonPhantomModel::PlaceSceneStool(PortableRandom & random)
       {
         for (unsigned n = 0; n < st.Blobs; ++n)
         {
+          // One draw per statement: the order of the draws is part of the seed's scan.
           const double rb = r * random.Uniform(0.45, 0.7);
-          layer.Parts.push_back(
-            SpherePart(Add(centre, Scale(RandomUnit(random), (r - rb) * random.Uniform(0.3, 1.0))), rb));
+          const double offset = (r - rb) * random.Uniform(0.3, 1.0);
+          const P3     direction = RandomUnit(random);
+          layer.Parts.push_back(SpherePart(Add(centre, Scale(direction, offset)), rb));
         }
         layer.Blend = 0.3 * r;
       }
@@ -892,9 +894,11 @@ ColonPhantomModel::PlaceSceneStool(PortableRandom & random)
       const int parent = static_cast<int>(sc.Layers.size()) - 1;
       for (unsigned n = 0; n < st.AirInclusions; ++n)
       {
-        Layer gas;
-        gas.Parts.push_back(SpherePart(Add(centre, Scale(RandomUnit(random), random.Uniform(0.0, 0.5) * r)),
-                                       random.Uniform(0.5, std::min(2.0, 0.3 * r))));
+        Layer        gas;
+        const double radius = random.Uniform(0.5, std::min(2.0, 0.3 * r));
+        const double offset = random.Uniform(0.0, 0.5) * r;
+        const P3     direction = RandomUnit(random);
+        gas.Parts.push_back(SpherePart(Add(centre, Scale(direction, offset)), radius));
         gas.HU = c.AirHU;
         gas.ClipMode = Clip::Inside;
         gas.Parent = parent;
