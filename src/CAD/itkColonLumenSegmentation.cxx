@@ -55,22 +55,15 @@ using LabelImage = Image<unsigned int, 3>;
 using CellImage = Image<unsigned char, 3>;
 using Size3 = std::array<std::size_t, 3>;
 
-/** Connected components (face connectivity) of the voxels of `image` in [lower, upper], largest first:
- * label 1 is the largest; the sizes in voxels are returned in `sizes` (index label - 1). */
+/** Connected components (face connectivity) of a byte mask, largest first: label 1 is the largest; the sizes in
+ * voxels are returned in `sizes` (index label - 1). */
 LabelImage::Pointer
-LabelRange(const CTImage * image, float lower, float upper, std::vector<unsigned long> & sizes)
+ComponentsBySize(const LumenMaskImageType * mask, std::vector<unsigned long> & sizes)
 {
-  using ThresholdType = BinaryThresholdImageFilter<CTImage, LumenMaskImageType>;
   using ComponentType = ConnectedComponentImageFilter<LumenMaskImageType, LabelImage>;
   using RelabelType = RelabelComponentImageFilter<LabelImage, LabelImage>;
-  auto threshold = ThresholdType::New();
-  threshold->SetInput(image);
-  threshold->SetLowerThreshold(lower);
-  threshold->SetUpperThreshold(upper);
-  threshold->SetInsideValue(1);
-  threshold->SetOutsideValue(0);
   auto components = ComponentType::New();
-  components->SetInput(threshold->GetOutput());
+  components->SetInput(mask);
   components->SetFullyConnected(false);
   auto relabel = RelabelType::New();
   relabel->SetInput(components->GetOutput());
@@ -81,6 +74,21 @@ LabelRange(const CTImage * image, float lower, float upper, std::vector<unsigned
   LabelImage::Pointer labels = relabel->GetOutput();
   labels->DisconnectPipeline();
   return labels;
+}
+
+/** ComponentsBySize of the voxels of `image` in [lower, upper]. */
+LabelImage::Pointer
+LabelRange(const CTImage * image, float lower, float upper, std::vector<unsigned long> & sizes)
+{
+  using ThresholdType = BinaryThresholdImageFilter<CTImage, LumenMaskImageType>;
+  auto threshold = ThresholdType::New();
+  threshold->SetInput(image);
+  threshold->SetLowerThreshold(lower);
+  threshold->SetUpperThreshold(upper);
+  threshold->SetInsideValue(1);
+  threshold->SetOutsideValue(0);
+  threshold->Update();
+  return ComponentsBySize(threshold->GetOutput(), sizes);
 }
 
 /** Dilates a byte mask (on the grid of `reference`) in place by a box of per-axis radii (voxels), with
@@ -746,19 +754,10 @@ CutDeepAir(std::size_t                         c,
       }
     }
   }
-  using ComponentType = ConnectedComponentImageFilter<LumenMaskImageType, LabelImage>;
-  using RelabelType = RelabelComponentImageFilter<LabelImage, LabelImage>;
-  auto components = ComponentType::New();
-  components->SetInput(deep);
-  components->SetFullyConnected(false);
-  auto relabel = RelabelType::New();
-  relabel->SetInput(components->GetOutput());
-  relabel->SetSortByObjectSize(true);
-  relabel->InPlaceOn();
-  relabel->Update();
-  const auto &         partSizes = relabel->GetSizeOfObjectsInPixels();
-  const unsigned int * q = relabel->GetOutput()->GetBufferPointer();
-  const auto           first = static_cast<unsigned int>(result.Components.size());
+  std::vector<unsigned long> partSizes;
+  const LabelImage::Pointer  partLabels = ComponentsBySize(deep, partSizes);
+  const unsigned int *       q = partLabels->GetBufferPointer();
+  const auto                 first = static_cast<unsigned int>(result.Components.size());
   n = 0;
   for (long k = lo[2]; k <= hi[2]; ++k)
   {
