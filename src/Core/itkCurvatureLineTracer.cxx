@@ -240,20 +240,12 @@ public:
     result.Streamlines = engine.Run(initial, result.Summary);
     if (result.Streamlines.empty())
     {
-      if (initialSeeds.empty())
+      std::ostringstream notReached;
+      if (!m_InitialProjected)
       {
-        result.Summary.EmptyReason = "no seed given";
+        notReached << "no iso-surface (" << m_P.IsoValue << ") within " << m_P.InitialSeedSearch << " mm of the seed";
       }
-      else if (!m_InitialProjected)
-      {
-        std::ostringstream m;
-        m << "no iso-surface (" << m_P.IsoValue << ") within " << m_P.InitialSeedSearch << " mm of the seed";
-        result.Summary.EmptyReason = m.str();
-      }
-      else
-      {
-        result.Summary.EmptyReason = engine.EmptyReasonAfterSeeding();
-      }
+      result.Summary.EmptyReason = engine.EmptyReason(!initialSeeds.empty(), notReached.str());
     }
     return result;
   }

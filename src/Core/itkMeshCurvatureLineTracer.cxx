@@ -295,19 +295,14 @@ public:
       {
         result.Summary.EmptyReason = "no surface: the mesh of the patch is empty";
       }
-      else if (!anySeedGiven)
-      {
-        result.Summary.EmptyReason = "no seed given";
-      }
-      else if (seeds.empty())
-      {
-        std::ostringstream m;
-        m << "no mesh surface within " << m_P.InitialSeedSearch << " mm of the seed";
-        result.Summary.EmptyReason = m.str();
-      }
       else
       {
-        result.Summary.EmptyReason = engine.EmptyReasonAfterSeeding();
+        std::ostringstream notReached;
+        if (seeds.empty())
+        {
+          notReached << "no mesh surface within " << m_P.InitialSeedSearch << " mm of the seed";
+        }
+        result.Summary.EmptyReason = engine.EmptyReason(anySeedGiven, notReached.str());
       }
     }
     return result;

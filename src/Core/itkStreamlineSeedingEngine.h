@@ -165,6 +165,18 @@ public:
     return "no streamline longer than its seed";
   }
 
+  /** Why a family has no streamline: no seed given; the surface not reached from the seeds (`notReached`: the
+   * surface's own words, empty when it was reached); or what the seeding met (EmptyReasonAfterSeeding). */
+  std::string
+  EmptyReason(bool seedGiven, const std::string & notReached) const
+  {
+    if (!seedGiven)
+    {
+      return "no seed given";
+    }
+    return notReached.empty() ? EmptyReasonAfterSeeding() : notReached;
+  }
+
   /** The checks of a new point q (after p) of line `line` at signed arc length `arc` from its seed, d_v there:
    * another line within (1 - tolerance) d_v ends the half (TooClose), else the line's own termination rule. */
   StreamlineStopReason
