@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 /** \class AtomicOutputFolder
  * \brief An output folder that appears whole or not at all, and never costs a file the program did not
@@ -65,6 +66,7 @@ private:
   bool                m_Committed{ false };
 };
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -23,6 +23,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 /** What CheckCTVolume found in a CT volume that it did not refuse. */
 struct CTVolumeCheckResult
@@ -69,6 +70,7 @@ LinesOfCurvatureCAD_EXPORT std::size_t
                                                          double                        ceiling,
                                                          double                        margin);
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

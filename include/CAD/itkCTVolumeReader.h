@@ -22,6 +22,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 /** The volume type every command works on: HU (or the file's own units) as float, physical LPS mm. */
 using CTImageType = Image<float, 3>;
@@ -92,6 +93,7 @@ LinesOfCurvatureCAD_EXPORT std::vector<CTSliceReference>
 LinesOfCurvatureCAD_EXPORT CTImageType::Pointer
                            ReadCTVolume(const std::string & path, const CTReadOptions & options = {});
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 
 /** \class CTVolumeReader

@@ -23,6 +23,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Report {
 
 /** One CAD mark as the structured reports carry it. */
 struct CadReportFinding
@@ -140,6 +141,7 @@ struct CadReportContents
 LinesOfCurvatureCAD_EXPORT CadReportContents
 ReadCadStructuredReport(const std::string & file);
 
+} // end namespace Report
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

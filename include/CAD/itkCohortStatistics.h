@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Study {
 
 /** Quantile q in [0, 1] with linear interpolation between order statistics (Hyndman and Fan's type 7,
  * the default of R and NumPy).  Throws on an empty sample. */
@@ -101,6 +102,7 @@ FrocCurve(const std::vector<ScoredCandidate> & candidates, const std::vector<std
 LinesOfCurvatureCAD_EXPORT FrocPoint
 SensitivityAt(const std::vector<FrocPoint> & curve, double falsePositivesPerScan);
 
+} // end namespace Study
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

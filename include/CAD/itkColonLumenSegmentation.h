@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Lumen {
 
 /** One byte per voxel: 1 inside the colon lumen, 0 elsewhere. */
 using LumenMaskImageType = Image<unsigned char, 3>;
@@ -185,6 +186,7 @@ LinesOfCurvatureCAD_EXPORT std::string
 LinesOfCurvatureCAD_EXPORT std::string
 DescribeMissingLumen(const LumenSegmentationResult & result, const LumenSegmentationParameters & parameters = {});
 
+} // end namespace Lumen
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

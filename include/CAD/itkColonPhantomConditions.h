@@ -21,8 +21,10 @@
 
 namespace itk {
 namespace LinesOfCurvature {
-
+inline namespace Json {
 class JsonValue;
+} // end namespace Json
+inline namespace PhantomGenerator {
 
 /** Shape classes of the Paris classification that the phantom draws. */
 enum class PolypShape
@@ -242,6 +244,7 @@ StoolCompositionName(StoolComposition composition);
 LinesOfCurvatureCAD_EXPORT const char *
 StoolPlacementName(StoolPlacement placement);
 
+} // end namespace PhantomGenerator
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

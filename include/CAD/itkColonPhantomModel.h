@@ -22,6 +22,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace PhantomGenerator {
 
 /** A small, portable pseudo-random generator (SplitMix64): the same sequence on every platform and
  * standard library, so that a phantom is the same for a seed everywhere. */
@@ -431,6 +432,7 @@ private:
   std::shared_ptr<Scene>             m_Scene;
 };
 
+} // end namespace PhantomGenerator
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 /** Reads a points file: a header line naming the columns x, y, z (in any order, other columns ignored),
  * then one point per line in mm.  Blank lines and lines starting with '#' are skipped.  Throws
@@ -56,6 +57,7 @@ LinesOfCurvatureCAD_EXPORT double
 ParseCsvNumber(const std::string & field, const std::string & context);
 
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -18,6 +18,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 /** Checks, before GDCM parses a file, that every data element of a DICOM file fits inside the file.
  *
@@ -46,6 +47,7 @@ DicomElementLengthsFit(const std::string & fileName, std::string & problem);
 LinesOfCurvatureCAD_EXPORT std::string
                            TrimDicomValue(std::string value);
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -23,6 +23,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 class SharedMemoryBlock;
 
@@ -163,6 +164,7 @@ LinesOfCurvatureCAD_EXPORT CTImageType::Pointer
 AssembleVolume(DicomSliceStack & stack, const DicomSliceSpacing & grid, const DicomSliceTilt & tilt);
 
 } // end namespace DicomSeries
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -18,6 +18,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 /** What WriteCTDicomSeries puts into the files besides the image. Empty UIDs are generated (GDCM's UID
  * generator); the same study UID with another series UID makes a second series of the same study. */
@@ -61,6 +62,7 @@ struct DicomSeriesOptions
 LinesOfCurvatureCAD_EXPORT std::string
 WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const DicomSeriesOptions & options = {});
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -23,6 +23,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Cleansing {
 
 /** When the CAD cleanses tagged material: never, when tagged material touches the lumen (the default), or
  * always (the same as auto where tagged material is found; when none is, the run says so). */
@@ -180,6 +181,7 @@ CleanseTaggedMaterial(const Image<float, 3> *               image,
 LinesOfCurvatureCAD_EXPORT std::string
                            DescribeCleansing(const ElectronicCleansingResult & result);
 
+} // end namespace Cleansing
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 /** A block of memory shared with the child processes forked after it is made (an anonymous shared
  * mapping, zero-filled): what a job run by RunIsolated writes there is seen by the caller afterwards.
@@ -90,6 +91,7 @@ RunIsolated(const std::function<void()> & job, double idleSeconds = 0.0);
 LinesOfCurvatureCAD_EXPORT void
 IsolatedHeartbeat();
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -22,6 +22,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Json {
 
 /** \class JsonValue
  * \brief A parsed JSON value (RFC 8259): null, boolean, number, string, array or object.
@@ -125,6 +126,7 @@ ParseJson(const std::string & text, const std::string & sourceName);
 LinesOfCurvatureCAD_EXPORT JsonValue
 ReadJsonFile(const std::string & fileName);
 
+} // end namespace Json
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

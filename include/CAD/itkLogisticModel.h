@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Model {
 
 /** A calibrated operating point of a scoring model: on its training FROC (out-of-fold scores, polyps >= 6 mm),
  * marking at scores >= Threshold gave FalsePositivesPerScan false marks per scan and found Sensitivity of the
@@ -180,6 +181,7 @@ LinesOfCurvatureCAD_EXPORT std::vector<double>
                                                      unsigned int                             folds,
                                                      const ModelTrainingSettings &            settings = {});
 
+} // end namespace Model
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

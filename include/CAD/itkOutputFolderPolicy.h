@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 /** The rules for where results may be written, shared by every writer of the module and every command of
  * polyp-cad: an output never overlaps an input, a result folder says in a manifest which of its files the
@@ -172,6 +173,7 @@ CommitOutputFolder(const std::string &         temporary,
                    const std::string &         name,
                    const OutputFolderOptions & options);
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -24,6 +24,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Cad {
 
 /** What the command line (polyp-cad detect and study) and the Python package (detect) share about a CAD run:
  * its settings by name (PolypCadRequest), how they become PolypCadParameters (MakePolypCadSettings,
@@ -134,6 +135,7 @@ struct ScanIdentity
 LinesOfCurvatureCAD_EXPORT ScanIdentity
 ScanIdentityOf(const MetaDataDictionary & dictionary);
 
+} // end namespace Cad
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -28,6 +28,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Cad {
 
 /** How candidates are scored (paper §6.1 and beyond). */
 enum class ScoringMode : std::uint8_t
@@ -214,6 +215,7 @@ RunPolypCad(const Image<float, 3> *     image,
             const PolypCadProgress &    progress = {},
             const PolypCadLumenReport & lumenReport = {});
 
+} // end namespace Cad
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -22,6 +22,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Candidates {
 
 /** One polyp candidate of the pre-detection (paper §6.1): a connected patch of cap-shaped colon wall. */
 struct PolypCandidate
@@ -109,6 +110,7 @@ LinesOfCurvatureCAD_EXPORT std::string
 LinesOfCurvatureCAD_EXPORT void
 WriteCandidatesCsv(const std::string & fileName, const std::vector<PolypCandidate> & candidates);
 
+} // end namespace Candidates
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -25,6 +25,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Study {
 
 /** A polyp of a scan's ground truth. */
 struct TruthPolyp
@@ -180,6 +181,7 @@ StudyReportJson(const StudyReport & report);
 LinesOfCurvatureCAD_EXPORT std::string
                            StudyReportTable(const StudyReport & report);
 
+} // end namespace Study
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -23,6 +23,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Study {
 
 /** \file
  * A study's annotations: the polyps a radiologist found on one scan (one CT series), each a centre and a size,
@@ -136,6 +137,7 @@ StudyScanProvenance(const StudyCohortScan & scan);
 LinesOfCurvatureCAD_EXPORT bool
 PointLiesInScan(const std::array<double, 3> & centre, const Image<float, 3> * image);
 
+} // end namespace Study
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

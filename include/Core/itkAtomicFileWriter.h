@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 /** \class AtomicFileWriter
  * \brief Writes a file under a temporary name beside the target and renames it into place on Commit():
@@ -104,6 +105,7 @@ UnregisterTemporaryOutput(const std::string & path);
 LinesOfCurvature_EXPORT void
 CommitTemporaryOutput(const std::string & temporary, const std::string & name, const std::function<void()> & commit);
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

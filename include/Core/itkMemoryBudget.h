@@ -19,6 +19,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Resources {
 
 /** \brief The process-wide memory budget that volume-sized allocations are checked against.
  *
@@ -61,6 +62,7 @@ CheckMemoryBudget(double bytes, const std::string & what);
 LinesOfCurvature_EXPORT std::uint64_t
                         ParseMemorySize(const std::string & text);
 
+} // end namespace Resources
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

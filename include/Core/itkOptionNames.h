@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Options {
 
 /** One value of a setting chosen by name: on the command line (--integrator rk4) and in Python
  * (integrator="rk4") alike. */
@@ -114,6 +115,7 @@ ValueOfName(const std::vector<NamedValue<TEnum>> & names, const std::string & na
   throw std::invalid_argument(setting + ": expected " + list + ", got '" + name + "'");
 }
 
+} // end namespace Options
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

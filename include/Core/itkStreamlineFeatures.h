@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Features {
 
 /** The features of paper §5 on one streamline of curvature, as plain functions of its samples.
  * Points in mm (LPS), in tracing order (one continuous polyline, both halves of a line traced
@@ -91,6 +92,7 @@ IsClosed(const std::vector<Point3> & points, double closeDistance, double minimu
 LinesOfCurvature_EXPORT double
 EndGap(const std::vector<Point3> & points);
 
+} // end namespace Features
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

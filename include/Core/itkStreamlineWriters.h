@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 /** An extra cell array for the .vtp file: one value per streamline of the written set (e.g. the CAD
  * candidate a line belongs to, or whether the feature calculator selected it). */
@@ -62,6 +63,7 @@ WriteStreamlinesVTKFile(const std::string & fileName, const std::vector<Streamli
 LinesOfCurvature_EXPORT void
 WriteStreamlinesCSVFile(const std::string & fileName, const std::vector<Streamline> & streamlines);
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace CurvatureMath {
 
 /** Why a point has (or has no) curvature answer. */
 enum class GeometryStatus : std::uint8_t
@@ -114,6 +115,7 @@ struct StepFormulas
   ValidationDistance(double k, double epsilon1, double maximumSpacing);
 };
 
+} // end namespace CurvatureMath
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -19,6 +19,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 AtomicOutputFolder::AtomicOutputFolder(std::string target, OutputFolderOptions options)
     : m_Name(std::move(target))
@@ -65,5 +66,6 @@ AtomicOutputFolder::Commit()
   });
 }
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk

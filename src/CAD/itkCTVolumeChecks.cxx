@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 namespace {
 std::array<double, 3>
@@ -192,5 +193,6 @@ CheckCTVolume(const Image<float, 3> * image, const CTVolumeCheckParameters & par
   return r;
 }
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 } // end namespace itk

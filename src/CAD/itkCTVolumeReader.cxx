@@ -44,6 +44,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 namespace {
 /** A file GDCM works on for longer than this without finishing is taken as one it is stuck on
@@ -1255,6 +1256,7 @@ ReadCTVolume(const std::string & path, const CTReadOptions & options)
   return image;
 }
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 
 void

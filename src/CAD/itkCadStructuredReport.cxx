@@ -36,6 +36,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Report {
 
 namespace {
 [[noreturn]] void
@@ -901,5 +902,6 @@ ReadCadStructuredReport(const std::string & file)
   return contents;
 }
 
+} // end namespace Report
 } // end namespace LinesOfCurvature
 } // end namespace itk

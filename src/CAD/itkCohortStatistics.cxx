@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Study {
 
 double
 Quantile(std::vector<double> values, double q)
@@ -292,5 +293,6 @@ SensitivityAt(const std::vector<FrocPoint> & curve, double falsePositivesPerScan
   return best;
 }
 
+} // end namespace Study
 } // end namespace LinesOfCurvature
 } // end namespace itk

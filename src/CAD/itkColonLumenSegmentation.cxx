@@ -29,6 +29,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Lumen {
 
 const char *
 LumenComponentDecisionName(LumenComponentDecision decision)
@@ -1135,5 +1136,6 @@ DescribeMissingLumen(const LumenSegmentationResult & result, const LumenSegmenta
   return out.str();
 }
 
+} // end namespace Lumen
 } // end namespace LinesOfCurvature
 } // end namespace itk

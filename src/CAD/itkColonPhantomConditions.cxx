@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace PhantomGenerator {
 
 namespace {
 constexpr double       Pi = 3.14159265358979323846;
@@ -973,5 +974,6 @@ ConditionsFromJson(const JsonValue & json, const std::string & context)
   return c;
 }
 
+} // end namespace PhantomGenerator
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -26,6 +26,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace PhantomGenerator {
 namespace PhantomGeometry {
 constexpr double Pi = 3.14159265358979323846;
 using P3 = std::array<double, 3>;
@@ -203,6 +204,7 @@ AddPhantomNoise(const PhantomNoiseFilter &     noise,
                 float *                        volume,
                 unsigned int                   workUnits);
 } // namespace PhantomGeometry
+} // end namespace PhantomGenerator
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace PhantomGenerator {
 
 namespace {
 using namespace PhantomGeometry;
@@ -1004,5 +1005,6 @@ ColonPhantomModel::WriteTruthJson(const std::string & fileName) const
   WriteTextFileAtomically(fileName, TruthJson());
 }
 
+} // end namespace PhantomGenerator
 } // end namespace LinesOfCurvature
 } // end namespace itk

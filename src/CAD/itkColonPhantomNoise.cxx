@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace PhantomGenerator {
 namespace PhantomGeometry {
 
 PhantomNoiseFilter
@@ -248,5 +249,6 @@ AddPhantomNoise(const PhantomNoiseFilter &     noise,
 }
 
 } // namespace PhantomGeometry
+} // end namespace PhantomGenerator
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -22,6 +22,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace PhantomGenerator {
 
 namespace {
 using namespace PhantomGeometry;
@@ -1284,5 +1285,6 @@ ColonPhantomModel::SceneTruthJson() const
   return s;
 }
 
+} // end namespace PhantomGenerator
 } // end namespace LinesOfCurvature
 } // end namespace itk

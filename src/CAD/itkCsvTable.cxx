@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 namespace {
 std::vector<std::string>
@@ -207,5 +208,6 @@ ParseCsvNumber(const std::string & field, const std::string & context)
   return v;
 }
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk

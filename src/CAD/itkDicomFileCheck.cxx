@@ -24,6 +24,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 namespace {
 constexpr std::uint32_t Undefined = 0xFFFFFFFFu;
@@ -596,5 +597,6 @@ DicomElementLengthsFit(const std::string & fileName, std::string & problem)
   return false;
 }
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 } // end namespace itk

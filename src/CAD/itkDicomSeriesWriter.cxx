@@ -28,6 +28,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 namespace {
 std::string
@@ -257,5 +258,6 @@ WriteCTDicomSeries(const CTImageType * image, const std::string & folder, const 
   return id.Series;
 }
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 } // end namespace itk

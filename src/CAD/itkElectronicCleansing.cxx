@@ -28,6 +28,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Cleansing {
 
 const char *
 CleansingModeName(CleansingMode mode)
@@ -1373,5 +1374,6 @@ DescribeCleansing(const ElectronicCleansingResult & result)
   return out.str();
 }
 
+} // end namespace Cleansing
 } // end namespace LinesOfCurvature
 } // end namespace itk

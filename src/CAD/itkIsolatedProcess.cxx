@@ -40,6 +40,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Dicom {
 
 SharedMemoryBlock::SharedMemoryBlock(std::size_t bytes)
     : m_Size(bytes)
@@ -287,5 +288,6 @@ RunIsolated(const std::function<void()> & job, double idleSeconds)
 #endif
 }
 
+} // end namespace Dicom
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -24,6 +24,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Json {
 
 JsonValue
 JsonValue::MakeNumber(double v)
@@ -533,5 +534,6 @@ ReadJsonFile(const std::string & fileName)
   return ParseJson(text.str(), fileName);
 }
 
+} // end namespace Json
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Model {
 
 namespace {
 double
@@ -727,5 +728,6 @@ CrossValidatedPredictions(const std::vector<std::string> &         featureNames,
   return out;
 }
 
+} // end namespace Model
 } // end namespace LinesOfCurvature
 } // end namespace itk

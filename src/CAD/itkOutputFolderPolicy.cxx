@@ -32,6 +32,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 const char * const OutputManifestFileName = ".polyp-cad-manifest.json";
 
@@ -901,5 +902,6 @@ CommitOutputFolder(const std::string &         temporary,
   fs::remove_all(temp, error);
 }
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -18,6 +18,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Cad {
 
 namespace {
 /** ValueOfName, its error as a PolypCadSettingError of `setting`. */
@@ -215,5 +216,6 @@ ScanIdentityOf(const MetaDataDictionary & dictionary)
   return id;
 }
 
+} // end namespace Cad
 } // end namespace LinesOfCurvature
 } // end namespace itk

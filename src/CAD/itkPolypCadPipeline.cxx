@@ -28,6 +28,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Cad {
 
 const char *
 ScoringModeName(ScoringMode mode)
@@ -853,5 +854,6 @@ RunPolypCad(const Image<float, 3> *     image,
   return result;
 }
 
+} // end namespace Cad
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Candidates {
 
 void
 ValidateCandidateRegionParameters(const CandidateRegionParameters & p)
@@ -313,5 +314,6 @@ WriteCandidatesCsv(const std::string & fileName, const std::vector<PolypCandidat
   WriteTextFileAtomically(fileName, FormatCandidatesCsv(candidates));
 }
 
+} // end namespace Candidates
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Study {
 
 namespace {
 std::array<double, 3>
@@ -670,5 +671,6 @@ StudyReportTable(const StudyReport & r)
   return out.str();
 }
 
+} // end namespace Study
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -26,6 +26,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Study {
 
 namespace {
 namespace fs = std::filesystem;
@@ -651,5 +652,6 @@ StudyScanProvenance(const StudyCohortScan & scan)
   return entry;
 }
 
+} // end namespace Study
 } // end namespace LinesOfCurvature
 } // end namespace itk

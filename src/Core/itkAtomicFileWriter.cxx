@@ -28,6 +28,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 namespace {
 /** The uncommitted temporaries of this process, for RemoveUncommittedOutputs(). */
@@ -235,5 +236,6 @@ CommitTemporaryOutput(const std::string & temporary, const std::string & name, c
   registry.Paths.erase(temporary);
 }
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk

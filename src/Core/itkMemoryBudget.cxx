@@ -22,6 +22,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Resources {
 
 namespace {
 std::atomic<std::uint64_t> budget{ 0 }; // 0: the default
@@ -115,5 +116,6 @@ ParseMemorySize(const std::string & text)
   return static_cast<std::uint64_t>(bytes);
 }
 
+} // end namespace Resources
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Features {
 
 namespace {
 using namespace PointArithmetic;
@@ -209,5 +210,6 @@ EndGap(const std::vector<Point3> & points)
   return points.size() < 2 ? 0.0 : Norm(Sub(points.back(), points.front()));
 }
 
+} // end namespace Features
 } // end namespace LinesOfCurvature
 } // end namespace itk

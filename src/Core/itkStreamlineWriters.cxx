@@ -19,6 +19,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Output {
 
 namespace {
 /** One DataArray element with the values produced by `each`, eight per line. */
@@ -303,5 +304,6 @@ WriteStreamlinesCSVFile(const std::string & fileName, const std::vector<Streamli
   WriteAtomically(fileName, [&](std::ostream & out) { WriteStreamlinesCSV(out, streamlines); });
 }
 
+} // end namespace Output
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -18,6 +18,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace CurvatureMath {
 
 const char *
 GeometryStatusName(GeometryStatus status)
@@ -185,5 +186,6 @@ StepFormulas::ValidationDistance(double k, double epsilon1, double maximumSpacin
   return std::min(maximumSpacing, 2.0 * std::sqrt(std::max(0.0, e2 * (2.0 / a - e2))));
 }
 
+} // end namespace CurvatureMath
 } // end namespace LinesOfCurvature
 } // end namespace itk
