@@ -23,6 +23,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Tracing {
 
 /** How each integration step is taken (§4.2.2). */
 enum class IntegratorType : std::uint8_t
@@ -258,6 +259,7 @@ LinesOfCurvature_EXPORT std::vector<std::vector<CurvatureLineTracer::FamilyResul
                                      const std::vector<StreamlineFamily> &               families,
                                      MultiThreaderBase *                                 threader = nullptr);
 
+} // end namespace Tracing
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -23,6 +23,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace IsoSurface {
 
 /** Size, spacing (mm), origin (mm) and direction cosines (row-major, columns are the image axes in
  * LPS) of a 3-D voxel grid, as ITK's Image carries them. */
@@ -157,6 +158,7 @@ private:
   mutable std::vector<std::atomic<float *>> m_CoefficientBlocks;
 };
 
+} // end namespace IsoSurface
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

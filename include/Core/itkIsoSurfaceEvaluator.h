@@ -19,6 +19,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace IsoSurface {
 
 /** How values and derivatives are interpolated between voxels. */
 enum class InterpolationMode : std::uint8_t
@@ -145,6 +146,7 @@ private:
   GeometryTolerances              m_Tolerances;
 };
 
+} // end namespace IsoSurface
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -24,6 +24,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Tracing {
 
 /** \class LinePointGrid
  * \brief The points of one family's lines in a uniform grid of cubic cells, for the distance tests of the
@@ -158,6 +159,7 @@ private:
   double                                m_Gap{ -1.0 };
 };
 
+} // end namespace Tracing
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

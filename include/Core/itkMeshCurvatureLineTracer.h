@@ -23,6 +23,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Tracing {
 
 /** Where a line's ends met the mesh itself (counted besides the StreamlineStopReason they are recorded as). */
 struct MeshStopCounts
@@ -127,6 +128,7 @@ private:
   CurvatureLineTracerParameters        m_Parameters;
 };
 
+} // end namespace Tracing
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace IsoSurface {
 
 /** The voxels where the iso-surface `isoValue` of a volume can pass: those whose value and a face
  * neighbour's value lie on opposite sides of the iso-value (both voxels of each such pair), dilated by
@@ -36,6 +37,7 @@ DilateMask(std::vector<unsigned char> & mask, const std::array<std::size_t, 3> &
 LinesOfCurvature_EXPORT std::vector<std::size_t>
 BlocksTouching(const std::vector<unsigned char> & mask, const std::array<std::size_t, 3> & size);
 
+} // end namespace IsoSurface
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace MeshCurvature {
 
 /** Parameters of the Normal Vector Voting estimator (lengths in mm). */
 struct LinesOfCurvature_EXPORT NormalVectorVotingParameters
@@ -83,6 +84,7 @@ LinesOfCurvature_EXPORT std::vector<SurfaceGeometry>
                                                            const NormalVectorVotingParameters & parameters,
                                                            MultiThreaderBase *                  threader = nullptr);
 
+} // end namespace MeshCurvature
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -22,6 +22,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Features {
 /** The features of one polyp candidate (paper §5), plus the pre-detection figures passed through. */
 struct PolypCandidateFeatures
 {
@@ -75,6 +76,7 @@ struct PolypCandidateFeatures
    * common in stool, never in a polyp. */
   double InteriorAirFraction{ 0.0 };
 };
+} // end namespace Features
 } // end namespace LinesOfCurvature
 
 /** \class PolypCandidateFeatureCalculator

@@ -27,6 +27,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Tracing {
 
 /** Which principal-direction field a streamline follows: e1 (k1, "maximum") or e2 (k2, "minimum"). */
 enum class StreamlineFamily : std::uint8_t
@@ -144,6 +145,7 @@ using StreamlineMeshPointData = Vector<double, 5>;
 using StreamlineMeshTraits = DefaultStaticMeshTraits<StreamlineMeshPointData, 3, 1, double, double, unsigned int>;
 using StreamlineMeshType = Mesh<StreamlineMeshPointData, 3, StreamlineMeshTraits>;
 
+} // end namespace Tracing
 } // end namespace LinesOfCurvature
 
 /** \class StreamlineSet

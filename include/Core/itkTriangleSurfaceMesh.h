@@ -21,6 +21,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace MeshCurvature {
 
 /** What is wrong (or merely open) about a triangle mesh's topology. */
 struct MeshTopologyReport
@@ -186,6 +187,7 @@ private:
   double                                   m_MeanEdgeLength{ 0.0 };
 };
 
+} // end namespace MeshCurvature
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

@@ -20,6 +20,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace IsoSurface {
 
 /** The grid of an ITK 3-D image's buffered region as a VolumeGeometry (origin moved to the buffered
  * region's first voxel). */
@@ -69,6 +70,7 @@ FloatVoxels(const TImage * image, std::vector<float> & storage)
   }
 }
 
+} // end namespace IsoSurface
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

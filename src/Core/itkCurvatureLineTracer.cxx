@@ -23,6 +23,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Tracing {
 
 const char *
 IntegratorTypeName(IntegratorType integrator)
@@ -591,5 +592,6 @@ TracePatches(const IsoSurfaceEvaluator &                         evaluator,
   return results;
 }
 
+} // end namespace Tracing
 } // end namespace LinesOfCurvature
 } // end namespace itk

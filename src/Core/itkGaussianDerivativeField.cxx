@@ -18,6 +18,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace IsoSurface {
 
 double
 VolumeGeometry::VoxelDiagonal() const
@@ -442,5 +443,6 @@ GaussianDerivativeField::GetNumberOfCachedBlocks() const
   return count;
 }
 
+} // end namespace IsoSurface
 } // end namespace LinesOfCurvature
 } // end namespace itk

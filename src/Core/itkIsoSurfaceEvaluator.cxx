@@ -17,6 +17,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace IsoSurface {
 
 const char *
 InterpolationModeName(InterpolationMode mode)
@@ -475,5 +476,6 @@ IsoSurfaceEvaluator::NearestSurfacePoint(const PointType & point,
   return result;
 }
 
+} // end namespace IsoSurface
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -19,6 +19,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Tracing {
 
 namespace {
 using Point = LineSelfApproach::PointType;
@@ -203,5 +204,6 @@ LineSelfApproach::Finish(const CurvatureLineTracerParameters & parameters,
   line.Length = ArcLength(points) + (line.Loop ? EndGap(points) : 0.0);
 }
 
+} // end namespace Tracing
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -25,6 +25,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Tracing {
 
 namespace {
 using Vec3 = Eigen::Vector3d;
@@ -648,5 +649,6 @@ MeshCurvatureLineTracer::TraceFamily(StreamlineFamily family, const std::vector<
   return surface.Run(located, !initialSeeds.empty());
 }
 
+} // end namespace Tracing
 } // end namespace LinesOfCurvature
 } // end namespace itk

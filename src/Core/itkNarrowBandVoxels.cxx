@@ -16,6 +16,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace IsoSurface {
 
 std::vector<unsigned char>
 IsoCrossingBand(const float * voxels, const std::array<std::size_t, 3> & size, double isoValue, unsigned int radius)
@@ -124,5 +125,6 @@ BlocksTouching(const std::vector<unsigned char> & mask, const std::array<std::si
   return blocks;
 }
 
+} // end namespace IsoSurface
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -22,6 +22,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace MeshCurvature {
 
 void
 NormalVectorVotingParameters::Validate() const
@@ -316,5 +317,6 @@ ComputeNormalVectorVotingCurvature(const TriangleSurfaceMesh &          mesh,
   return result;
 }
 
+} // end namespace MeshCurvature
 } // end namespace LinesOfCurvature
 } // end namespace itk

@@ -27,6 +27,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace Tracing {
 
 /** \class StreamlineSeedingEngine
  * \brief Curvature-controlled seeding and spacing of one family of lines (paper §4.2.3), the same on any surface.
@@ -309,6 +310,7 @@ private:
   std::function<void(unsigned int, std::size_t)> m_SeedObserver;
 };
 
+} // end namespace Tracing
 } // end namespace LinesOfCurvature
 } // end namespace itk
 

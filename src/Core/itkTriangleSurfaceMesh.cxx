@@ -19,6 +19,7 @@
 
 namespace itk {
 namespace LinesOfCurvature {
+inline namespace MeshCurvature {
 
 std::ostream &
 operator<<(std::ostream & os, const MeshTopologyReport & r)
@@ -249,5 +250,6 @@ TriangleSurfaceMesh::BuildTopology()
   }
 }
 
+} // end namespace MeshCurvature
 } // end namespace LinesOfCurvature
 } // end namespace itk
