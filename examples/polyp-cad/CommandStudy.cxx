@@ -531,10 +531,8 @@ ScoreByTrainingCohort(const LoadedCohort & train, LoadedCohort & test, const Stu
       std::vector<StudyCandidate> trainingCandidates;
       std::vector<ScanTruth>      trainingTruths;
       SubsetByStratum(train, stratum, false, trainingCandidates, trainingTruths);
-      const auto model = LogisticModel::Train(o.Features,
-                                              MakeTrainingData(trainingCandidates, o.Features, {}).Rows,
-                                              MakeTrainingData(trainingCandidates, o.Features, {}).Labels,
-                                              o.Training);
+      const auto data = MakeTrainingData(trainingCandidates, o.Features, {});
+      const auto model = LogisticModel::Train(o.Features, data.Rows, data.Labels, o.Training);
       for (auto & c : test.Candidates)
       {
         if (test.Truths[c.Scan].Stratum == stratum)
