@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -308,6 +309,49 @@ TEST(LogisticModel, BoostedTreesFollowAWindowAThresholdAndAnInteraction)
     LogisticModel::FromJson(ParseJson(head + R"("type": "boosted-trees", "trees": [)" + deep + "]}", "m"), "m"),
     itk::ExceptionObject);
   EXPECT_THROW(LogisticModel::Train({ "a" }, { { 1.0 }, { std::nan("") } }, { 0, 1 }), itk::ExceptionObject);
+}
+
+TEST(EnumNameTable, NamesBothWaysAndEveryStopReasonNamedOnce)
+{
+  enum class Colour
+  {
+    Red,
+    Green,
+    Blue,
+    Unnamed
+  };
+  static constexpr NamedEnumerator<Colour> names[] = { { Colour::Red, "red" },
+                                                       { Colour::Green, "green" },
+                                                       { Colour::Blue, "blue" } };
+  EXPECT_STREQ(NameInTable(names, Colour::Green), "green");
+  EXPECT_STREQ(NameInTable(names, Colour::Unnamed), "unknown");
+  EXPECT_STREQ(NameInTable(names, Colour::Unnamed, "red"), "red");
+  Colour colour = Colour::Red;
+  EXPECT_TRUE(EnumeratorInTable(names, "blue", colour));
+  EXPECT_EQ(colour, Colour::Blue);
+  EXPECT_FALSE(EnumeratorInTable(names, "Blue", colour)); // names are matched exactly; the value is left as it was
+  EXPECT_EQ(colour, Colour::Blue);
+  EXPECT_EQ(NamesInTable(names), "red, green or blue");
+
+  // A table has no compiler check that it names every enumerator (a switch had): the stop reasons written into
+  // every streamline file are each named, and no two alike.
+  std::set<std::string> seen;
+  for (unsigned int r = 0; r < NumberOfStreamlineStopReasons; ++r)
+  {
+    const std::string name = StreamlineStopReasonName(static_cast<StreamlineStopReason>(r));
+    EXPECT_NE(name, "unknown") << r;
+    EXPECT_TRUE(seen.insert(name).second) << name;
+  }
+  try
+  {
+    ModelKindFromName("forest");
+    ADD_FAILURE() << "an unknown model kind was accepted";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("'forest' (logistic, trees or logistic+trees)"), std::string::npos)
+      << e.GetDescription();
+  }
 }
 
 TEST(LogisticModel, RejectsBadInput)

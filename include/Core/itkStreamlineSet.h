@@ -17,6 +17,7 @@
 #include "itkObjectFactory.h"
 #include "itkLineCell.h"
 #include "itkVector.h"
+#include "itkEnumNameTable.h"
 
 #include <array>
 #include <cstdint>
@@ -62,32 +63,14 @@ enum class StreamlineStopReason : std::uint8_t
 inline const char *
 StreamlineStopReasonName(StreamlineStopReason reason)
 {
-  switch (reason)
-  {
-    case StreamlineStopReason::None:
-      return "none";
-    case StreamlineStopReason::LeftPatch:
-      return "left-patch";
-    case StreamlineStopReason::LeftImage:
-      return "left-image";
-    case StreamlineStopReason::TooClose:
-      return "too-close";
-    case StreamlineStopReason::Closed:
-      return "closed";
-    case StreamlineStopReason::MaximumSteps:
-      return "maximum-steps";
-    case StreamlineStopReason::Flat:
-      return "flat";
-    case StreamlineStopReason::Umbilic:
-      return "umbilic";
-    case StreamlineStopReason::ProjectionFailed:
-      return "projection-failed";
-    case StreamlineStopReason::Stalled:
-      return "stalled";
-    case StreamlineStopReason::Retraced:
-      return "retraced";
-  }
-  return "unknown";
+  using R = StreamlineStopReason;
+  static constexpr NamedEnumerator<R> names[] = {
+    { R::None, "none" },          { R::LeftPatch, "left-patch" }, { R::LeftImage, "left-image" },
+    { R::TooClose, "too-close" }, { R::Closed, "closed" },        { R::MaximumSteps, "maximum-steps" },
+    { R::Flat, "flat" },          { R::Umbilic, "umbilic" },      { R::ProjectionFailed, "projection-failed" },
+    { R::Stalled, "stalled" },    { R::Retraced, "retraced" }
+  };
+  return NameInTable(names, reason);
 }
 
 constexpr unsigned int NumberOfStreamlineStopReasons = 11;

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkColonLumenSegmentation.h"
+#include "itkEnumNameTable.h"
 
 #include "itkBinaryDilateImageFilter.h"
 #include "itkContinuousIndex.h"
@@ -34,20 +35,13 @@ inline namespace Lumen {
 const char *
 LumenComponentDecisionName(LumenComponentDecision decision)
 {
-  switch (decision)
-  {
-    case LumenComponentDecision::Kept:
-      return "kept";
-    case LumenComponentDecision::OutsideAir:
-      return "outside-air";
-    case LumenComponentDecision::TooSmall:
-      return "too-small";
-    case LumenComponentDecision::TooThick:
-      return "too-thick";
-    case LumenComponentDecision::TooThin:
-      return "too-thin";
-  }
-  return "unknown";
+  using D = LumenComponentDecision;
+  static constexpr NamedEnumerator<D> names[] = { { D::Kept, "kept" },
+                                                  { D::OutsideAir, "outside-air" },
+                                                  { D::TooSmall, "too-small" },
+                                                  { D::TooThick, "too-thick" },
+                                                  { D::TooThin, "too-thin" } };
+  return NameInTable(names, decision);
 }
 
 namespace {

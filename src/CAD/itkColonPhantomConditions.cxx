@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkColonPhantomConditions.h"
+#include "itkEnumNameTable.h"
 #include "itkColonPhantomModel.h"
 #include "itkJsonValue.h"
 #include "itkMacro.h"
@@ -447,46 +448,31 @@ PhantomNoiseKindName(PhantomNoiseKind kind)
 const char *
 PhantomKernelName(PhantomKernel kernel)
 {
-  switch (kernel)
-  {
-    case PhantomKernel::Smooth:
-      return "smooth";
-    case PhantomKernel::Standard:
-      return "standard";
-    case PhantomKernel::Sharp:
-      return "sharp";
-  }
-  return "unknown";
+  using K = PhantomKernel;
+  static constexpr NamedEnumerator<K> names[] = { { K::Smooth, "smooth" },
+                                                  { K::Standard, "standard" },
+                                                  { K::Sharp, "sharp" } };
+  return NameInTable(names, kernel);
 }
 
 const char *
 PhantomPlaneName(PhantomPlane plane)
 {
-  switch (plane)
-  {
-    case PhantomPlane::Axial:
-      return "axial";
-    case PhantomPlane::Coronal:
-      return "coronal";
-    case PhantomPlane::Sagittal:
-      return "sagittal";
-  }
-  return "unknown";
+  using P = PhantomPlane;
+  static constexpr NamedEnumerator<P> names[] = { { P::Axial, "axial" },
+                                                  { P::Coronal, "coronal" },
+                                                  { P::Sagittal, "sagittal" } };
+  return NameInTable(names, plane);
 }
 
 const char *
 StoolCompositionName(StoolComposition composition)
 {
-  switch (composition)
-  {
-    case StoolComposition::Untagged:
-      return "untagged";
-    case StoolComposition::Tagged:
-      return "tagged";
-    case StoolComposition::Coated:
-      return "coated";
-  }
-  return "unknown";
+  using C = StoolComposition;
+  static constexpr NamedEnumerator<C> names[] = { { C::Untagged, "untagged" },
+                                                  { C::Tagged, "tagged" },
+                                                  { C::Coated, "coated" } };
+  return NameInTable(names, composition);
 }
 
 const char *

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkColonPhantomModel.h"
+#include "itkEnumNameTable.h"
 #include "itkColonPhantomGeometry.h"
 #include "itkAtomicFileWriter.h"
 #include "itkMacro.h"
@@ -82,45 +83,23 @@ NormalFromHash(std::uint64_t hash)
 const char *
 PolypShapeName(PolypShape shape)
 {
-  switch (shape)
-  {
-    case PolypShape::Sessile:
-      return "sessile";
-    case PolypShape::Pedunculated:
-      return "pedunculated";
-    case PolypShape::Flat:
-      return "flat";
-    case PolypShape::Lobulated:
-      return "lobulated";
-  }
-  return "unknown";
+  using S = PolypShape;
+  static constexpr NamedEnumerator<S> names[] = {
+    { S::Sessile, "sessile" }, { S::Pedunculated, "pedunculated" }, { S::Flat, "flat" }, { S::Lobulated, "lobulated" }
+  };
+  return NameInTable(names, shape);
 }
 
 const char *
 MimicKindName(MimicKind kind)
 {
-  switch (kind)
-  {
-    case MimicKind::StoolBall:
-      return "stool";
-    case MimicKind::TaggedStoolBall:
-      return "tagged_stool";
-    case MimicKind::FoldEnd:
-      return "fold_end";
-    case MimicKind::Bump:
-      return "bump";
-    case MimicKind::RectalTube:
-      return "rectal_tube";
-    case MimicKind::CoatedStool:
-      return "coated_stool";
-    case MimicKind::FoldKnob:
-      return "fold_knob";
-    case MimicKind::IleocecalValve:
-      return "ileocecal_valve";
-    case MimicKind::Balloon:
-      return "balloon";
-  }
-  return "unknown";
+  using K = MimicKind;
+  static constexpr NamedEnumerator<K> names[] = {
+    { K::StoolBall, "stool" },    { K::TaggedStoolBall, "tagged_stool" },   { K::FoldEnd, "fold_end" },
+    { K::Bump, "bump" },          { K::RectalTube, "rectal_tube" },         { K::CoatedStool, "coated_stool" },
+    { K::FoldKnob, "fold_knob" }, { K::IleocecalValve, "ileocecal_valve" }, { K::Balloon, "balloon" }
+  };
+  return NameInTable(names, kind);
 }
 
 // ----------------------------------------------------------------------------------------------------

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkElectronicCleansing.h"
+#include "itkEnumNameTable.h"
 
 #include "itkImageRegionConstIterator.h"
 #include "itkMemoryBudget.h"
@@ -30,32 +31,27 @@ namespace itk {
 namespace LinesOfCurvature {
 inline namespace Cleansing {
 
+namespace {
+constexpr NamedEnumerator<CleansingMode> CleansingModeNames[] = { { CleansingMode::Off, "off" },
+                                                                  { CleansingMode::Auto, "auto" },
+                                                                  { CleansingMode::On, "on" } };
+} // namespace
+
 const char *
 CleansingModeName(CleansingMode mode)
 {
-  switch (mode)
-  {
-    case CleansingMode::Off:
-      return "off";
-    case CleansingMode::Auto:
-      return "auto";
-    case CleansingMode::On:
-      return "on";
-  }
-  return "auto";
+  return NameInTable(CleansingModeNames, mode, "auto");
 }
 
 CleansingMode
 CleansingModeFromName(const std::string & name)
 {
-  for (const auto mode : { CleansingMode::Off, CleansingMode::Auto, CleansingMode::On })
+  CleansingMode mode = CleansingMode::Auto;
+  if (!EnumeratorInTable(CleansingModeNames, name, mode))
   {
-    if (name == CleansingModeName(mode))
-    {
-      return mode;
-    }
+    itkGenericExceptionMacro(<< "unknown cleansing mode '" << name << "' (" << NamesInTable(CleansingModeNames) << ")");
   }
-  itkGenericExceptionMacro(<< "unknown cleansing mode '" << name << "' (off, auto or on)");
+  return mode;
 }
 
 namespace {

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkLogisticModel.h"
+#include "itkEnumNameTable.h"
 #include "itkMacro.h"
 #include "itk_eigen.h"
 #include ITK_EIGEN(Dense)
@@ -31,32 +32,27 @@ Sigmoid(double t)
 }
 } // namespace
 
+namespace {
+constexpr NamedEnumerator<ModelKind> ModelKindNames[] = { { ModelKind::Logistic, "logistic" },
+                                                          { ModelKind::BoostedTrees, "trees" },
+                                                          { ModelKind::LogisticPlusTrees, "logistic+trees" } };
+} // namespace
+
 std::string
 ModelKindName(ModelKind kind)
 {
-  switch (kind)
-  {
-    case ModelKind::Logistic:
-      return "logistic";
-    case ModelKind::BoostedTrees:
-      return "trees";
-    case ModelKind::LogisticPlusTrees:
-      return "logistic+trees";
-  }
-  return "logistic";
+  return NameInTable(ModelKindNames, kind, "logistic");
 }
 
 ModelKind
 ModelKindFromName(const std::string & name)
 {
-  for (const auto kind : { ModelKind::Logistic, ModelKind::BoostedTrees, ModelKind::LogisticPlusTrees })
+  ModelKind kind = ModelKind::Logistic;
+  if (!EnumeratorInTable(ModelKindNames, name, kind))
   {
-    if (ModelKindName(kind) == name)
-    {
-      return kind;
-    }
+    itkGenericExceptionMacro(<< "unknown model kind '" << name << "' (" << NamesInTable(ModelKindNames) << ")");
   }
-  itkGenericExceptionMacro(<< "unknown model kind '" << name << "' (logistic, trees or logistic+trees)");
+  return kind;
 }
 
 namespace {

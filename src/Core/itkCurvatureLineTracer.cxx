@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkCurvatureLineTracer.h"
+#include "itkEnumNameTable.h"
 #include "itkLineSelfApproach.h"
 #include "itkPointArithmetic.h"
 #include "itkStreamlineSeedingEngine.h"
@@ -28,15 +29,11 @@ inline namespace Tracing {
 const char *
 IntegratorTypeName(IntegratorType integrator)
 {
-  switch (integrator)
-  {
-    case IntegratorType::RungeKutta2:
-      return "rk2";
-    case IntegratorType::RungeKutta4:
-      return "rk4";
-    default:
-      return "euler";
-  }
+  using I = IntegratorType;
+  static constexpr NamedEnumerator<I> names[] = { { I::Euler, "euler" },
+                                                  { I::RungeKutta2, "rk2" },
+                                                  { I::RungeKutta4, "rk4" } };
+  return NameInTable(names, integrator, "euler");
 }
 
 const char *

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkSurfaceCurvatureMath.h"
+#include "itkEnumNameTable.h"
 
 #include "itkMath.h"
 
@@ -23,18 +24,11 @@ inline namespace CurvatureMath {
 const char *
 GeometryStatusName(GeometryStatus status)
 {
-  switch (status)
-  {
-    case GeometryStatus::Valid:
-      return "ok";
-    case GeometryStatus::Outside:
-      return "outside";
-    case GeometryStatus::Flat:
-      return "flat";
-    case GeometryStatus::Umbilic:
-      return "umbilic";
-  }
-  return "unknown";
+  using S = GeometryStatus;
+  static constexpr NamedEnumerator<S> names[] = {
+    { S::Valid, "ok" }, { S::Outside, "outside" }, { S::Flat, "flat" }, { S::Umbilic, "umbilic" }
+  };
+  return NameInTable(names, status);
 }
 
 std::ostream &
