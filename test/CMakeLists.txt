@@ -106,6 +106,16 @@ if(TARGET polyp-cad)
   # Out-of-distribution evaluation: held-out strata, the trained model's provenance and operating points.
   itk_add_test(NAME polypCadOutOfDistributionCli
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ood.sh $<TARGET_FILE:polyp-cad> ${CMAKE_CURRENT_BINARY_DIR}/cli-ood)
+  # The Snakemake cohort workflow (workflow/): a phantom cohort end to end, one study deleted and made again, a dry
+  # run against the Slurm profile, a corrupt and a missing study, bad cohort sheets.
+  find_program(LOC_SNAKEMAKE snakemake)
+  if(LOC_SNAKEMAKE)
+    itk_add_test(NAME polypCadWorkflowCli
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/workflow.sh $<TARGET_FILE:polyp-cad>
+        ${CMAKE_CURRENT_BINARY_DIR}/cli-workflow)
+  else()
+    message(WARNING "snakemake not found: the cohort workflow's test is left out (bash examples/install-dependencies.sh)")
+  endif()
 endif()
 
 # The mesh path (paper 4.1): triangle mesh, NVV curvature, mesh-constrained lines; the VTK bridge

@@ -39,7 +39,8 @@ namespace {
 void
 PrintOverview(std::ostream & out)
 {
-  out << "usage: polyp-cad COMMAND [options]   (polyp-cad COMMAND --help for its options)\n\ncommands:\n";
+  out << "usage: polyp-cad COMMAND [options]   (polyp-cad COMMAND --help for its options; polyp-cad --version)\n\n"
+         "commands:\n";
   for (const auto & c : polypcad::Commands())
   {
     std::string name = std::string("  ") + c.Name;
@@ -57,6 +58,12 @@ main(int argc, char * argv[])
   {
     PrintOverview(argc < 2 ? std::cerr : std::cout);
     return argc < 2 ? 2 : 0;
+  }
+  if (std::string(argv[1]) == "--version")
+  {
+    // The version every result folder's manifest records (workflows write it into their provenance).
+    std::cout << "polyp-cad " << POLYP_CAD_VERSION << "\n";
+    return 0;
   }
   const std::string        command = argv[1];
   std::vector<std::string> arguments(argv + 2, argv + argc);
