@@ -3,8 +3,11 @@
 # installed ITK without that machinery (Debian's 5.2), by
 # cmake/LinesOfCurvatureStandalone.cmake.
 
-get_filename_component(MY_CURRENT_DIR "${CMAKE_CURRENT_LIST_FILE}" PATH)
-file(READ "${MY_CURRENT_DIR}/README.md" DOCUMENTATION)
+# The module's description for ITK's module list: one sentence (the README holds semicolons, which CMake would
+# split into arguments of itk_module).
+set(DOCUMENTATION "Lines of curvature on iso-surfaces and meshes (principal curvatures and directions from Gaussian \
+derivatives, curvature-controlled seeding, Normal Vector Voting), and computer-aided detection of colonic polyps in \
+CT colonography built on them: DICOM reading, lumen, electronic cleansing, candidates, features, scoring, study.")
 
 #
 # The module builds two libraries (src/CMakeLists.txt): LinesOfCurvature, the curvature library, and
@@ -39,6 +42,9 @@ itk_module(LinesOfCurvature
     ITKImageSources
   TEST_DEPENDS
     ITKGoogleTest
+    ITKIOImageBase
+    ITKIOGDCM
+    ITKGDCM
     ITKIONRRD
     ITKIOMeta
     ITKIONIFTI

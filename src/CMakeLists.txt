@@ -70,6 +70,9 @@ if(NOT COMMAND loc_add_module_library)
       include(GenerateExportHeader)
       generate_export_header(${_name} EXPORT_FILE_NAME ${LinesOfCurvature_BINARY_DIR}/include/${_name}Export.h
         EXPORT_MACRO_NAME ${_name}_EXPORT)
+      # Inside an ITK source tree ITK puts only the module's own export header on the include path (in ITKCommon's
+      # build folder), so this one's folder is given with the target.
+      target_include_directories(${_name} PUBLIC $<BUILD_INTERFACE:${LinesOfCurvature_BINARY_DIR}/include>)
       install(FILES ${LinesOfCurvature_BINARY_DIR}/include/${_name}Export.h
         DESTINATION ${LinesOfCurvature_INSTALL_INCLUDE_DIR} COMPONENT Development)
     endif()

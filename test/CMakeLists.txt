@@ -9,25 +9,28 @@ set(LinesOfCurvatureGTests
   itkJsonAndModelGTest.cxx
   itkPolypCadFilterGTest.cxx
   )
-CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureGTests}")
+CreateGoogleTestDriver(LinesOfCurvature "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureGTests};itkTestImageIOFactories.cxx")
 
 # Lumen segmentation and polyp candidate pre-detection: its own driver.
 set(LinesOfCurvatureCandidatesGTests itkPolypCandidateGTest.cxx itkElectronicCleansingGTest.cxx)
-CreateGoogleTestDriver(LinesOfCurvatureCandidates "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureCandidatesGTests}")
+CreateGoogleTestDriver(LinesOfCurvatureCandidates "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureCandidatesGTests};itkTestImageIOFactories.cxx")
 # Candidate evaluation on the phantoms of seeds 1-10 (sensitivity, false candidates per scan): run by hand.
 add_executable(itkCandidateEvaluation itkCandidateEvaluation.cxx)
 target_link_libraries(itkCandidateEvaluation ${LinesOfCurvature-Test_LIBRARIES})
 
 # Lines of curvature on iso-surfaces (paper 4.2.2-4.2.3): its own driver.
 set(LinesOfCurvatureStreamlinesGTests itkCurvatureStreamlineGTest.cxx)
-CreateGoogleTestDriver(LinesOfCurvatureStreamlines "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureStreamlinesGTests}")
+CreateGoogleTestDriver(LinesOfCurvatureStreamlines "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureStreamlinesGTests};itkTestImageIOFactories.cxx")
 
 # The colon phantom and DICOM in / out: their own driver (dump2dcm writes the foreign series).
 set(LinesOfCurvaturePhantomGTests itkColonPhantomGTest.cxx itkDicomIOGTest.cxx)
-CreateGoogleTestDriver(LinesOfCurvaturePhantom "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvaturePhantomGTests}")
+CreateGoogleTestDriver(LinesOfCurvaturePhantom "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvaturePhantomGTests};itkTestImageIOFactories.cxx")
 find_program(LOC_DUMP2DCM dump2dcm)
 target_compile_definitions(LinesOfCurvaturePhantomGTestDriver PRIVATE
   LOC_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}" LOC_DUMP2DCM="${LOC_DUMP2DCM}")
+# itkDicomIOGTest.cxx writes odd files with GDCM itself: its libraries are named (an ITK source tree with the
+# system's GDCM does not pass them on through ITKIOGDCM).
+target_link_libraries(LinesOfCurvaturePhantomGTestDriver ${ITKGDCM_LIBRARIES})
 add_executable(itkColonPhantomBenchmark itkColonPhantomBenchmark.cxx)
 target_link_libraries(itkColonPhantomBenchmark ${LinesOfCurvature-Test_LIBRARIES})
 if(TARGET polyp-cad)
@@ -122,7 +125,7 @@ endif()
 # (examples/polyp-cad/MeshBridge.cxx) extracts the test meshes.
 if(TARGET PolypCadMesh)
   set(LinesOfCurvatureMeshGTests itkMeshCurvatureGTest.cxx)
-  CreateGoogleTestDriver(LinesOfCurvatureMesh "${LinesOfCurvature-Test_LIBRARIES};PolypCadMesh" "${LinesOfCurvatureMeshGTests}")
+  CreateGoogleTestDriver(LinesOfCurvatureMesh "${LinesOfCurvature-Test_LIBRARIES};PolypCadMesh" "${LinesOfCurvatureMeshGTests};itkTestImageIOFactories.cxx")
   if(TARGET polyp-cad)
     itk_add_test(NAME polypCadMeshCli
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh.sh $<TARGET_FILE:polyp-cad>
@@ -143,6 +146,11 @@ if(TARGET PolypCadMesh)
   target_link_libraries(itkMeshCohortComparison ${LinesOfCurvature-Test_LIBRARIES})
 endif()
 
+# The files ITK's module machinery reads (itk-module.cmake, LinesOfCurvature.remote.cmake) as ITK reads them; the
+# builds inside ITK 5.4 from source are test/itk-source/run.sh, run by hand (README, "Inside ITK built from source").
+itk_add_test(NAME itkModuleFilesCheck
+  COMMAND ${CMAKE_COMMAND} -DTOP=${LinesOfCurvature_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/itk-source/check-module-files.cmake)
+
 # Fuzz harnesses replayed on committed inputs; the libFuzzer programs with LinesOfCurvature_BUILD_FUZZERS.
 add_subdirectory(fuzz)
 
@@ -161,4 +169,4 @@ if(TARGET polyp-cad)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupt.sh $<TARGET_FILE:polyp-cad> ${CMAKE_CURRENT_BINARY_DIR}/cli-interrupt)
 endif()
 set(LinesOfCurvatureHardeningGTests itkHardeningGTest.cxx)
-CreateGoogleTestDriver(LinesOfCurvatureHardening "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureHardeningGTests}")
+CreateGoogleTestDriver(LinesOfCurvatureHardening "${LinesOfCurvature-Test_LIBRARIES}" "${LinesOfCurvatureHardeningGTests};itkTestImageIOFactories.cxx")

@@ -18,7 +18,10 @@ curvature = itk.PrincipalCurvatureImageFilter.New(image, Sigma=1.0)
 curvature.Update()
 k = itk.array_from_image(curvature.GetCurvatureOutput())  # [z, y, x, 2]: k1, k2 in 1/mm
 status = itk.array_from_image(curvature.GetStatusOutput())
-shell = (np.abs(phi) < 0.5) & (status == 0)
+# itk::LinesOfCurvature::GeometryStatus: on a sphere k1 = k2, so most surface voxels are umbilic (3), where the
+# curvatures are defined and only the directions are not; valid (0) ones count as well.
+VALID, UMBILIC = 0, 3
+shell = (np.abs(phi) < 0.5) & ((status == VALID) | (status == UMBILIC))
 assert shell.sum() > 1000, shell.sum()
 k1 = k[..., 0][shell]
 k2 = k[..., 1][shell]
