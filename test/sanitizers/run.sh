@@ -34,7 +34,11 @@ built=$(date +%s)
 # cannot name nor a suppression match; polyp-cad with --render none is leak-free.
 # ASan and UBSan stay on there.
 rendering='^polypCad(Render|Detect|Interrupt)Cli$'
-(cd "$build" && ctest --output-on-failure --timeout 900 -j "$(nproc)" -E "$rendering")
+# Not the cohort workflow's test: it checks Snakemake's orchestration (which jobs run, the cohort report), and the
+# polyp-cad commands it runs (phantom, detect --render none, study) are the ones the other command-line tests run
+# here already.
+skipped='^polypCadWorkflowCli$'
+(cd "$build" && ctest --output-on-failure --timeout 900 -j "$(nproc)" -E "$rendering|$skipped")
 (cd "$build" && ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" ctest --output-on-failure --timeout 900 -j "$(nproc)" -R "$rendering")
 done_at=$(date +%s)
 echo "sanitizers: build $((built - start)) s, tests $((done_at - built)) s"
