@@ -1,6 +1,8 @@
-"""The cohort stage's helpers: cohort folders for polyp-cad study, and the cohort report (Markdown and CSV) that
-lists every study with its outcome: ok (with its QC), failed (with detect's one-line reason) or not run."""
+"""The workflow's helpers: the QC record of a study, cohort folders for polyp-cad study, and the cohort report
+(Markdown and CSV) that lists every study with its outcome: ok (with its QC), failed (with detect's one-line
+reason) or not run."""
 import csv
+import io
 import json
 import os
 import re
@@ -19,8 +21,17 @@ def _link(target, name):
 
 def make_cohort_folder(folder, studies, rows, results):
     """A cohort folder as polyp-cad study reads one: per study dicom/, its annotations (truth.json for a phantom)
-    and detect/, all links.  Links the workflow made earlier are replaced; nothing else in the folder is touched."""
+    and detect/, all links.  A study folder of links left from an earlier sheet that no longer lists it is taken
+    away (the study would evaluate it); nothing else in the folder is touched."""
     os.makedirs(folder, exist_ok=True)
+    for name in os.listdir(folder):
+        scan = os.path.join(folder, name)
+        if name not in studies and os.path.isdir(scan) and not os.path.islink(scan):
+            entries = [os.path.join(scan, e) for e in os.listdir(scan)]
+            if all(os.path.islink(e) for e in entries):
+                for e in entries:
+                    os.remove(e)
+                os.rmdir(scan)
     for study in studies:
         row = rows[study]
         scan = os.path.join(folder, study)
@@ -33,13 +44,51 @@ def make_cohort_folder(folder, studies, rows, results):
         _link(os.path.join(results, "studies", study, "detect"), os.path.join(scan, "detect"))
 
 
-def _reason(log):
-    """detect's message: the last line of its log that is not progress."""
+def messages_of(log):
+    """What detect said on standard error (its --quiet log), progress lines left out: its warnings (the reader's
+    among them), notes and, when it failed, its one-line reason last."""
     if not os.path.exists(log):
-        return ""
+        return []
     with open(log, encoding="utf-8", errors="replace") as f:
-        lines = [line.strip() for line in f if line.strip() and not PROGRESS.match(line.strip())]
-    return lines[-1] if lines else ""
+        return [line.strip() for line in f if line.strip() and not PROGRESS.match(line.strip())]
+
+
+def _reason(log):
+    messages = messages_of(log)
+    return messages[-1] if messages else ""
+
+
+def write_qc(study, detect, detect_log, out, version, dicom):
+    """The QC record of one study (rule qc): lumen found, candidates and marks, cleansing, detect's messages, and
+    the provenance of the result (polyp-cad version, detect's parameters, model and command line)."""
+    with open(os.path.join(detect, "summary.json")) as f:
+        summary = json.load(f)
+    with open(os.path.join(detect, ".polyp-cad-manifest.json")) as f:
+        manifest = json.load(f)
+    counts = summary.get("counts", {})
+    cleansing = summary.get("cleansing", {})
+    record = {
+        "study": study,
+        "status": "ok",
+        "input": dicom,
+        "series_instance_uid": manifest.get("series_instance_uid", ""),
+        "lumen_found": counts.get("lumen_voxels", 0) > 0,
+        "lumen_voxels": counts.get("lumen_voxels", 0),
+        "candidates": counts.get("candidates", 0),
+        "marks": counts.get("marks", 0),
+        "cleansed_volume_ml": cleansing.get("cleansed_volume_ml", 0.0) if cleansing.get("ran") else 0.0,
+        "seconds": summary.get("seconds", {}).get("total"),
+        "messages": messages_of(detect_log),
+        "provenance": {
+            "polyp_cad": version,
+            "result_version": manifest.get("version", ""),
+            "command_line": manifest.get("command_line", []),
+            "parameters": summary.get("parameters", {}),
+            "model": summary.get("parameters", {}).get("model", ""),
+        },
+    }
+    _write_atomically(out, json.dumps(record, indent=1) + "\n")
+    return record
 
 
 def _outcome(results, study):
@@ -80,14 +129,14 @@ def write(results, rows, evaluated, training, version, config, final):
     failed = [o for o in outcomes if o["status"] != "ok"]
     columns = ["study", "role", "status", "reason", "candidates", "marks", "lumen_found", "cleansed_volume_ml",
                "messages", "input"]
-    with open(os.path.join(results, "cohort-report.csv.tmp"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(columns)
-        for o in outcomes:
-            row = dict(o, role=rows[o["study"]]["role"], input=rows[o["study"]]["dicom"],
-                       messages=" | ".join(o.get("messages", [])))
-            w.writerow([row.get(c, "") for c in columns])
-    os.replace(os.path.join(results, "cohort-report.csv.tmp"), os.path.join(results, "cohort-report.csv"))
+    table = io.StringIO(newline="")
+    w = csv.writer(table)
+    w.writerow(columns)
+    for o in outcomes:
+        row = dict(o, role=rows[o["study"]]["role"], input=rows[o["study"]]["dicom"],
+                   messages=" | ".join(o.get("messages", [])))
+        w.writerow([row.get(c, "") for c in columns])
+    _write_atomically(os.path.join(results, "cohort-report.csv"), table.getvalue())
     lines = ["# Cohort report", "",
              "%s; %d studies (%d evaluated, %d for training); %d ok, %d failed or not run.%s" % (
                  version, len(rows), len(evaluated), len(training), len(outcomes) - len(failed), len(failed),
