@@ -239,7 +239,9 @@ WriteValue(std::ostringstream & out, const JsonValue & v, bool indent, int depth
       out << (v.AsBoolean("") ? "true" : "false");
       break;
     case JsonValue::Type::Number: {
-      const double x = v.AsNumber("");
+      // Negative zero is written as 0: JSON readers (this one included) read "-0" as the integer 0, so writing
+      // the sign would make a written file differ from the same file read and written again.
+      const double x = v.AsNumber("") == 0.0 ? 0.0 : v.AsNumber("");
       if (!std::isfinite(x))
       {
         out << "null";
