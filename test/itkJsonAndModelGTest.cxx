@@ -14,6 +14,7 @@
 #include "itkJsonValue.h"
 #include "itkLogisticModel.h"
 #include "itkPolypCadPipeline.h"
+#include "itkPolypStudy.h"
 #include "itkStudyAnnotations.h"
 #include "itkAnalyticVolumes.h"
 
@@ -658,4 +659,49 @@ TEST(CsvTable, RowsKeepTheirLineNumbers)
   EXPECT_EQ(t.Lines[0], 3u);
   EXPECT_EQ(t.Lines[1], 6u);
   EXPECT_EQ(t.Rows[1][1], "");
+}
+
+TEST(StudyFroc, FlatPolypsLeftOutAreNeitherFoundNorFalse)
+{
+  // One scan, a sessile and a flat 8 mm polyp, a 4 mm polyp; candidates on each and one false positive.
+  ScanTruth truth;
+  const auto polyp = [&](const char * shape, double x, double diameter) {
+    TruthPolyp p;
+    p.Id = static_cast<long>(truth.Polyps.size());
+    p.Shape = shape;
+    p.Centre = { { x, 0.0, 0.0 } };
+    p.Diameter = diameter;
+    truth.Polyps.push_back(p);
+  };
+  polyp("sessile", 0.0, 8.0);
+  polyp("flat", 50.0, 8.0);
+  polyp("sessile", 100.0, 4.0);
+  const auto candidate = [](long polypIndex, double score) {
+    StudyCandidate c;
+    c.Polyp = polypIndex;
+    c.Score = score;
+    return c;
+  };
+  // Scores: flat 0.9, false 0.8, sessile 0.7, small 0.95.
+  const std::vector<StudyCandidate> candidates{ candidate(1, 0.9), candidate(-1, 0.8), candidate(0, 0.7),
+                                                candidate(2, 0.95) };
+  const std::vector<ScanTruth>      truths{ truth };
+  const auto                        all = StudyFroc(candidates, truths, 6.0);
+  const auto                        notFlat = StudyFroc(candidates, truths, 6.0, true);
+  // Both polyps >= 6 mm count: at 0 FP only the flat one (score 0.9) is found, 1/2.
+  EXPECT_DOUBLE_EQ(SensitivityAt(all, 0.0).Sensitivity, 0.5);
+  EXPECT_DOUBLE_EQ(SensitivityAt(all, 1.0).Sensitivity, 1.0);
+  // Without flat ones only the sessile polyp counts; it is found only past the false positive.
+  EXPECT_DOUBLE_EQ(SensitivityAt(notFlat, 0.0).Sensitivity, 0.0);
+  EXPECT_DOUBLE_EQ(SensitivityAt(notFlat, 1.0).Sensitivity, 1.0);
+  EXPECT_DOUBLE_EQ(SensitivityAt(notFlat, 1.0).FalsePositivesPerScan, 1.0);
+  // The flat candidate is no false positive: at its threshold (0.9) nothing false is marked.
+  for (const auto & p : notFlat)
+  {
+    if (p.Threshold >= 0.85)
+    {
+      EXPECT_DOUBLE_EQ(p.FalsePositivesPerScan, 0.0);
+      EXPECT_DOUBLE_EQ(p.Sensitivity, 0.0);
+    }
+  }
 }

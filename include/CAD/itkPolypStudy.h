@@ -101,7 +101,10 @@ struct StratumReport
   FrocPoint   At[4];                   ///< the most sensitive FROC points (>= 6 mm) with <= 1, 2, 3, 4 FP/scan
   std::size_t FlatPolyps6{ 0 };        ///< flat polyps >= 6 mm (shape "flat")
   double      FlatSensitivity3{ 0.0 }; ///< of them, found at the threshold of At[2]
-  std::size_t FailedScans{ 0 };        ///< scans whose detect run failed (their polyps count as missed)
+  /** The FROC points of the polyps >= 6 mm other than flat ones, at <= 1, 2, 3, 4 FP/scan: flat lesions are
+   * reported apart (FlatSensitivity3), and a candidate on one is then neither found nor false. */
+  FrocPoint   NonFlatAt[4];
+  std::size_t FailedScans{ 0 }; ///< scans whose detect run failed (their polyps count as missed)
 };
 
 /** The cohort figures of paper §6.1 and of today's CAD evaluation. */
@@ -167,11 +170,13 @@ ComputeStudy(const std::vector<StudyCandidate> & candidates,
              const std::string &                 comparisonRule = "",
              const std::vector<bool> &           failed = {});
 
-/** The FROC of one size limit: candidates on smaller polyps are neither found nor false. */
+/** The FROC of one size limit: candidates on smaller polyps are neither found nor false; with `excludeFlat`,
+ * neither are candidates on flat polyps (shape "flat"), which are then not counted either. */
 LinesOfCurvatureCAD_EXPORT std::vector<FrocPoint>
                            StudyFroc(const std::vector<StudyCandidate> & candidates,
                                      const std::vector<ScanTruth> &      truths,
-                                     double                              minimumDiameter);
+                                     double                              minimumDiameter,
+                                     bool                                excludeFlat = false);
 
 /** The report as JSON, with the paper's figures beside it. */
 LinesOfCurvatureCAD_EXPORT JsonValue

@@ -147,16 +147,20 @@ MatchPolyp(const std::array<double, 3> & centre, const ScanTruth & truth)
 }
 
 std::vector<FrocPoint>
-StudyFroc(const std::vector<StudyCandidate> & candidates, const std::vector<ScanTruth> & truths, double minimumDiameter)
+StudyFroc(const std::vector<StudyCandidate> & candidates,
+          const std::vector<ScanTruth> &      truths,
+          double                              minimumDiameter,
+          bool                                excludeFlat)
 {
-  // Re-index each scan's counted polyps 0..n-1; candidates on smaller polyps are ignored (-2).
+  // Re-index each scan's counted polyps 0..n-1; candidates on smaller (or left-out flat) polyps are ignored (-2).
   std::vector<std::vector<long>> index(truths.size());
   std::vector<std::size_t>       counted(truths.size(), 0);
   for (std::size_t s = 0; s < truths.size(); ++s)
   {
     for (const auto & p : truths[s].Polyps)
     {
-      index[s].push_back(p.Diameter >= minimumDiameter ? static_cast<long>(counted[s]++) : -2);
+      const bool counts = p.Diameter >= minimumDiameter && !(excludeFlat && p.Shape == "flat");
+      index[s].push_back(counts ? static_cast<long>(counted[s]++) : -2);
     }
   }
   std::vector<ScoredCandidate> scored;
@@ -238,9 +242,11 @@ ComputeStratum(const std::vector<StudyCandidate> & candidates,
   }
   r.PreDetection6 = r.Polyps6 == 0 ? 0.0 : static_cast<double>(detected.size()) / r.Polyps6;
   const auto froc = StudyFroc(chosen, subset, 6.0);
+  const auto nonFlat = StudyFroc(chosen, subset, 6.0, true);
   for (unsigned int k = 0; k < 4; ++k)
   {
     r.At[k] = SensitivityAt(froc, k + 1.0);
+    r.NonFlatAt[k] = SensitivityAt(nonFlat, k + 1.0);
   }
   // Flat polyps found at the threshold of the <= 3 FP/scan point.
   std::set<std::pair<std::size_t, long>> flatFound;
@@ -510,18 +516,22 @@ StudyReportJson(const StudyReport & r)
       q.Set("failed_scans", Num(static_cast<double>(t.FailedScans)));
       q.Set("polyps_6mm", Num(static_cast<double>(t.Polyps6)));
       q.Set("pre_detection_sensitivity_6mm", Num(t.PreDetection6));
-      JsonValue froc = JsonValue::MakeArray();
-      for (const auto & p : t.At)
-      {
-        JsonValue point = JsonValue::MakeObject();
-        point.Set("sensitivity", Num(p.Sensitivity));
-        point.Set("false_positives_per_scan", Num(p.FalsePositivesPerScan));
-        point.Set("threshold", Num(std::isfinite(p.Threshold) ? p.Threshold : 0.0));
-        froc.Append(point);
-      }
-      q.Set("froc_6mm_at_1_2_3_4", froc);
+      const auto points = [&](const FrocPoint(&at)[4]) {
+        JsonValue froc = JsonValue::MakeArray();
+        for (const auto & p : at)
+        {
+          JsonValue point = JsonValue::MakeObject();
+          point.Set("sensitivity", Num(p.Sensitivity));
+          point.Set("false_positives_per_scan", Num(p.FalsePositivesPerScan));
+          point.Set("threshold", Num(std::isfinite(p.Threshold) ? p.Threshold : 0.0));
+          froc.Append(point);
+        }
+        return froc;
+      };
+      q.Set("froc_6mm_at_1_2_3_4", points(t.At));
       q.Set("flat_polyps_6mm", Num(static_cast<double>(t.FlatPolyps6)));
       q.Set("flat_sensitivity_at_3", Num(t.FlatSensitivity3));
+      q.Set("non_flat_froc_6mm_at_1_2_3_4", points(t.NonFlatAt));
       a.Append(q);
     }
     return a;
@@ -628,15 +638,17 @@ StudyReportTable(const StudyReport & r)
   {
     out
       << "by stratum (polyps >= 6 mm): scans, polyps, pre-detection, sensitivity at <= 1 / 2 / 3 / 4 FP/scan, flat at 3"
-         "; the paper's two-feature rule at <= 3\n";
+         "; the paper's two-feature rule at <= 3; polyps other than flat ones at <= 1 / 2 / 3 / 4\n";
     double worst = 2.0;
+    double worstNonFlat = 2.0;
     for (std::size_t i = 0; i < r.Strata.size(); ++i)
     {
       const auto & t = r.Strata[i];
       std::snprintf(
         line,
         sizeof(line),
-        "  %-14s %3zu %4zu  %5.1f %%  %5.1f / %5.1f / %5.1f / %5.1f %%  flat %5.1f %% of %zu  paper %5.1f %%%s\n",
+        "  %-14s %3zu %4zu  %5.1f %%  %5.1f / %5.1f / %5.1f / %5.1f %%  flat %5.1f %% of %zu  paper %5.1f %%"
+        "  not flat %5.1f / %5.1f / %5.1f / %5.1f %%%s\n",
         t.Name.c_str(),
         t.Scans,
         t.Polyps6,
@@ -648,16 +660,25 @@ StudyReportTable(const StudyReport & r)
         100.0 * t.FlatSensitivity3,
         t.FlatPolyps6,
         100.0 * r.PaperStrata[i].At[2].Sensitivity,
+        100.0 * t.NonFlatAt[0].Sensitivity,
+        100.0 * t.NonFlatAt[1].Sensitivity,
+        100.0 * t.NonFlatAt[2].Sensitivity,
+        100.0 * t.NonFlatAt[3].Sensitivity,
         t.FailedScans > 0 ? (" (" + std::to_string(t.FailedScans) + " failed)").c_str() : "");
       out << line;
       if (t.Name != "all")
       {
         worst = std::min(worst, t.At[2].Sensitivity);
+        worstNonFlat = std::min(worstNonFlat, t.NonFlatAt[2].Sensitivity);
       }
     }
     if (worst <= 1.0)
     {
-      std::snprintf(line, sizeof(line), "worst stratum: %.1f %% at <= 3 FP/scan\n", 100.0 * worst);
+      std::snprintf(line,
+                    sizeof(line),
+                    "worst stratum: %.1f %% at <= 3 FP/scan (polyps other than flat ones: %.1f %%)\n",
+                    100.0 * worst,
+                    100.0 * worstNonFlat);
       out << line;
     }
   }
