@@ -664,7 +664,7 @@ TEST(CsvTable, RowsKeepTheirLineNumbers)
 TEST(StudyFroc, FlatPolypsLeftOutAreNeitherFoundNorFalse)
 {
   // One scan, a sessile and a flat 8 mm polyp, a 4 mm polyp; candidates on each and one false positive.
-  ScanTruth truth;
+  ScanTruth  truth;
   const auto polyp = [&](const char * shape, double x, double diameter) {
     TruthPolyp p;
     p.Id = static_cast<long>(truth.Polyps.size());
@@ -683,11 +683,12 @@ TEST(StudyFroc, FlatPolypsLeftOutAreNeitherFoundNorFalse)
     return c;
   };
   // Scores: flat 0.9, false 0.8, sessile 0.7, small 0.95.
-  const std::vector<StudyCandidate> candidates{ candidate(1, 0.9), candidate(-1, 0.8), candidate(0, 0.7),
-                                                candidate(2, 0.95) };
-  const std::vector<ScanTruth>      truths{ truth };
-  const auto                        all = StudyFroc(candidates, truths, 6.0);
-  const auto                        notFlat = StudyFroc(candidates, truths, 6.0, true);
+  const std::vector<StudyCandidate> candidates{
+    candidate(1, 0.9), candidate(-1, 0.8), candidate(0, 0.7), candidate(2, 0.95)
+  };
+  const std::vector<ScanTruth> truths{ truth };
+  const auto                   all = StudyFroc(candidates, truths, 6.0);
+  const auto                   notFlat = StudyFroc(candidates, truths, 6.0, true);
   // Both polyps >= 6 mm count: at 0 FP only the flat one (score 0.9) is found, 1/2.
   EXPECT_DOUBLE_EQ(SensitivityAt(all, 0.0).Sensitivity, 0.5);
   EXPECT_DOUBLE_EQ(SensitivityAt(all, 1.0).Sensitivity, 1.0);
