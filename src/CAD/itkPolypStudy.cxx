@@ -38,6 +38,13 @@ Triple(const JsonValue & v, const std::string & context)
   }
   return t;
 }
+
+/** Flat lesions are reported apart from the other polyps (truth shape "flat"). */
+bool
+IsFlat(const TruthPolyp & p)
+{
+  return p.Shape == "flat";
+}
 } // namespace
 
 ScanTruth
@@ -159,7 +166,7 @@ StudyFroc(const std::vector<StudyCandidate> & candidates,
   {
     for (const auto & p : truths[s].Polyps)
     {
-      const bool counts = p.Diameter >= minimumDiameter && !(excludeFlat && p.Shape == "flat");
+      const bool counts = p.Diameter >= minimumDiameter && !(excludeFlat && IsFlat(p));
       index[s].push_back(counts ? static_cast<long>(counted[s]++) : -2);
     }
   }
@@ -237,7 +244,7 @@ ComputeStratum(const std::vector<StudyCandidate> & candidates,
     for (const auto & p : t.Polyps)
     {
       r.Polyps6 += p.Diameter >= 6.0 ? 1 : 0;
-      r.FlatPolyps6 += p.Diameter >= 6.0 && p.Shape == "flat" ? 1 : 0;
+      r.FlatPolyps6 += p.Diameter >= 6.0 && IsFlat(p) ? 1 : 0;
     }
   }
   r.PreDetection6 = r.Polyps6 == 0 ? 0.0 : static_cast<double>(detected.size()) / r.Polyps6;
@@ -253,7 +260,7 @@ ComputeStratum(const std::vector<StudyCandidate> & candidates,
   for (const auto & c : chosen)
   {
     if (c.Polyp >= 0 && c.Score >= r.At[2].Threshold && subset[c.Scan].Polyps[c.Polyp].Diameter >= 6.0 &&
-        subset[c.Scan].Polyps[c.Polyp].Shape == "flat")
+        IsFlat(subset[c.Scan].Polyps[c.Polyp]))
     {
       flatFound.insert({ c.Scan, c.Polyp });
     }
