@@ -14,6 +14,8 @@
 #include "itkPrincipalCurvatureImageFilter.h"
 #include "itkShapeIndexImageFilter.h"
 #include "itkAnalyticVolumes.h"
+#include "itkMultiThreaderBase.h"
+#include "itkNarrowBandVoxels.h"
 
 #include "gtest/gtest.h"
 
@@ -366,4 +368,52 @@ TEST(PrincipalCurvatureImageFilter, MaskRestrictsTheNarrowBand)
   EXPECT_EQ(filter->GetStatusOutput()->GetPixel(onSurface), 1); // outside the band
   EXPECT_NE(filter->GetStatusOutput()->GetPixel(inMask), 1);
   EXPECT_GT(filter->GetOutput()->GetPixel(inMask)[0], 0.05f);
+}
+
+// The separable, threaded box dilation of the wall band gives what the cube's definition gives: every voxel within
+// `radius` voxels along each axis of a set voxel, clipped at the volume's faces; for any thread count.
+TEST(NarrowBandVoxels, DilateMaskIsTheCubeDilation)
+{
+  const std::array<std::size_t, 3> size{ { 23, 17, 11 } };
+  std::vector<unsigned char>       mask(size[0] * size[1] * size[2], 0);
+  std::uint32_t                    state = 12345u;
+  for (auto & m : mask)
+  {
+    state = state * 1664525u + 1013904223u;
+    m = (state >> 24) < 6 ? static_cast<unsigned char>(1 + (state >> 28)) : 0; // sparse, values other than 1 too
+  }
+  mask[0] = 1;               // a corner
+  mask[mask.size() - 1] = 1; // the opposite corner
+  const unsigned int saved = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  for (const unsigned int radius : { 1u, 3u, 30u })
+  {
+    std::vector<unsigned char> expected(mask.size(), 0);
+    const long                 r = static_cast<long>(radius);
+    for (long k = 0; k < static_cast<long>(size[2]); ++k)
+      for (long j = 0; j < static_cast<long>(size[1]); ++j)
+        for (long i = 0; i < static_cast<long>(size[0]); ++i)
+        {
+          bool any = false;
+          for (long c = std::max(0L, k - r); c <= std::min<long>(size[2] - 1, k + r) && !any; ++c)
+            for (long b = std::max(0L, j - r); b <= std::min<long>(size[1] - 1, j + r) && !any; ++b)
+              for (long a = std::max(0L, i - r); a <= std::min<long>(size[0] - 1, i + r) && !any; ++a)
+              {
+                any = mask[static_cast<std::size_t>((c * static_cast<long>(size[1]) + b) * static_cast<long>(size[0]) +
+                                                    a)] != 0;
+              }
+          expected[static_cast<std::size_t>((k * static_cast<long>(size[1]) + j) * static_cast<long>(size[0]) + i)] =
+            any ? 1 : 0;
+        }
+    for (const unsigned int threads : { 1u, 2u, 3u })
+    {
+      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+      std::vector<unsigned char> dilated = mask;
+      itk::LinesOfCurvature::DilateMask(dilated, size, radius);
+      EXPECT_EQ(dilated, expected) << "radius " << radius << ", " << threads << " threads";
+    }
+  }
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(saved);
+  std::vector<unsigned char> unchanged = mask;
+  itk::LinesOfCurvature::DilateMask(unchanged, size, 0);
+  EXPECT_EQ(unchanged, mask); // radius 0 leaves the mask as it is
 }

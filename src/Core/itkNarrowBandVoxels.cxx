@@ -11,6 +11,7 @@
  *=========================================================================*/
 #include "itkNarrowBandVoxels.h"
 #include "itkGaussianDerivativeField.h"
+#include "itkMultiThreaderBase.h"
 
 #include <algorithm>
 
@@ -48,50 +49,113 @@ IsoCrossingBand(const float * voxels, const std::array<std::size_t, 3> & size, d
   return band;
 }
 
+namespace {
+// The running count of set voxels of `lines` (n lines of `width` values each, line t at t * width) in the window
+// [t - radius, t + radius] along t, written to `out` (the same layout and stride `outStride` between lines) as 0 or
+// 1.  Every line position keeps its own count, so the inner loop runs along memory.
+void
+DilateAlongLines(const unsigned char *       lines,
+                 std::size_t                 n,
+                 std::size_t                 width,
+                 unsigned int                radius,
+                 unsigned char *             out,
+                 std::size_t                 outStride,
+                 std::vector<unsigned int> & count)
+{
+  count.assign(width, 0);
+  for (std::size_t t = 0; t < std::min<std::size_t>(radius, n); ++t)
+  {
+    for (std::size_t i = 0; i < width; ++i)
+    {
+      count[i] += lines[t * width + i];
+    }
+  }
+  for (std::size_t t = 0; t < n; ++t)
+  {
+    if (t + radius < n)
+    {
+      const unsigned char * add = lines + (t + radius) * width;
+      for (std::size_t i = 0; i < width; ++i)
+      {
+        count[i] += add[i];
+      }
+    }
+    if (t > radius)
+    {
+      const unsigned char * drop = lines + (t - radius - 1) * width;
+      for (std::size_t i = 0; i < width; ++i)
+      {
+        count[i] -= drop[i];
+      }
+    }
+    unsigned char * o = out + t * outStride;
+    for (std::size_t i = 0; i < width; ++i)
+    {
+      o[i] = count[i] > 0 ? 1 : 0;
+    }
+  }
+}
+} // namespace
+
 void
 DilateMask(std::vector<unsigned char> & mask, const std::array<std::size_t, 3> & size, unsigned int radius)
 {
-  if (radius == 0)
+  if (radius == 0 || mask.empty())
   {
     return;
   }
-  const std::size_t          stride[3] = { 1, size[0], size[0] * size[1] };
-  std::vector<unsigned char> line;
-  for (unsigned int a = 0; a < 3; ++a)
+  const std::size_t nx = size[0], ny = size[1], nz = size[2];
+  for (unsigned char & m : mask)
   {
-    const std::size_t n = size[a];
-    line.resize(n);
-    const unsigned int b = (a + 1) % 3, c = (a + 2) % 3;
-    for (std::size_t v = 0; v < size[c]; ++v)
-    {
-      for (std::size_t u = 0; u < size[b]; ++u)
+    m = m != 0 ? 1 : 0; // the counts add the values
+  }
+  // A box dilation is separable: along the rows, the columns and the slices in turn, each a running count.  The
+  // rows and columns of one slice, and the slices of one row of the volume, are independent: they are shared out
+  // over the threads, and the result is the same for any number of them.
+  unsigned char * data = mask.data();
+  auto            threader = MultiThreaderBase::New();
+  threader->ParallelizeArray(
+    0,
+    static_cast<SizeValueType>(nz),
+    [&](SizeValueType k) {
+      unsigned char *            plane = data + static_cast<std::size_t>(k) * nx * ny;
+      std::vector<unsigned char> copy(plane, plane + nx * ny);
+      std::vector<unsigned int>  count;
+      for (std::size_t j = 0; j < ny; ++j) // along the rows
       {
-        const std::size_t start = u * stride[b] + v * stride[c];
-        for (std::size_t t = 0; t < n; ++t)
+        const unsigned char * in = copy.data() + j * nx;
+        unsigned char *       out = plane + j * nx;
+        unsigned int          running = 0;
+        for (std::size_t t = 0; t < std::min<std::size_t>(radius, nx); ++t)
         {
-          line[t] = mask[start + t * stride[a]];
+          running += in[t];
         }
-        // Running count of set voxels in the window [t - radius, t + radius].
-        long count = 0;
-        for (std::size_t t = 0; t < std::min<std::size_t>(radius, n); ++t)
+        for (std::size_t t = 0; t < nx; ++t)
         {
-          count += line[t] ? 1 : 0;
-        }
-        for (std::size_t t = 0; t < n; ++t)
-        {
-          if (t + radius < n)
-          {
-            count += line[t + radius] ? 1 : 0;
-          }
-          if (t > radius)
-          {
-            count -= line[t - radius - 1] ? 1 : 0;
-          }
-          mask[start + t * stride[a]] = count > 0 ? 1 : 0;
+          running += t + radius < nx ? in[t + radius] : 0;
+          running -= t > radius ? in[t - radius - 1] : 0;
+          out[t] = running > 0 ? 1 : 0;
         }
       }
-    }
-  }
+      // along the columns: the rows of the slice are the lines' positions
+      copy.assign(plane, plane + nx * ny);
+      DilateAlongLines(copy.data(), ny, nx, radius, plane, nx, count);
+    },
+    nullptr);
+  threader->ParallelizeArray(
+    0,
+    static_cast<SizeValueType>(ny),
+    [&](SizeValueType j) {
+      // along the slices for row j: gather its nz rows, dilate, write them back
+      std::vector<unsigned char> rows(nz * nx);
+      for (std::size_t k = 0; k < nz; ++k)
+      {
+        std::copy_n(data + (k * ny + static_cast<std::size_t>(j)) * nx, nx, rows.data() + k * nx);
+      }
+      std::vector<unsigned int> count;
+      DilateAlongLines(rows.data(), nz, nx, radius, data + static_cast<std::size_t>(j) * nx, nx * ny, count);
+    },
+    nullptr);
 }
 
 std::vector<std::size_t>
