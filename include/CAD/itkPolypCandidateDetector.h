@@ -31,9 +31,10 @@ namespace itk {
  *    voxels of a crossing of IsoValue between face neighbours (LinesOfCurvature::IsoCrossingBand), and
  *    within LumenDilation voxels of the lumen mask.  Only the colon's own wall is kept: the skin, bone
  *    and other air bodies are not near the lumen.
- * 2. Principal curvatures of the iso-surfaces in that band only (PrincipalCurvatureImageFilter in
- *    narrow-band mode with the band as its mask, at Sigma): no full-volume Hessian is ever computed.
- *    Shape index and curvedness (LinesOfCurvature::ShapeIndex, Curvedness) per band voxel.
+ * 2. Principal curvatures of the iso-surfaces in that band only (LinesOfCurvature::ComputeBandGeometry, the
+ *    narrow-band mode of PrincipalCurvatureImageFilter, at Sigma), kept for the band's voxels alone: no
+ *    full-volume Hessian or curvature image is ever made.  Shape index and curvedness
+ *    (LinesOfCurvature::ShapeIndex, Curvedness) per band voxel.
  * 3. Seeds (SI >= SeedShapeIndex, curvedness in [MinimumSeedCurvedness, MaximumSeedCurvedness]),
  *    hysteresis growth over 26-connected band voxels with SI >= GrowthShapeIndex and curvedness >=
  *    MinimumGrowthCurvedness, merging of regions whose centres are closer than MergeDistance, and

@@ -15,41 +15,15 @@
 #include "itkPolypCandidateDetector.h"
 #include "itkMemoryBudget.h"
 #include "itkNarrowBandVoxels.h"
-#include "itkPrincipalCurvatureImageFilter.h"
-#include "itkProgressAccumulator.h"
+#include "itkProgressTransformer.h"
 #include "itkVolumeGeometryFromImage.h"
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 #include <vector>
 
 namespace itk {
-
-namespace PolypCandidateDetail {
-/** The curvature filter with its band mask set through ProcessObject's keyed input: ITK 5.2's
- * ProcessObject has no public SetNamedInput, which PrincipalCurvatureImageFilter::SetMaskImage calls. */
-template <typename TInputImage>
-class WallBandCurvatureFilter : public PrincipalCurvatureImageFilter<TInputImage>
-{
-public:
-  ITK_DISALLOW_COPY_AND_MOVE(WallBandCurvatureFilter);
-  using Self = WallBandCurvatureFilter;
-  using Superclass = PrincipalCurvatureImageFilter<TInputImage>;
-  using Pointer = SmartPointer<Self>;
-  itkNewMacro(Self);
-  itkTypeMacro(WallBandCurvatureFilter, PrincipalCurvatureImageFilter);
-
-  void
-  SetBand(const typename Superclass::MaskImageType * band)
-  {
-    this->ProcessObject::SetInput("MaskImage", const_cast<typename Superclass::MaskImageType *>(band));
-  }
-
-protected:
-  WallBandCurvatureFilter() = default;
-  ~WallBandCurvatureFilter() override = default;
-};
-} // namespace PolypCandidateDetail
 
 template <typename TInputImage>
 PolypCandidateDetector<TInputImage>::PolypCandidateDetector()
@@ -180,22 +154,18 @@ PolypCandidateDetector<TInputImage>::GenerateData()
   }
   const auto        geometry = LinesOfCurvature::MakeVolumeGeometry(input);
   const std::size_t numberOfVoxels = geometry.NumberOfVoxels();
-  // Band masks (3 bytes), a float copy of a non-float input, and the curvature filter's k1, k2 and status.
+  // Band masks (3 bytes a voxel while they are made, one kept) and a float copy of a non-float input; the
+  // curvatures are kept for the band's voxels only.
   LinesOfCurvature::CheckMemoryBudget(
     static_cast<double>(numberOfVoxels) *
-      (3.0 + (std::is_same<typename InputImageType::PixelType, float>::value ? 0.0 : 4.0) + 9.0),
+      (3.0 + (std::is_same<typename InputImageType::PixelType, float>::value ? 0.0 : 4.0)),
     "candidate detection");
   std::vector<float> converted;
   const float *      voxels = LinesOfCurvature::FloatVoxels(input, converted);
 
   // 1. The wall band: tissue-side iso-crossing voxels next to the lumen.
-  auto band = MaskImageType::New();
-  band->CopyInformation(input);
-  band->SetRegions(input->GetLargestPossibleRegion());
-  band->Allocate();
+  std::vector<unsigned char> band = LinesOfCurvature::IsoCrossingBand(voxels, geometry.Size, m_IsoValue, m_BandRadius);
   {
-    std::vector<unsigned char> crossing =
-      LinesOfCurvature::IsoCrossingBand(voxels, geometry.Size, m_IsoValue, m_BandRadius);
     std::vector<unsigned char> nearLumen(numberOfVoxels);
     const unsigned char *      l = lumen->GetBufferPointer();
     for (std::size_t o = 0; o < numberOfVoxels; ++o)
@@ -203,53 +173,57 @@ PolypCandidateDetector<TInputImage>::GenerateData()
       nearLumen[o] = l[o] != 0 ? 1 : 0;
     }
     LinesOfCurvature::DilateMask(nearLumen, geometry.Size, m_LumenDilation);
-    unsigned char * b = band->GetBufferPointer();
     for (std::size_t o = 0; o < numberOfVoxels; ++o)
     {
-      b[o] = (crossing[o] && nearLumen[o] && voxels[o] >= m_IsoValue) ? 1 : 0;
+      band[o] = (band[o] && nearLumen[o] && voxels[o] >= m_IsoValue) ? 1 : 0;
     }
   }
   this->UpdateProgress(0.05f);
 
-  // 2. Curvatures in the band only.
-  using CurvatureFilterType = PolypCandidateDetail::WallBandCurvatureFilter<InputImageType>;
-  auto localInput = InputImageType::New(); // a graft keeps the caller's pipeline out of the mini-pipeline
-  localInput->Graft(input);
-  auto curvature = CurvatureFilterType::New();
-  curvature->SetInput(localInput);
-  curvature->SetBand(band);
-  curvature->SetUseNarrowBand(true);
-  curvature->SetSigma(m_Sigma);
-  curvature->SetIsoValue(m_IsoValue);
-  curvature->SetComputeDirections(false);
-  curvature->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  auto progress = ProgressAccumulator::New();
-  progress->SetMiniPipelineFilter(this);
-  progress->RegisterInternalFilter(curvature, 0.9f);
-  curvature->Update();
-
-  std::vector<LinesOfCurvature::WallSample> samples;
+  // 2. Curvatures in the band only (the §4.2.1 geometry of PrincipalCurvatureImageFilter's narrow band, with its
+  // default tolerances), kept as shape index and curvedness of the valid and umbilic voxels: per field block, then
+  // in offset order.
+  const LinesOfCurvature::GaussianDerivativeField        field(voxels, geometry, m_Sigma);
+  const auto                                             blocks = LinesOfCurvature::BlocksTouching(band, geometry.Size);
+  std::vector<std::vector<LinesOfCurvature::WallSample>> perBlock(blocks.size());
   {
-    const unsigned char * b = band->GetBufferPointer();
-    const unsigned char * status = curvature->GetStatusOutput()->GetBufferPointer();
-    const auto *          k = curvature->GetOutput()->GetBufferPointer();
-    for (std::size_t o = 0; o < numberOfVoxels; ++o)
-    {
-      const auto s = static_cast<LinesOfCurvature::GeometryStatus>(status[o]);
-      if (!b[o] || (s != LinesOfCurvature::GeometryStatus::Valid && s != LinesOfCurvature::GeometryStatus::Umbilic))
-      {
-        continue;
-      }
-      LinesOfCurvature::WallSample w;
-      w.Offset = o;
-      w.ShapeIndex = static_cast<float>(LinesOfCurvature::ShapeIndex(k[o][0], k[o][1]));
-      w.Curvedness = static_cast<float>(LinesOfCurvature::Curvedness(k[o][0], k[o][1]));
-      samples.push_back(w);
-    }
+    ProgressTransformer curvatureStage(0.05f, 0.95f, this);
+    this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+    LinesOfCurvature::ComputeBandGeometry(
+      field,
+      band.data(),
+      blocks,
+      LinesOfCurvature::GeometryTolerances{},
+      this->GetMultiThreader(),
+      curvatureStage.GetProcessObject(),
+      [&perBlock](std::size_t b, std::size_t o, const LinesOfCurvature::SurfaceGeometry & g) {
+        if (g.Status != LinesOfCurvature::GeometryStatus::Valid &&
+            g.Status != LinesOfCurvature::GeometryStatus::Umbilic)
+        {
+          return;
+        }
+        // the curvatures as the filter's float output holds them
+        const float                  k1 = static_cast<float>(g.K1), k2 = static_cast<float>(g.K2);
+        LinesOfCurvature::WallSample w;
+        w.Offset = o;
+        w.ShapeIndex = static_cast<float>(LinesOfCurvature::ShapeIndex(k1, k2));
+        w.Curvedness = static_cast<float>(LinesOfCurvature::Curvedness(k1, k2));
+        perBlock[b].push_back(w);
+      });
   }
-  m_NumberOfBandVoxels = curvature->GetNumberOfComputedVoxels();
-  curvature = nullptr; // release the curvature images before grouping
-  band = nullptr;
+  std::vector<LinesOfCurvature::WallSample> samples;
+  for (auto & v : perBlock)
+  {
+    samples.insert(samples.end(), v.begin(), v.end());
+    v = {};
+  }
+  std::sort(
+    samples.begin(), samples.end(), [](const LinesOfCurvature::WallSample & a, const LinesOfCurvature::WallSample & b) {
+      return a.Offset < b.Offset;
+    });
+  m_NumberOfBandVoxels =
+    static_cast<SizeValueType>(std::count(band.begin(), band.end(), static_cast<unsigned char>(1)));
+  band = {};
 
   // 3. Seeds, growth, merging, size selection.
   const LinesOfCurvature::CandidateRegionParameters parameters = this->GetRegionParameters();

@@ -14,11 +14,17 @@
 
 #include "LinesOfCurvatureExport.h"
 
+#include "itkGaussianDerivativeField.h"
+#include "itkSurfaceCurvatureMath.h"
+
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 namespace itk {
+class MultiThreaderBase;
+class ProcessObject;
 namespace LinesOfCurvature {
 inline namespace IsoSurface {
 
@@ -36,6 +42,21 @@ DilateMask(std::vector<unsigned char> & mask, const std::array<std::size_t, 3> &
  * of `mask`, in increasing order. */
 LinesOfCurvature_EXPORT std::vector<std::size_t>
 BlocksTouching(const std::vector<unsigned char> & mask, const std::array<std::size_t, 3> & size);
+
+/** The §4.2.1 surface geometry of every voxel of `band` (one byte per voxel of the field's grid, non-zero inside),
+ * block by block of the field (`blocks`, from BlocksTouching), shared out over `threader`'s threads.  `store` is
+ * called once per band voxel with the block's place in `blocks`, the voxel's offset and its geometry; the calls for
+ * one block come from one thread, in increasing offset order, so that a caller collecting per block needs no lock
+ * and gets the same result for any number of threads.  `progress`, when given, receives the fraction of blocks
+ * done. */
+LinesOfCurvature_EXPORT void
+ComputeBandGeometry(const GaussianDerivativeField &                                                field,
+                    const unsigned char *                                                          band,
+                    const std::vector<std::size_t> &                                               blocks,
+                    const GeometryTolerances &                                                     tolerances,
+                    MultiThreaderBase *                                                            threader,
+                    ProcessObject *                                                                progress,
+                    const std::function<void(std::size_t, std::size_t, const SurfaceGeometry &)> & store);
 
 } // end namespace IsoSurface
 } // end namespace LinesOfCurvature

@@ -373,43 +373,15 @@ PrincipalCurvatureImageFilter<TInputImage, TOutputImage>::GenerateNarrowBand()
     out.Normal = reinterpret_cast<float *>(this->GetNormalOutput()->GetBufferPointer());
   }
 
-  constexpr unsigned int B = LinesOfCurvature::GaussianDerivativeField::BlockSize;
-  const auto &           n = geometry.Size;
-  const auto             nb = field.GetNumberOfBlocks();
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  this->GetMultiThreader()->ParallelizeArray(
-    0,
-    blocks.size(),
-    [&](SizeValueType b) {
-      const std::size_t  block = blocks[b];
-      const std::size_t  bi = block % nb[0];
-      const std::size_t  bj = (block / nb[0]) % nb[1];
-      const std::size_t  bk = block / (nb[0] * nb[1]);
-      std::vector<float> channels(B * B * B * LinesOfCurvature::NumberOfDerivativeChannels);
-      field.ComputeBlock(bi, bj, bk, channels.data());
-      double c[LinesOfCurvature::NumberOfDerivativeChannels];
-      for (unsigned int z = 0; z < B && bk * B + z < n[2]; ++z)
-      {
-        for (unsigned int y = 0; y < B && bj * B + y < n[1]; ++y)
-        {
-          for (unsigned int x = 0; x < B && bi * B + x < n[0]; ++x)
-          {
-            const std::size_t offset = ((bk * B + z) * n[1] + bj * B + y) * n[0] + bi * B + x;
-            if (!band[offset])
-            {
-              continue;
-            }
-            const float * v = channels.data() + ((z * B + y) * B + x) * LinesOfCurvature::NumberOfDerivativeChannels;
-            for (unsigned int ch = 0; ch < LinesOfCurvature::NumberOfDerivativeChannels; ++ch)
-            {
-              c[ch] = v[ch];
-            }
-            out.Store(offset, LinesOfCurvature::ComputeSurfaceGeometry(field.ToPhysical(c), tolerances));
-          }
-        }
-      }
-    },
-    this);
+  LinesOfCurvature::ComputeBandGeometry(
+    field,
+    band.data(),
+    blocks,
+    tolerances,
+    this->GetMultiThreader(),
+    this,
+    [&out](std::size_t, std::size_t offset, const LinesOfCurvature::SurfaceGeometry & g) { out.Store(offset, g); });
 
   SizeValueType computed = 0;
   for (unsigned char b : band)

@@ -12,6 +12,7 @@
 #include "itkNarrowBandVoxels.h"
 #include "itkGaussianDerivativeField.h"
 #include "itkMultiThreaderBase.h"
+#include "itkProcessObject.h"
 
 #include <algorithm>
 
@@ -187,6 +188,53 @@ BlocksTouching(const std::vector<unsigned char> & mask, const std::array<std::si
     }
   }
   return blocks;
+}
+
+void
+ComputeBandGeometry(const GaussianDerivativeField &                                                field,
+                    const unsigned char *                                                          band,
+                    const std::vector<std::size_t> &                                               blocks,
+                    const GeometryTolerances &                                                     tolerances,
+                    MultiThreaderBase *                                                            threader,
+                    ProcessObject *                                                                progress,
+                    const std::function<void(std::size_t, std::size_t, const SurfaceGeometry &)> & store)
+{
+  constexpr unsigned int B = GaussianDerivativeField::BlockSize;
+  const auto &           n = field.GetGeometry().Size;
+  const auto             nb = field.GetNumberOfBlocks();
+  threader->ParallelizeArray(
+    0,
+    blocks.size(),
+    [&](SizeValueType b) {
+      const std::size_t  block = blocks[b];
+      const std::size_t  bi = block % nb[0];
+      const std::size_t  bj = (block / nb[0]) % nb[1];
+      const std::size_t  bk = block / (nb[0] * nb[1]);
+      std::vector<float> channels(B * B * B * NumberOfDerivativeChannels);
+      field.ComputeBlock(bi, bj, bk, channels.data());
+      double c[NumberOfDerivativeChannels];
+      for (unsigned int z = 0; z < B && bk * B + z < n[2]; ++z)
+      {
+        for (unsigned int y = 0; y < B && bj * B + y < n[1]; ++y)
+        {
+          for (unsigned int x = 0; x < B && bi * B + x < n[0]; ++x)
+          {
+            const std::size_t offset = ((bk * B + z) * n[1] + bj * B + y) * n[0] + bi * B + x;
+            if (!band[offset])
+            {
+              continue;
+            }
+            const float * v = channels.data() + ((z * B + y) * B + x) * NumberOfDerivativeChannels;
+            for (unsigned int ch = 0; ch < NumberOfDerivativeChannels; ++ch)
+            {
+              c[ch] = v[ch];
+            }
+            store(static_cast<std::size_t>(b), offset, ComputeSurfaceGeometry(field.ToPhysical(c), tolerances));
+          }
+        }
+      }
+    },
+    progress);
 }
 
 } // end namespace IsoSurface
