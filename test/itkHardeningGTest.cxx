@@ -25,6 +25,7 @@
 #include "itkOutputFolderPolicy.h"
 #include "itkPolypStudy.h"
 #include "itk_zlib.h"
+#include "itkMultiThreaderBase.h"
 
 #include "gtest/gtest.h"
 
@@ -478,19 +479,29 @@ TEST(DicomIO, SliceThatGdcmAbortsOnIsDropped)
   bytes[at + 2] = '\x10';
   std::ofstream(victim, std::ios::binary | std::ios::trunc) << bytes;
 
-  std::ostringstream log;
-  CTReadOptions      options;
-  options.Log = &log;
-  CTImageType::Pointer volume;
-  ASSERT_NO_THROW(volume = ReadCTVolume((dir / "series").string(), options)) << log.str();
-  EXPECT_NE(log.str().find("GDCM's reader aborts or hangs on (IM00004.dcm)"), std::string::npos) << log.str();
-  EXPECT_EQ(volume->GetLargestPossibleRegion().GetSize(), image->GetLargestPossibleRegion().GetSize());
-  // The other slices are the volume as written (HU are whole numbers, -500 everywhere).
-  const float * v = volume->GetBufferPointer();
-  for (std::size_t n = 0; n < volume->GetBufferedRegion().GetNumberOfPixels(); ++n)
+  // The slices are decoded by one thread, or by two at once (the child that dies then had two slices under way:
+  // both are decoded again one at a time, and only the culprit is dropped).
+  const unsigned int saved = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  for (const unsigned int threads : { 1u, 2u })
   {
-    ASSERT_NEAR(v[n], -500.0f, 1e-3f) << n;
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+    std::ostringstream log;
+    CTReadOptions      options;
+    options.Log = &log;
+    CTImageType::Pointer volume;
+    ASSERT_NO_THROW(volume = ReadCTVolume((dir / "series").string(), options)) << log.str();
+    EXPECT_NE(log.str().find("GDCM's reader aborts or hangs on (IM00004.dcm)"), std::string::npos) << log.str();
+    EXPECT_EQ(log.str().find("IM00003.dcm"), std::string::npos) << log.str();
+    EXPECT_EQ(log.str().find("IM00005.dcm"), std::string::npos) << log.str();
+    EXPECT_EQ(volume->GetLargestPossibleRegion().GetSize(), image->GetLargestPossibleRegion().GetSize());
+    // The other slices are the volume as written (HU are whole numbers, -500 everywhere).
+    const float * v = volume->GetBufferPointer();
+    for (std::size_t n = 0; n < volume->GetBufferedRegion().GetNumberOfPixels(); ++n)
+    {
+      ASSERT_NEAR(v[n], -500.0f, 1e-3f) << threads << " threads, voxel " << n;
+    }
   }
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(saved);
   fs::remove_all(dir);
 }
 

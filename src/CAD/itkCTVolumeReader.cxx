@@ -18,6 +18,7 @@
 #include "itkImageIOFactory.h"
 #include "itkIsolatedProcess.h"
 #include "itkMemoryBudget.h"
+#include "itkMultiThreaderBase.h"
 #include "itksys/Directory.hxx"
 #include "itksys/SystemTools.hxx"
 
@@ -27,6 +28,7 @@
 #include "gdcmTrace.h"
 
 #include <algorithm>
+#include <atomic>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -38,6 +40,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include <unistd.h>
@@ -57,37 +60,76 @@ IdleSeconds()
   return seconds > 0.0 ? seconds : 60.0;
 }
 
-/** Runs `work(k)` for k = 0 .. n-1, in order, in child processes (RunIsolated): GDCM 3.0 as Debian builds it
- * asserts (aborts) on many kinds of damaged file, and a file it aborts on must cost the reader that file,
- * not the process.  Returns per item 'o' (done), 'x' (work threw: the item is refused) or 'c' (the child
- * died in it: GDCM aborted or faulted on it, or worked on it for IdleSeconds() without finishing).  After a
- * death the items left go to a new child. */
+/** Runs `work(k)` for k = 0 .. n-1 in child processes (RunIsolated): GDCM 3.0 as Debian builds it asserts (aborts)
+ * on many kinds of damaged file, and a file it aborts on must cost the reader that file, not the process.  Returns
+ * per item 'o' (done), 'x' (work threw: the item is refused) or 'c' (the child died in it: GDCM aborted or faulted
+ * on it, or worked on it for IdleSeconds() without finishing).
+ *
+ * With `threads` above one the items are first shared out over that many threads of one child (`work` must then be
+ * safe to run for different items at once).  Should that child die, which of the items under way killed it is not
+ * known: every item not yet done is then run again one at a time, in order, each child taking the items left after
+ * a death, so that a death is always charged to the one item that caused it. */
 std::vector<char>
-RunEachIsolated(std::size_t n, const std::function<void(std::size_t)> & work)
+RunEachIsolated(std::size_t n, const std::function<void(std::size_t)> & work, unsigned threads = 1)
 {
   SharedMemoryBlock block(n);
   auto * const      state = static_cast<volatile char *>(block.Data());
-  std::size_t       next = 0;
-  while (next < n)
+  auto              runOne = [&](std::size_t k) {
+    state[k] = 's';
+    IsolatedHeartbeat();
+    try
+    {
+      work(k);
+      state[k] = 'o';
+    }
+    catch (const ExceptionObject &)
+    {
+      state[k] = 'x';
+    }
+    catch (const std::exception &)
+    {
+      state[k] = 'x';
+    }
+  };
+  auto finished = [&](std::size_t k) { return state[k] == 'o' || state[k] == 'x'; };
+  bool done = false;
+  if (threads > 1 && n > 1)
+  {
+    done = RunIsolated(
+             [&] {
+               std::atomic<std::size_t> next{ 0 };
+               std::vector<std::thread> pool;
+               for (unsigned t = 0; t < std::min<std::size_t>(threads, n); ++t)
+               {
+                 pool.emplace_back([&] {
+                   for (std::size_t k = next++; k < n; k = next++)
+                   {
+                     runOne(k);
+                   }
+                 });
+               }
+               for (auto & thread : pool)
+               {
+                 thread.join();
+               }
+             },
+             IdleSeconds())
+             .Completed;
+    for (std::size_t k = 0; k < n && !done; ++k)
+    {
+      state[k] = finished(k) ? state[k] : 0; // under way or not begun: taken again below
+    }
+  }
+  std::size_t next = 0;
+  while (!done && next < n)
   {
     const IsolatedOutcome outcome = RunIsolated(
       [&] {
         for (std::size_t k = next; k < n; ++k)
         {
-          state[k] = 's';
-          IsolatedHeartbeat();
-          try
+          if (!finished(k))
           {
-            work(k);
-            state[k] = 'o';
-          }
-          catch (const ExceptionObject &)
-          {
-            state[k] = 'x';
-          }
-          catch (const std::exception &)
-          {
-            state[k] = 'x';
+            runOne(k);
           }
         }
       },
@@ -817,10 +859,14 @@ DecodeSlices(const std::string & folder, DicomSliceStack & stack, std::vector<st
     }
     return pixels;
   };
-  const std::vector<char> read = RunEachIsolated(slices.size(), [&](std::size_t k) {
-    const auto pixels = readSlice(slices[k].Name, slices[k].Columns, slices[k].Rows);
-    std::copy_n(pixels->GetBufferPointer(), slicePixels, decodedPixels + k * slicePixels);
-  });
+  // Each slice is decoded by its own reader into its own place: the slices are shared out over the threads.
+  const std::vector<char> read = RunEachIsolated(
+    slices.size(),
+    [&](std::size_t k) {
+      const auto pixels = readSlice(slices[k].Name, slices[k].Columns, slices[k].Rows);
+      std::copy_n(pixels->GetBufferPointer(), slicePixels, decodedPixels + k * slicePixels);
+    },
+    MultiThreaderBase::GetGlobalDefaultNumberOfThreads());
   {
     std::vector<std::string> broken, aborted;
     std::vector<DicomSlice>  kept;
