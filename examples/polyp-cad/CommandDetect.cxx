@@ -442,11 +442,15 @@ CleansingJson(const PolypCadResult & result, const PolypCadParameters & paramete
   return cleansing;
 }
 
-/** The time of each step. */
+/** The time of each step (the read's when known). */
 JsonValue
-SecondsJson(const PolypCadResult & result)
+SecondsJson(const PolypCadResult & result, double readSeconds)
 {
   JsonValue seconds = JsonValue::MakeObject();
+  if (readSeconds >= 0.0)
+  {
+    seconds.Set("read", Number(readSeconds));
+  }
   seconds.Set("lumen", Number(result.Timings.Lumen));
   seconds.Set("cleansing", Number(result.Timings.Cleansing));
   seconds.Set("candidates", Number(result.Timings.Candidates));
@@ -462,7 +466,8 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
                   const PolypCadResult & result,
                   const CTImageType *    image,
                   const DetectSettings & settings,
-                  const std::string &    source)
+                  const std::string &    source,
+                  double                 readSeconds)
 {
   const PolypCadParameters & parameters = settings.Parameters;
   WriteTextFileAtomically(folder.File("candidates.csv"), CandidatesCsv(result));
@@ -474,7 +479,7 @@ WriteDetectFolder(AtomicOutputFolder &   folder,
   summary.Set("input", InputJson(result, parameters));
   summary.Set("lumen", LumenCutsJson(result));
   summary.Set("cleansing", CleansingJson(result, parameters));
-  summary.Set("seconds", SecondsJson(result));
+  summary.Set("seconds", SecondsJson(result, readSeconds));
   WriteTextFileAtomically(folder.File("summary.json"), summary.Write());
   if (settings.Render != "none")
   {
@@ -540,7 +545,9 @@ RunDetect(const std::vector<std::string> & arguments)
   const std::string input = cli.Has("image") ? cli.Get("image") : cli.Get("dicom");
   // With --sr the reader's notes wait until the series is known to suit the reports: a refusal is one line.
   std::ostringstream notes;
+  const auto         readStart = std::chrono::steady_clock::now();
   const auto         image = ReadVolume(cli, reports ? &notes : &std::cerr);
+  const double       readSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - readStart).count();
   if (reports)
   {
     CheckCadReportSource(image, input); // before the run: a scan the reports cannot refer to is refused now
@@ -554,7 +561,7 @@ RunDetect(const std::vector<std::string> & arguments)
                    "detect", result.Input, settings.Parameters.DenseCeiling, result.DenseCandidatesDropped)
               << std::endl;
   }
-  WriteDetectFolder(folder, result, image, settings, input);
+  WriteDetectFolder(folder, result, image, settings, input, readSeconds);
   if (reports)
   {
     CadStructuredReportOptions options;

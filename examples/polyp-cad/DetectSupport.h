@@ -59,13 +59,15 @@ RunDetectOn(const itk::LinesOfCurvature::CTImageType * image,
 std::string
 CentreCsvFields(const std::array<double, 3> & centre);
 
-/** candidates.csv, marks.json, streamlines.vtp and summary.json into the (uncommitted) folder. */
+/** candidates.csv, marks.json, streamlines.vtp and summary.json into the (uncommitted) folder; `readSeconds`, when
+ * not negative, is the time the volume took to read (summary.json seconds.read). */
 void
 WriteDetectFolder(itk::LinesOfCurvature::AtomicOutputFolder &   folder,
                   const itk::LinesOfCurvature::PolypCadResult & result,
                   const itk::LinesOfCurvature::CTImageType *    image,
                   const DetectSettings &                        settings,
-                  const std::string &                           source);
+                  const std::string &                           source,
+                  double                                        readSeconds = -1.0);
 
 } // namespace polypcad
 
