@@ -13,6 +13,10 @@
 // Xlib's macros (Status, None, Bool) stay inside this file.
 #include "RenderPatch.h"
 
+#include <vtkRenderWindow.h>
+#include <vtkRendererCollection.h>
+#include <vtkSmartPointer.h>
+
 #include <X11/Xlib.h>
 #include <csignal>
 #include <cstdlib>
@@ -162,6 +166,22 @@ EnsureRenderingDisplay()
     StartPrivateXServer(server);
   }
   ready = true;
+}
+
+vtkRenderWindow *
+SharedOffscreenWindow(int width, int height)
+{
+  EnsureRenderingDisplay(); // first: the display outlives the window
+  static vtkSmartPointer<vtkRenderWindow> window;
+  if (window == nullptr)
+  {
+    window = vtkSmartPointer<vtkRenderWindow>::New();
+    window->SetOffScreenRendering(1);
+    window->SetMultiSamples(0);
+  }
+  window->GetRenderers()->RemoveAllItems();
+  window->SetSize(width, height);
+  return window;
 }
 
 } // namespace polypcad

@@ -465,13 +465,11 @@ RenderPatchPNG(const CTImageType * image, const PatchView & view, int width, int
     AddText(renderer, view.Caption, 10.0, height - 1.6 * font, font);
   }
 
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetMultiSamples(0);
-  window->SetSize(width, height);
+  vtkRenderWindow * window = SharedOffscreenWindow(width, height);
   window->AddRenderer(renderer);
   window->Render();
   WriteRenderWindowPNG(window, fileName);
+  window->RemoveRenderer(renderer);
 }
 
 } // namespace polypcad

@@ -94,6 +94,13 @@ WritePatchSurfaceVTP(const itk::LinesOfCurvature::CTImageType * image,
 void
 EnsureRenderingDisplay();
 
+/** One off-screen render window of the given size for the whole process, without renderers: the patches of a run
+ * are drawn one after another in it, so that the window, its OpenGL context and its compiled shaders are made once
+ * (with Mesa's software renderer most of a patch's time otherwise).  It lives until the process ends, and goes
+ * before the display EnsureRenderingDisplay started (made after it).  Not for use by two threads at once. */
+vtkRenderWindow *
+SharedOffscreenWindow(int width, int height);
+
 /** "WxH" -> width, height within [16, 8192]; throws UsageError naming `option` otherwise. */
 std::array<int, 2>
 ParseRenderSize(const std::string & text, const std::string & option);
