@@ -18,6 +18,7 @@
 #include "itkCadStructuredReport.h"
 #include "itkDicomFileCheck.h"
 #include "itkDicomSeriesStages.h"
+#include "itkIsolatedProcess.h"
 #include "itkDicomSeriesWriter.h"
 #include "itkGDCMImageIO.h"
 #include "itkImageFileReader.h"
@@ -1082,6 +1083,48 @@ TEST(DicomSeriesStages, AssembleInterpolatesBetweenSlicesAndUndoesATilt)
   EXPECT_FLOAT_EQ(Voxel(volume, 0, 1, 1), -1024.0f) << "... and the grid's column 0 of it lies outside the scan";
   EXPECT_FLOAT_EQ(Voxel(volume, 1, 1, 1), 0.0f);
   EXPECT_FLOAT_EQ(Voxel(volume, 3, 1, 1), 20.0f);
+}
+
+TEST(DicomSeriesStages, AssembleTakesTheDecodedPixelsInPlaceWhenEveryPlaneIsOneSlice)
+{
+  // A regular stack (no slice lost, no gap, no tilt): the volume is the decoded pixels where they lie, and outlives
+  // the stack; with one slice lost the planes are copied (and one interpolated) instead.  Both hold the pattern.
+  const std::string folder = Scratch("stage-inplace");
+  const auto        original = WritePattern(folder, {}, 5);
+  const auto        files = Files(folder);
+  for (const bool lose : { false, true })
+  {
+    std::vector<std::string> notes;
+    const auto               headers = DS::ScanHeaders(folder, files, DS::ScreenFiles(files), notes);
+    auto                     stack = DS::MajorityGeometry(folder, DS::PickSeries(folder, headers, "", notes), notes);
+    if (lose)
+    {
+      stack.Slices.erase(stack.Slices.begin() + 2); // as if its file could not be read
+    }
+    DS::DecodeSlices(folder, stack, notes);
+    DS::DropDuplicateSlices(stack, notes);
+    const auto           grid = DS::MeasureSliceSpacing(folder, stack, notes);
+    const auto           tilt = DS::MeasureTilt(stack, notes);
+    const float * const  store = static_cast<const float *>(stack.PixelStore->Data());
+    CTImageType::Pointer volume = DS::AssembleVolume(stack, grid, tilt);
+    EXPECT_EQ(volume->GetBufferPointer() == store, !lose) << (lose ? "copied" : "in place");
+    stack = DS::DicomSliceStack{}; // the stack and its own hold on the pixels go
+    ASSERT_EQ(volume->GetLargestPossibleRegion().GetSize(), original->GetLargestPossibleRegion().GetSize());
+    double worst = 0.0;
+    for (long k = 0; k < 5; ++k)
+    {
+      for (long j = 0; j < 16; ++j)
+      {
+        for (long i = 0; i < 20; ++i)
+        {
+          const double expected =
+            lose && k == 2 ? 0.5 * (Voxel(original, i, j, 1) + Voxel(original, i, j, 3)) : Voxel(original, i, j, k);
+          worst = std::max(worst, std::abs(static_cast<double>(Voxel(volume, i, j, k)) - expected));
+        }
+      }
+    }
+    EXPECT_LE(worst, 1e-3) << (lose ? "copied" : "in place");
+  }
 }
 
 TEST(DicomSeriesStages, CTVolumeReaderIsTheReaderAsAPipelineSource)

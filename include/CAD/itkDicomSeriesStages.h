@@ -99,6 +99,9 @@ struct DicomSlice
   std::string              SOPClassUID, SOPInstanceUID;
   double                   Along{ 0 }; ///< position along the slice normal, mm
   Image<float, 2>::Pointer Pixels;
+  /** The slice's place in DicomSliceStack::PixelStore, where DecodeSlices decoded it (its pixels lie at
+   * StoreIndex * Rows * Columns floats); -1 before decoding. */
+  long StoreIndex{ -1 };
 };
 
 /** The slices of a series on their common grid. */
@@ -108,7 +111,7 @@ struct DicomSliceStack
   std::vector<DicomSlice>            Slices;                    ///< sorted along the normal, then by InstanceNumber
   std::array<double, 3>              Row{}, Column{}, Normal{}; ///< unit direction cosines; Normal = Row x Column
   double                             GantryTiltTag{ 0.0 }; ///< the largest |GantryDetectorTilt| of the files, degrees
-  std::shared_ptr<SharedMemoryBlock> PixelStore;           ///< holds the decoded pixels of all slices but the first
+  std::shared_ptr<SharedMemoryBlock> PixelStore; ///< the decoded pixels of every slice (the first's also apart)
 };
 
 /** Majority geometry: every file must have a valid PixelSpacing (else an error: a 1 mm guess would misplace every

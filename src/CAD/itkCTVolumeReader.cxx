@@ -60,6 +60,33 @@ IdleSeconds()
   return seconds > 0.0 ? seconds : 60.0;
 }
 
+/** The pixels of a volume that live in the decoder's shared memory (DicomSliceStack::PixelStore): the container keeps
+ * the memory for as long as the volume holds it. */
+class DecodedPixelStore : public ImportImageContainer<SizeValueType, float>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(DecodedPixelStore);
+  using Self = DecodedPixelStore;
+  using Superclass = ImportImageContainer<SizeValueType, float>;
+  using Pointer = SmartPointer<Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(DecodedPixelStore, ImportImageContainer);
+
+  void
+  Adopt(std::shared_ptr<SharedMemoryBlock> block, SizeValueType pixels)
+  {
+    m_Block = std::move(block);
+    this->SetImportPointer(static_cast<float *>(m_Block->Data()), pixels, false);
+  }
+
+protected:
+  DecodedPixelStore() = default;
+  ~DecodedPixelStore() override = default;
+
+private:
+  std::shared_ptr<SharedMemoryBlock> m_Block;
+};
+
 /** Runs `work(k)` for k = 0 .. n-1 in child processes (RunIsolated): GDCM 3.0 as Debian builds it asserts (aborts)
  * on many kinds of damaged file, and a file it aborts on must cost the reader that file, not the process.  Returns
  * per item 'o' (done), 'x' (work threw: the item is refused) or 'c' (the child died in it: GDCM aborted or faulted
@@ -896,6 +923,7 @@ DecodeSlices(const std::string & folder, DicomSliceStack & stack, std::vector<st
         s.Pixels->SetRegions(kept.front().Pixels->GetLargestPossibleRegion());
         s.Pixels->GetPixelContainer()->SetImportPointer(decodedPixels + k * slicePixels, slicePixels, false);
       }
+      s.StoreIndex = static_cast<long>(k);
       kept.push_back(s);
     }
     if (!broken.empty())
@@ -1092,7 +1120,49 @@ AssembleVolume(DicomSliceStack & stack, const DicomSliceSpacing & grid, const Di
   }
   image->SetOrigin(origin);
   image->SetDirection(direction);
-  image->Allocate();
+  // Which slices make each plane of the volume: slice a alone (w 0), slice a + 1 alone (w 1), or both.
+  std::vector<std::size_t> from(count);
+  std::vector<double>      weight(count);
+  for (std::size_t a = 0, k = 0; k < count; ++k)
+  {
+    const double z = first.Along + dz * static_cast<double>(k);
+    while (a + 2 < slices.size() && slices[a + 1].Along <= z + 1e-6)
+    {
+      ++a;
+    }
+    double w = (z - slices[a].Along) / (slices[a + 1].Along - slices[a].Along);
+    w = std::min(1.0, std::max(0.0, w));
+    if (w < 1e-4)
+    {
+      w = 0.0;
+    }
+    if (w > 1.0 - 1e-4)
+    {
+      w = 1.0;
+    }
+    from[k] = a;
+    weight[k] = w;
+  }
+  // When every plane is one slice as decoded, in the order the slices were decoded (a stack with no slice dropped,
+  // no duplicate, no gap and no tilt: the usual series), the volume takes the decoded pixels where they are.
+  const std::size_t plane = static_cast<std::size_t>(first.Columns) * first.Rows;
+  bool              inPlace = !tilted && stack.PixelStore != nullptr &&
+                 stack.PixelStore->Size() >= static_cast<std::size_t>(count) * plane * sizeof(float);
+  for (std::size_t k = 0; k < count && inPlace; ++k)
+  {
+    const std::size_t source = weight[k] == 0.0 ? from[k] : (weight[k] == 1.0 ? from[k] + 1 : slices.size());
+    inPlace = source < slices.size() && slices[source].StoreIndex == static_cast<long>(k);
+  }
+  if (inPlace)
+  {
+    auto pixels = DecodedPixelStore::New();
+    pixels->Adopt(stack.PixelStore, static_cast<SizeValueType>(count) * plane);
+    image->SetPixelContainer(pixels);
+  }
+  else
+  {
+    image->Allocate();
+  }
   // The first slice's DICOM attributes (patient, study and series identifiers, ...) travel with the volume
   // (taken now: the slices' pixels are released as the volume is filled).
   image->SetMetaDataDictionary(first.Pixels->GetMetaDataDictionary());
@@ -1107,9 +1177,8 @@ AssembleVolume(DicomSliceStack & stack, const DicomSliceSpacing & grid, const Di
     EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), SliceSOPClassUIDsKey, classes);
     EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), SliceSOPInstanceUIDsKey, instances);
   }
-  const std::size_t plane = static_cast<std::size_t>(first.Columns) * first.Rows;
-  float *           out = image->GetBufferPointer();
-  auto              sample = [&](std::size_t n, double x, double y) -> double {
+  float * out = image->GetBufferPointer();
+  auto    sample = [&](std::size_t n, double x, double y) -> double {
     // Bilinear in slice n at pixel coordinates (x, y); -1024 outside (a thousandth of a pixel of slack).
     const double xm = first.Columns - 1.0, ym = first.Rows - 1.0;
     if (!(x > -1e-3 && y > -1e-3 && x < xm + 1e-3 && y < ym + 1e-3))
@@ -1128,24 +1197,13 @@ AssembleVolume(DicomSliceStack & stack, const DicomSliceSpacing & grid, const Di
     };
     return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x1, y0)) + fy * ((1 - fx) * at(x0, y1) + fx * at(x1, y1));
   };
-  std::size_t a = 0;
-  for (unsigned k = 0; k < count; ++k)
+  for (unsigned k = 0; k < count && !inPlace; ++k)
   {
-    const double z = first.Along + dz * k;
-    while (a + 2 < slices.size() && slices[a + 1].Along <= z + 1e-6)
+    const std::size_t a = from[k];
+    const double      w = weight[k];
+    for (std::size_t n = k == 0 ? 0 : from[k - 1]; n < a; ++n)
     {
-      slices[a].Pixels = nullptr; // no longer needed
-      ++a;
-    }
-    double w = (z - slices[a].Along) / (slices[a + 1].Along - slices[a].Along);
-    w = std::min(1.0, std::max(0.0, w));
-    if (w < 1e-4)
-    {
-      w = 0.0;
-    }
-    if (w > 1.0 - 1e-4)
-    {
-      w = 1.0;
+      slices[n].Pixels = nullptr; // no longer needed
     }
     float * dst = out + plane * k;
     if (!tilted && (w == 0.0 || w == 1.0))
