@@ -9,7 +9,8 @@ Prints: sensitivity for polyps of at least 6 mm by where they lie (under, at, ab
 false marks per scan (marks on no polyp) for each run and the rise of the tagged scans over their dry twins; and the
 candidates that lie on the air-fluid level itself (centre within 3 mm of the level's height, on no polyp and no
 mimic, and with no candidate of the dry twin within 5 mm: what the level made, not a fold that happens to lie along
-the waterline), for each run.  Writes the same as JSON with --json FILE.
+the waterline), for each run.  Writes the same as JSON with --json FILE; --list prints each candidate the level made
+(scan, run, position in mm).
 """
 import csv
 import json
@@ -34,10 +35,11 @@ def near(p, centre, radius):
 
 def main(argv):
     if len(argv) < 2:
-        print("usage: cleansing_report.py COHORT_FOLDER [--json FILE]", file=sys.stderr)
+        print("usage: cleansing_report.py COHORT_FOLDER [--json FILE] [--list]", file=sys.stderr)
         return 2
     root = argv[1]
     out_json = argv[argv.index("--json") + 1] if "--json" in argv else None
+    listed = []
     runs = ("off", "on", "dry")
     scans = sorted(d for d in os.listdir(root) if os.path.isfile(os.path.join(root, d, "wet", "truth.json")))
     hits = {r: {"under": [0, 0], "at": [0, 0], "above": [0, 0]} for r in runs}
@@ -78,6 +80,7 @@ def main(argv):
                     if any(near(c, d, 5.0) for d in dry_candidates):
                         continue
                     level_candidates[r] += 1
+                    listed.append((s, r, c))
     n = len(used)
     if n == 0:
         print("no complete scan", file=sys.stderr)
@@ -98,6 +101,9 @@ def main(argv):
           f"; rise with cleansing on over the dry twins {(false_marks['on'] - false_marks['dry']) / n:+.2f}")
     print("candidates made by the air-fluid level (not a polyp, a mimic or one of the dry twin's): " +
           "; ".join(f"{r} {level_candidates[r]}" for r in ("off", "on")))
+    if "--list" in argv:
+        for s, r, c in listed:
+            print(f"  level candidate: {s} {r} ({c[0]:.1f}, {c[1]:.1f}, {c[2]:.1f})")
     if out_json:
         with open(out_json, "w") as f:
             json.dump(report, f, indent=1)
