@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libinsighttoolkit5-dev libvtk9-dev libgdcm-dev libgdcm-tools dcmtk libdcmtk-dev
-  orthanc dicom3tools iproute2 snakemake
+  orthanc dicom3tools dcm2niix iproute2 snakemake
   libgtest-dev libgmock-dev libbenchmark-dev libcgal-dev nlohmann-json3-dev
   pybind11-dev python3-dev python3-numpy python3-pydicom
   clang libclang-rt-14-dev xvfb xauth libx11-dev

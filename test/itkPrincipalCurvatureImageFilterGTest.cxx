@@ -417,3 +417,37 @@ TEST(NarrowBandVoxels, DilateMaskIsTheCubeDilation)
   itk::LinesOfCurvature::DilateMask(unchanged, size, 0);
   EXPECT_EQ(unchanged, mask); // radius 0 leaves the mask as it is
 }
+
+// The iso-crossing band before its dilation holds both voxels of every face-neighbour pair on opposite sides of the
+// iso-value, and nothing else; for any thread count.
+TEST(NarrowBandVoxels, IsoCrossingBandIsEveryCrossingPair)
+{
+  const std::array<std::size_t, 3> size{ { 13, 9, 7 } };
+  std::vector<float>               voxels(size[0] * size[1] * size[2]);
+  std::uint32_t                    state = 777u;
+  for (auto & x : voxels)
+  {
+    state = state * 1664525u + 1013904223u;
+    x = (state >> 16) % 3 == 0 ? 100.0f : -900.0f;
+  }
+  std::vector<unsigned char> expected(voxels.size(), 0);
+  const std::size_t          stride[3] = { 1, size[0], size[0] * size[1] };
+  for (std::size_t o = 0; o < voxels.size(); ++o)
+  {
+    const std::size_t index[3] = { o % size[0], (o / size[0]) % size[1], o / stride[2] };
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      if (index[a] + 1 < size[a] && (voxels[o] >= -650.0f) != (voxels[o + stride[a]] >= -650.0f))
+      {
+        expected[o] = expected[o + stride[a]] = 1;
+      }
+    }
+  }
+  const unsigned int saved = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
+  for (const unsigned int threads : { 1u, 2u })
+  {
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+    EXPECT_EQ(itk::LinesOfCurvature::IsoCrossingBand(voxels.data(), size, -650.0, 0), expected) << threads;
+  }
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(saved);
+}

@@ -10,6 +10,7 @@
  *
  *=========================================================================*/
 #include "itkCTVolumeChecks.h"
+#include "itkMultiThreaderBase.h"
 #include "itkContinuousIndex.h"
 #include "itkMacro.h"
 
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 namespace itk {
 namespace LinesOfCurvature {
@@ -131,28 +133,58 @@ CheckCTVolume(const Image<float, 3> * image, const CTVolumeCheckParameters & par
   }
   const float *     v = image->GetBufferPointer();
   const std::size_t n = image->GetLargestPossibleRegion().GetNumberOfPixels();
-  std::size_t       nonFinite = 0, firstNonFinite = 0, air = 0, firstDense = 0, shiftedAir = 0, shiftedTissue = 0;
-  double            lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (std::size_t i = 0; i < n; ++i)
+  // One pass, shared out over the threads by slices; each slice's counts, extremes and first offenders are
+  // combined in slice order, so the result is the same for any number of threads.
+  struct Tally
   {
-    const double x = v[i];
-    if (!std::isfinite(x))
-    {
-      firstNonFinite = nonFinite == 0 ? i : firstNonFinite;
-      ++nonFinite;
-      continue;
-    }
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
-    air += x < parameters.AirThreshold ? 1 : 0;
-    // Stored CT values without their rescale put air near 0 and soft tissue near 1000-1100.
-    shiftedAir += x > -300.0 && x < 300.0 ? 1 : 0;
-    shiftedTissue += x > 900.0 && x < 1300.0 ? 1 : 0;
-    if (x >= parameters.DenseCeiling)
-    {
-      firstDense = r.DenseVoxels == 0 ? i : firstDense;
-      ++r.DenseVoxels;
-    }
+    std::size_t NonFinite{ 0 }, FirstNonFinite{ 0 }, Air{ 0 }, Dense{ 0 }, FirstDense{ 0 }, ShiftedAir{ 0 },
+      ShiftedTissue{ 0 };
+    double Lo{ std::numeric_limits<double>::infinity() }, Hi{ -std::numeric_limits<double>::infinity() };
+  };
+  const std::size_t  slices = size[2], plane = n / std::max<std::size_t>(1, size[2]);
+  std::vector<Tally> tallies(slices);
+  MultiThreaderBase::New()->ParallelizeArray(
+    0,
+    static_cast<SizeValueType>(slices),
+    [&](SizeValueType k) {
+      Tally &           t = tallies[k];
+      const std::size_t begin = static_cast<std::size_t>(k) * plane;
+      for (std::size_t i = begin; i < begin + plane; ++i)
+      {
+        const double x = v[i];
+        if (!std::isfinite(x))
+        {
+          t.FirstNonFinite = t.NonFinite == 0 ? i : t.FirstNonFinite;
+          ++t.NonFinite;
+          continue;
+        }
+        t.Lo = std::min(t.Lo, x);
+        t.Hi = std::max(t.Hi, x);
+        t.Air += x < parameters.AirThreshold ? 1 : 0;
+        // Stored CT values without their rescale put air near 0 and soft tissue near 1000-1100.
+        t.ShiftedAir += x > -300.0 && x < 300.0 ? 1 : 0;
+        t.ShiftedTissue += x > 900.0 && x < 1300.0 ? 1 : 0;
+        if (x >= parameters.DenseCeiling)
+        {
+          t.FirstDense = t.Dense == 0 ? i : t.FirstDense;
+          ++t.Dense;
+        }
+      }
+    },
+    nullptr);
+  std::size_t nonFinite = 0, firstNonFinite = 0, air = 0, firstDense = 0, shiftedAir = 0, shiftedTissue = 0;
+  double      lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Tally & t : tallies)
+  {
+    firstNonFinite = nonFinite == 0 && t.NonFinite > 0 ? t.FirstNonFinite : firstNonFinite;
+    nonFinite += t.NonFinite;
+    firstDense = r.DenseVoxels == 0 && t.Dense > 0 ? t.FirstDense : firstDense;
+    r.DenseVoxels += t.Dense;
+    air += t.Air;
+    shiftedAir += t.ShiftedAir;
+    shiftedTissue += t.ShiftedTissue;
+    lo = std::min(lo, t.Lo);
+    hi = std::max(hi, t.Hi);
   }
   if (nonFinite > 0)
   {

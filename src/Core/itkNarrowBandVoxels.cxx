@@ -26,26 +26,31 @@ IsoCrossingBand(const float * voxels, const std::array<std::size_t, 3> & size, d
   const std::size_t          nx = size[0], ny = size[1], nz = size[2];
   std::vector<unsigned char> band(nx * ny * nz, 0);
   const std::size_t          stride[3] = { 1, nx, nx * ny };
-  for (std::size_t k = 0; k < nz; ++k)
-  {
-    for (std::size_t j = 0; j < ny; ++j)
-    {
-      for (std::size_t i = 0; i < nx; ++i)
+  // A voxel is in the band when a face neighbour lies on the other side of the iso-value; each voxel decides for
+  // itself, so the slices are shared out over the threads.
+  MultiThreaderBase::New()->ParallelizeArray(
+    0,
+    static_cast<SizeValueType>(nz),
+    [&](SizeValueType kk) {
+      const std::size_t k = static_cast<std::size_t>(kk);
+      for (std::size_t j = 0; j < ny; ++j)
       {
-        const std::size_t o = (k * ny + j) * nx + i;
-        const bool        above = voxels[o] >= isoValue;
-        const std::size_t index[3] = { i, j, k };
-        for (unsigned int a = 0; a < 3; ++a)
+        for (std::size_t i = 0; i < nx; ++i)
         {
-          if (index[a] + 1 < size[a] && (voxels[o + stride[a]] >= isoValue) != above)
+          const std::size_t o = (k * ny + j) * nx + i;
+          const bool        above = voxels[o] >= isoValue;
+          const std::size_t index[3] = { i, j, k };
+          bool              crossing = false;
+          for (unsigned int a = 0; a < 3 && !crossing; ++a)
           {
-            band[o] = 1;
-            band[o + stride[a]] = 1;
+            crossing = (index[a] + 1 < size[a] && (voxels[o + stride[a]] >= isoValue) != above) ||
+                       (index[a] > 0 && (voxels[o - stride[a]] >= isoValue) != above);
           }
+          band[o] = crossing ? 1 : 0;
         }
       }
-    }
-  }
+    },
+    nullptr);
   DilateMask(band, size, radius);
   return band;
 }
