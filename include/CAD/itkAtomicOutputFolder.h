@@ -13,6 +13,7 @@
 #define itkAtomicOutputFolder_h
 
 #include "LinesOfCurvatureCADExport.h"
+#include "itkMacro.h"
 #include "itkAtomicFileWriter.h"
 #include "itkOutputFolderPolicy.h"
 
@@ -38,9 +39,7 @@ public:
    * not exist or the temporary folder cannot be made. */
   explicit AtomicOutputFolder(std::string target, OutputFolderOptions options = {});
   ~AtomicOutputFolder();
-  AtomicOutputFolder(const AtomicOutputFolder &) = delete;
-  AtomicOutputFolder &
-  operator=(const AtomicOutputFolder &) = delete;
+  ITK_DISALLOW_COPY_AND_MOVE(AtomicOutputFolder);
 
   /** The temporary folder; `name` inside it. */
   const std::string &

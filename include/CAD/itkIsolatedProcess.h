@@ -13,6 +13,7 @@
 #define itkIsolatedProcess_h
 
 #include "LinesOfCurvatureCADExport.h"
+#include "itkMacro.h"
 
 #include <cstddef>
 #include <functional>
@@ -31,9 +32,7 @@ public:
   /** Throws itk::ExceptionObject when `bytes` cannot be mapped. */
   explicit SharedMemoryBlock(std::size_t bytes);
   ~SharedMemoryBlock();
-  SharedMemoryBlock(const SharedMemoryBlock &) = delete;
-  SharedMemoryBlock &
-  operator=(const SharedMemoryBlock &) = delete;
+  ITK_DISALLOW_COPY_AND_MOVE(SharedMemoryBlock);
 
   void *
   Data() const

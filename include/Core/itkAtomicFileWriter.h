@@ -13,6 +13,7 @@
 #define itkAtomicFileWriter_h
 
 #include "LinesOfCurvatureExport.h"
+#include "itkMacro.h"
 
 #include <cstddef>
 #include <functional>
@@ -31,9 +32,7 @@ class LinesOfCurvature_EXPORT AtomicFileWriter
 public:
   explicit AtomicFileWriter(std::string target);
   ~AtomicFileWriter();
-  AtomicFileWriter(const AtomicFileWriter &) = delete;
-  AtomicFileWriter &
-  operator=(const AtomicFileWriter &) = delete;
+  ITK_DISALLOW_COPY_AND_MOVE(AtomicFileWriter);
 
   /** Path of the temporary file to write. */
   const std::string &
@@ -67,9 +66,7 @@ class LinesOfCurvature_EXPORT OutputWriteScope
 public:
   OutputWriteScope();
   ~OutputWriteScope();
-  OutputWriteScope(const OutputWriteScope &) = delete;
-  OutputWriteScope &
-  operator=(const OutputWriteScope &) = delete;
+  ITK_DISALLOW_COPY_AND_MOVE(OutputWriteScope);
 };
 
 /** Removes the temporary file or folder of every AtomicFileWriter and AtomicOutputFolder of this process

@@ -14,6 +14,7 @@
 
 #include "LinesOfCurvatureExport.h"
 #include "itkSurfaceCurvatureMath.h"
+#include "itkMacro.h"
 
 #include <array>
 #include <atomic>
@@ -82,9 +83,7 @@ public:
 
   GaussianDerivativeField(const float * voxels, const VolumeGeometry & geometry, double sigma);
   ~GaussianDerivativeField();
-  GaussianDerivativeField(const GaussianDerivativeField &) = delete;
-  GaussianDerivativeField &
-  operator=(const GaussianDerivativeField &) = delete;
+  ITK_DISALLOW_COPY_AND_MOVE(GaussianDerivativeField);
 
   const VolumeGeometry &
   GetGeometry() const

@@ -360,9 +360,7 @@ public:
     gdcm::Trace::WarningOff();
   }
   ~QuietGdcm() { gdcm::Trace::SetWarning(m_Warning); }
-  QuietGdcm(const QuietGdcm &) = delete;
-  QuietGdcm &
-  operator=(const QuietGdcm &) = delete;
+  ITK_DISALLOW_COPY_AND_MOVE(QuietGdcm);
 
 private:
   bool m_Warning;
@@ -410,9 +408,7 @@ public:
       std::fclose(m_Held);
     }
   }
-  GdcmCodecStderrFilter(const GdcmCodecStderrFilter &) = delete;
-  GdcmCodecStderrFilter &
-  operator=(const GdcmCodecStderrFilter &) = delete;
+  ITK_DISALLOW_COPY_AND_MOVE(GdcmCodecStderrFilter);
 
 private:
   /** Standard error is one per process: two folders read at once in two threads take turns (a folder's search may

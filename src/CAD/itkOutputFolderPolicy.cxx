@@ -218,9 +218,7 @@ public:
       ::close(m_Descriptor); // releases the lock
     }
   }
-  FolderLock(const FolderLock &) = delete;
-  FolderLock &
-  operator=(const FolderLock &) = delete;
+  ITK_DISALLOW_COPY_AND_MOVE(FolderLock);
 
 private:
   int m_Descriptor{ -1 };
