@@ -511,6 +511,60 @@ TEST(ColonPhantom, TaggedFluidFillsTheLumenBelowTheLevel)
   EXPECT_NE(dry->GetModel().TruthJson().find("\"fluid_level_y\": null"), std::string::npos);
 }
 
+// Partial volume under the fluid is linear in the materials: where the wall meets the fluid, the fluid takes the
+// place of the air the same voxel holds in the dry scene, not of the wall (wet = dry + (fluid - air) x the voxel's
+// air fraction).  Mixing the fluid over the voxel's whole value instead puts a film of air between the fluid and the
+// wall: 260 HU less than the materials give half way through the wall's step.
+TEST(ColonPhantom, FluidTakesThePlaceOfTheAirNotOfTheWall)
+{
+  auto dry = SmallSource(6, 0.0);
+  dry->Update();
+  auto wet = SmallSource(6, 0.0);
+  wet->SetFluidDepth(15.0);
+  wet->Update();
+  const auto & model = wet->GetModel();
+  const double level = model.GetFluidLevel();
+  const double blur = 4.0 * std::sqrt(0.36 + (0.77 * 0.77 * 2 + 1.6 * 1.6) / 36.0);
+  const double air = wet->GetAirHU(), tissue = wet->GetSoftTissueHU(), fluid = wet->GetFluidHU();
+  const auto * a = dry->GetOutput();
+  const auto * b = wet->GetOutput();
+  long         wall = 0, linear = 0;
+  double       worst = 0.0;
+  for (itk::ImageRegionConstIteratorWithIndex<ImageType> it(b, b->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+  {
+    ImageType::PointType q;
+    b->TransformIndexToPhysicalPoint(it.GetIndex(), q);
+    const double before = a->GetPixel(it.GetIndex());
+    if (q[1] < level + blur || before <= -900.0 || before >= -100.0 || it.Get() == before)
+    {
+      continue; // not the colon wall's step (which the fluid changes) well under the level
+    }
+    const P3 x{ { q[0], q[1], q[2] } };
+    bool     nearObject = false;
+    for (const auto & p : model.GetPolyps())
+    {
+      nearObject |= Distance(x, p.Centre) < 0.5 * p.Diameter + 4.0;
+    }
+    for (const auto & m : model.GetMimics())
+    {
+      nearObject |= Distance(x, m.Centre) < 0.5 * m.Diameter + 4.0;
+    }
+    if (nearObject)
+    {
+      continue;
+    }
+    ++wall;
+    const double expected = before + (fluid - air) * (tissue - before) / (tissue - air);
+    const double error = std::abs(static_cast<double>(it.Get()) - expected);
+    linear += error < 2.0;
+    worst = std::max(worst, error);
+  }
+  std::cout << "wall under the fluid: " << linear << " of " << wall << " voxels within 2 HU of the linear mix (worst "
+            << worst << " HU)\n";
+  EXPECT_GT(wall, 200);
+  EXPECT_GE(linear, 0.95 * static_cast<double>(wall));
+}
+
 namespace {
 /** FNV-1a over bytes: a checksum that fixes the default phantom's voxels and truth. */
 std::uint64_t
@@ -660,7 +714,7 @@ TEST(ColonPhantomFamily, DrawnConditionsLieInTheirRanges)
   {
     const auto c = DrawPhantomConditions(seed, seed % 2 ? "standard" : "any");
     EXPECT_NO_THROW(CheckPhantomConditions(c));
-    EXPECT_EQ(c.GeneratorVersion, "LinesOfCurvature colon phantom family 1");
+    EXPECT_EQ(c.GeneratorVersion, "LinesOfCurvature colon phantom family 2");
     ++planes[static_cast<int>(c.Plane)];
     ++kernels[static_cast<int>(c.Kernel)];
     prone += c.Prone;

@@ -27,7 +27,7 @@ inline namespace PhantomGenerator {
 namespace {
 constexpr double       Pi = 3.14159265358979323846;
 constexpr double       LargestBudget = 100.0e6;
-constexpr const char * Version = "LinesOfCurvature colon phantom family 1";
+constexpr const char * Version = "LinesOfCurvature colon phantom family 2";
 
 /** How a stratum moves the draws away from `standard`. */
 struct StratumRule

@@ -819,7 +819,8 @@ ColonPhantomModel::ValueAt(const std::array<double, 3> & p, bool nearColon, std:
   v += lumen * (par.AirHU - v);
   if (p[1] > m_FluidLevel - TableRange * m_Blur)
   {
-    v += lumen * Fraction(m_FluidLevel - p[1]) * (par.FluidHU - v);
+    // the fluid takes the place of the lumen's air (not of the wall): the voxel mixes the materials linearly
+    v += lumen * Fraction(m_FluidLevel - p[1]) * (par.FluidHU - par.AirHU);
   }
   const double clip = t.R - radius - 0.5 * par.WallThickness; // objects stay in the lumen and inner wall
   for (const auto & o : m_Objects)

@@ -1127,12 +1127,15 @@ ColonPhantomModel::SceneValueAt(const std::array<double, 3> & p, bool nearColon,
       }
       const double lumen = sc.Edge(-tissue, Normalized(tissueGradient));
       v += lumen * (c.AirHU - v);
+      // Tagged fluid takes the place of the lumen's air, not of the wall: of the voxel's lumen fraction, the part
+      // under the level (or in the filled stretch) is fluid, so the voxel mixes the three materials linearly.
+      double pooled = 0.0, filled = 0.0;
       if (m_FluidLevel < 1e299)
       {
         const double d = m_Gravity * (m_FluidLevel - p[1]);
         if (d < sc.Reach)
         {
-          v += lumen * sc.Edge(d, { 0, 1, 0 }) * (c.FluidHU - v);
+          pooled = sc.Edge(d, { 0, 1, 0 });
         }
       }
       if (c.FilledLength > 0.0)
@@ -1141,8 +1144,13 @@ ColonPhantomModel::SceneValueAt(const std::array<double, 3> & p, bool nearColon,
         const double d = std::abs(t.S - m_FilledArc) - 0.5 * c.FilledLength;
         if (d < sc.Reach)
         {
-          v += lumen * sc.Edge(d, m_Tangent[i]) * (c.FluidHU - v);
+          filled = sc.Edge(d, m_Tangent[i]);
         }
+      }
+      const double fluid = 1.0 - (1.0 - pooled) * (1.0 - filled);
+      if (fluid > 0.0)
+      {
+        v += lumen * fluid * (c.FluidHU - c.AirHU);
       }
       clip = t.R - radius - 0.5 * c.WallThickness;
     }
