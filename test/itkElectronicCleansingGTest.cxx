@@ -14,6 +14,7 @@
 // with a contrast bolus behind the wall, and a volume of contrast only.  Each scene is rendered as the blur of its
 // materials (air, tissue, contrast), so every boundary, and the line where the three meet, has partial volume.
 #include "itkColonLumenSegmentation.h"
+#include "itkColonPhantomImageSource.h"
 #include "itkElectronicCleansing.h"
 #include "itkElectronicCleansingImageFilter.h"
 #include "itkGaussianDerivativeField.h"
@@ -492,6 +493,76 @@ TEST(ElectronicCleansing, SharpLevelLeavesNoLine)
     EXPECT_EQ(left, 0u);
   }
   EXPECT_LE(notCleansed, 1);
+}
+
+// A noisy scan of faint tagging (seed 42004 of the fluid stratum, a scan of the cleansing cohorts: a coronal grid,
+// 67 HU of CT-like noise, 460 HU tagging, a filled stretch): the gradient test misses part of the open level, which
+// then kept tissue values (a sheet across the pool, and candidates where it met the wall).  Taken for the band by
+// its geometry (air above, contrast below, flat), the open level is cleansed whole.  The open level: voxels within
+// 1.5 mm of the level's height where the same scan without its fluid has air 3 mm away along every axis.  (The
+// same seed drawn for a smaller voxel budget shows no sheet: the whole scan it is.)
+TEST(ElectronicCleansing, NoisyFaintLevelLeavesNoSheet)
+{
+  using Source = itk::ColonPhantomImageSource<ImageType>;
+  auto conditions = loc::DrawPhantomConditions(42004, "fluid");
+  auto wet = Source::New();
+  wet->SetConditions(conditions);
+  wet->Update();
+  conditions.FluidDepth = 0.0;
+  conditions.FilledLength = 0.0;
+  auto dry = Source::New();
+  dry->SetConditions(conditions);
+  dry->Update();
+  const double level = wet->GetModel().GetFluidLevel();
+  const auto * image = wet->GetOutput();
+  const auto * air = dry->GetOutput();
+  const auto   lumen = Lumen(image);
+  const auto   region = image->GetLargestPossibleRegion();
+  long         reach[3];
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    reach[d] = std::lround(3.0 / image->GetSpacing()[d]);
+  }
+  auto open = [&](const ImageType::IndexType & index) {
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      for (const long s : { -1L, 1L })
+      {
+        auto n = index;
+        n[d] += s * reach[d];
+        if (!region.IsInside(n) || air->GetPixel(n) > -900.0f)
+        {
+          return false;
+        }
+      }
+    }
+    return air->GetPixel(index) < -900.0f;
+  };
+  std::size_t left[2] = { 0, 0 }, checked = 0;
+  for (const bool complete : { false, true })
+  {
+    loc::ElectronicCleansingParameters p;
+    p.CompleteLevelBand = complete;
+    const auto result = loc::CleanseTaggedMaterial(image, lumen, p);
+    ASSERT_TRUE(result.AnyCleansed());
+    checked = 0;
+    for (itk::ImageRegionConstIteratorWithIndex<ImageType> it(result.Image, region); !it.IsAtEnd(); ++it)
+    {
+      ImageType::PointType q;
+      image->TransformIndexToPhysicalPoint(it.GetIndex(), q);
+      if (std::abs(q[1] - level) < 1.5 && open(it.GetIndex()))
+      {
+        ++checked;
+        left[complete ? 1 : 0] += it.Get() > -650.0f ? 1 : 0;
+      }
+    }
+    std::cout << "level band " << (complete ? "completed by its geometry" : "by the gradient only") << ": "
+              << left[complete ? 1 : 0] << " of " << checked << " voxels of the open level above -650 HU ("
+              << result.LevelBandVoxels << " voxels taken for the band by their geometry)" << std::endl;
+  }
+  EXPECT_GT(checked, 1000u);
+  EXPECT_GT(left[0], 20u);
+  EXPECT_LE(left[1], left[0] / 10);
 }
 
 // A contrast coat over a polyp in air, in a scan with a pool of the same contrast: the coat is too thin for its air

@@ -91,6 +91,10 @@ struct ElectronicCleansingParameters
   /** The lumen's air threshold (the segmentation's AirThreshold): cleansed voxels below it join the lumen mask.
    * Default -800. */
   double LumenAirThreshold{ -800.0 };
+  /** Take the open air-fluid level of a pool for its air-contrast transition by its geometry (air above, contrast
+   * below, flat over 1.5 blur widths to every side) where the gradient test missed it: in a noisy scan of faint
+   * tagging the gradient alone leaves part of the level with tissue values.  Default on. */
+  bool CompleteLevelBand{ true };
 };
 
 /** One connected body of tagged material and what was decided about it. */
@@ -122,6 +126,8 @@ struct ElectronicCleansingResult
   unsigned long CleansedVoxels{ 0 };
   /** Voxels of residue (ElectronicCleansingParameters::ResidueHU) turned to air. */
   unsigned long ResidueVoxels{ 0 };
+  /** Voxels of the open air-fluid level taken for its band by their geometry (CompleteLevelBand). */
+  unsigned long LevelBandVoxels{ 0 };
   double        CleansedVolumeMM3{ 0.0 };
   /** The blur measured on the lumen's wall in the slice plane (mm), the one used, and the median air of the lumen
    * (HU). */

@@ -359,6 +359,10 @@ public:
     FindLumenContact();
     Report(0.5);
     GrowContrastRegion();
+    if (m_P.CompleteLevelBand)
+    {
+      CompleteLevelBand();
+    }
     Report(0.6);
     MarkNearBand();
     long rlo[3], rhi[3];
@@ -1008,6 +1012,192 @@ private:
     }
   }
 
+  // The level's band where noise hid it.  A pool's level is flat and horizontal: up is the patient axis (one of the
+  // image's direction cosines' rows, either sense) along which most of the body's air-contrast band points, and
+  // the level's height is the median height of those band voxels half way from air to contrast (a body whose band
+  // points up over less than 100 mm^2 has no level).  A voxel within two
+  // blur widths of that height with air above it and contrast below it (the smoothed image 2.5 blur widths up and
+  // down), there and 1.5 blur widths to either side along the level, lies on the open level, away from the wall
+  // and from anything standing in the pool: it is on the air-contrast transition whatever its gradient says (in a
+  // noisy scan of faint tagging the gradient test misses some of the level, which then kept tissue values: a sheet
+  // of about -400 HU across the pool, and candidates where it met the wall).
+  void
+  CompleteLevelBand()
+  {
+    const double a = m_A;
+    double       ups[6][3];
+    for (unsigned int m = 0; m < 3; ++m)
+    {
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        ups[2 * m][d] = m_Image->GetDirection()(m, d);
+        ups[2 * m + 1][d] = -ups[2 * m][d];
+      }
+    }
+    std::vector<std::array<long, 6>> votes(m_Bodies.size(), { { 0, 0, 0, 0, 0, 0 } });
+    auto                             airSide = [&](size_t o, double & g) {
+      long i, j, k;
+      if (!(m_Flags[o] & Band) || (m_Flags[o] & Region) || m_Label[o] == 0)
+      {
+        return false;
+      }
+      BoxIndex(o, i, j, k);
+      g = Interior(i, j, k) ? Gradient(o) : 0.0;
+      return g > 0.0;
+    };
+    auto pointsAlong = [&](size_t o, double g, const double up[3]) {
+      double c = 0.0;
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        c -= up[d] * GradientAlong(o, d) / g;
+      }
+      return c >= std::cos(25.0 * 3.14159265358979323846 / 180.0);
+    };
+    for (size_t o = 0; o < m_Count; ++o)
+    {
+      double g;
+      if (airSide(o, g))
+      {
+        for (unsigned int u = 0; u < 6; ++u)
+        {
+          votes[m_Label[o] - 1][u] += pointsAlong(o, g, ups[u]) ? 1 : 0;
+        }
+      }
+    }
+    for (size_t b = 0; b < m_Bodies.size(); ++b)
+    {
+      if (!m_Bodies[b].Out.Cleansed)
+      {
+        continue;
+      }
+      const auto         best = std::max_element(votes[b].begin(), votes[b].end());
+      const unsigned int u = static_cast<unsigned int>(best - votes[b].begin());
+      const double *     up = ups[u];
+      const double       u2 = up[2] * up[2]; // the squared slice-axis component of up
+      const double       blur = std::sqrt(m_Plane * m_Plane * (1.0 - u2) + m_Slice * m_Slice * u2);
+      // A level is wide: its band, about 2.5 blur widths deep, over at least 100 mm^2 (a ball's or a coat's top,
+      // whose air side points up too, is far smaller).
+      if (static_cast<double>(*best) * m_VoxelVolume < 100.0 * 2.5 * blur)
+      {
+        continue;
+      }
+      const double c = m_Bodies[b].Out.TaggingHU;
+      auto         height = [&](const long c3[3]) {
+        double h = 0.0;
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          h += up[d] * static_cast<double>(c3[d] + m_Box.Begin[d]) * m_Spacing[d];
+        }
+        return h;
+      };
+      std::vector<float> heights;
+      for (size_t o = 0; o < m_Count; ++o)
+      {
+        double g;
+        if (m_Label[o] == b + 1 && airSide(o, g) && pointsAlong(o, g, up) &&
+            std::abs(m_S[o] - 0.5 * (c + a)) <= 0.2 * (c - a))
+        {
+          long c3[3];
+          BoxIndex(o, c3[0], c3[1], c3[2]);
+          heights.push_back(static_cast<float>(height(c3)));
+        }
+      }
+      if (heights.size() < 20)
+      {
+        continue;
+      }
+      const double level = Median(heights);
+      MarkOpenLevel(static_cast<std::uint32_t>(b + 1), up, level, blur, c);
+    }
+  }
+
+  // Stage 7's marking: the voxels of the open level of body `id` (up, its height, the blur along up, its tagging
+  // level c) join its band.
+  void
+  MarkOpenLevel(std::uint32_t id, const double up[3], double level, double blur, double c)
+  {
+    const double a = m_A;
+    auto         height = [&](const long c3[3]) {
+      double h = 0.0;
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        h += up[d] * static_cast<double>(c3[d] + m_Box.Begin[d]) * m_Spacing[d];
+      }
+      return h;
+    };
+    // two directions along the level
+    double side[2][3];
+    {
+      const double helper[3] = { std::abs(up[0]) < 0.9 ? 1.0 : 0.0, std::abs(up[0]) < 0.9 ? 0.0 : 1.0, 0.0 };
+      double       e1[3] = { up[1] * helper[2] - up[2] * helper[1],
+                             up[2] * helper[0] - up[0] * helper[2],
+                             up[0] * helper[1] - up[1] * helper[0] };
+      const double n1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        side[0][d] = e1[d] / n1;
+      }
+      side[1][0] = up[1] * side[0][2] - up[2] * side[0][1];
+      side[1][1] = up[2] * side[0][0] - up[0] * side[0][2];
+      side[1][2] = up[0] * side[0][1] - up[1] * side[0][0];
+    }
+    // the smoothed value at box voxel c3 moved by `mm` (image axes), or NaN outside the box
+    auto at = [&](const long c3[3], const double mm[3]) {
+      long n[3];
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        n[d] = c3[d] + std::lround(mm[d] / m_Spacing[d]);
+        if (n[d] < 0 || n[d] >= m_B[d])
+        {
+          return std::numeric_limits<double>::quiet_NaN();
+        }
+      }
+      return static_cast<double>(m_S[static_cast<size_t>(n[0] + n[1] * m_Stride[1] + n[2] * m_Stride[2])]);
+    };
+    const double airCeiling = a + 0.2 * (c - a), contrastFloor = c - 0.3 * (c - a);
+    for (size_t o = 0; o < m_Count; ++o)
+    {
+      if ((m_Flags[o] & Band) || (m_Label[o] != 0 && m_Label[o] != id))
+      {
+        continue;
+      }
+      long c3[3];
+      BoxIndex(o, c3[0], c3[1], c3[2]);
+      if (std::abs(height(c3) - level) > 2.0 * blur || !Interior(c3[0], c3[1], c3[2]) || InLumen(c3[0], c3[1], c3[2]) ||
+          m_S[o] < a + 0.03 * (c - a) || m_S[o] > c)
+      {
+        continue;
+      }
+      bool open = true;
+      for (int p = 0; p < 5 && open; ++p)
+      {
+        double base[3] = { 0, 0, 0 };
+        if (p > 0)
+        {
+          const double sign = (p % 2) ? 1.0 : -1.0;
+          for (unsigned int d = 0; d < 3; ++d)
+          {
+            base[d] = sign * 1.5 * blur * side[(p - 1) / 2][d];
+          }
+        }
+        double above[3], below[3];
+        for (unsigned int d = 0; d < 3; ++d)
+        {
+          above[d] = base[d] + 2.5 * blur * up[d];
+          below[d] = base[d] - 2.5 * blur * up[d];
+        }
+        const double va = at(c3, above), vb = at(c3, below);
+        open = va <= airCeiling && vb >= contrastFloor; // false for NaN too
+      }
+      if (open)
+      {
+        m_Flags[o] |= Band | (m_S[o] >= 0.5 * (c + a) ? Region : 0);
+        m_Label[o] = id;
+        ++m_Result.LevelBandVoxels;
+      }
+    }
+  }
+
   // Near the air side of the air-contrast band (within one blur width): where the level met the wall, voxels mix
   // all three materials and their own value under-states the contrast; there the contrast fraction is at least the
   // region's blur.  A separable running maximum over a box of one blur width.
@@ -1362,11 +1552,11 @@ DescribeCleansing(const ElectronicCleansingResult & result)
     out << "(" << result.Bodies.size() - shown << " more tagged bodies)\n";
   }
   out << "cleansed " << cleansed << " of " << result.Bodies.size() << " tagged bodies, "
-      << result.CleansedVolumeMM3 / 1000.0 << " mL (" << result.ResidueVoxels << " voxels of residue); blur "
-      << std::setprecision(2) << result.BlurSigma << " mm in the slice plane, " << result.SliceBlurSigma
-      << " mm across the slices (measured " << result.MeasuredBlurSigma << ", " << result.MeasuredSliceBlurSigma
-      << " mm), lumen air " << std::setprecision(0) << result.LumenAirHU << " HU, its noise " << result.LumenAirNoiseHU
-      << " HU\n";
+      << result.CleansedVolumeMM3 / 1000.0 << " mL (" << result.ResidueVoxels << " voxels of residue, "
+      << result.LevelBandVoxels << " of the level taken by its geometry); blur " << std::setprecision(2)
+      << result.BlurSigma << " mm in the slice plane, " << result.SliceBlurSigma << " mm across the slices (measured "
+      << result.MeasuredBlurSigma << ", " << result.MeasuredSliceBlurSigma << " mm), lumen air " << std::setprecision(0)
+      << result.LumenAirHU << " HU, its noise " << result.LumenAirNoiseHU << " HU\n";
   return out.str();
 }
 

@@ -85,6 +85,7 @@ ElectronicCleansingImageFilter::PrintSelf(std::ostream & os, Indent indent) cons
      << indent << "ResidueHU: " << p.ResidueHU << " HU\n"
      << indent << "MaximumResidueVoxels: " << p.MaximumResidueVoxels << "\n"
      << indent << "LumenAirThreshold: " << p.LumenAirThreshold << " HU\n"
+     << indent << "CompleteLevelBand: " << (p.CompleteLevelBand ? "on" : "off") << "\n"
      << indent << "Report: " << m_Report.Bodies.size() << " tagged bodies, " << m_Report.CleansedVolumeMM3
      << " mm^3 cleansed, blur " << m_Report.BlurSigma << " mm (" << m_Report.SliceBlurSigma
      << " mm across the slices)\n";
