@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <cstring>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 using namespace itk::LinesOfCurvature;
@@ -468,13 +469,23 @@ TEST(ColonPhantom, TruthJsonIsReadBackByTheStudyReader)
   EXPECT_EQ(json.Get("mimics", "truth").AsArray("mimics").size(), model.GetMimics().size());
 }
 
+namespace {
+/** The noise-free small phantom of `seed` without fluid and with `depth` mm of tagged fluid: the same scene. */
+std::pair<SourceType::Pointer, SourceType::Pointer>
+DryAndWet(std::uint64_t seed, double depth)
+{
+  auto dry = SmallSource(seed, 0.0);
+  dry->Update();
+  auto wet = SmallSource(seed, 0.0);
+  wet->SetFluidDepth(depth);
+  wet->Update();
+  return { dry, wet };
+}
+} // namespace
+
 TEST(ColonPhantom, TaggedFluidFillsTheLumenBelowTheLevel)
 {
-  auto dry = SmallSource(6, 0.0);
-  dry->Update();
-  auto wet = SmallSource(6, 0.0);
-  wet->SetFluidDepth(15.0);
-  wet->Update();
+  const auto [dry, wet] = DryAndWet(6, 15.0);
   const double level = wet->GetModel().GetFluidLevel();
   EXPECT_GT(dry->GetModel().GetFluidLevel(), 1e100);
   EXPECT_EQ(dry->GetModel().GetPolyps().size(), wet->GetModel().GetPolyps().size()); // the same scene
@@ -517,11 +528,7 @@ TEST(ColonPhantom, TaggedFluidFillsTheLumenBelowTheLevel)
 // wall: 260 HU less than the materials give half way through the wall's step.
 TEST(ColonPhantom, FluidTakesThePlaceOfTheAirNotOfTheWall)
 {
-  auto dry = SmallSource(6, 0.0);
-  dry->Update();
-  auto wet = SmallSource(6, 0.0);
-  wet->SetFluidDepth(15.0);
-  wet->Update();
+  const auto [dry, wet] = DryAndWet(6, 15.0);
   const auto & model = wet->GetModel();
   const double level = model.GetFluidLevel();
   const double blur = 4.0 * std::sqrt(0.36 + (0.77 * 0.77 * 2 + 1.6 * 1.6) / 36.0);
