@@ -14,6 +14,7 @@
 
 #include "itkImageRegionConstIterator.h"
 #include "itkMemoryBudget.h"
+#include "itkPointArithmetic.h"
 #include "itkMultiThreaderBase.h"
 #include "itkRegionOfInterestImageFilter.h"
 #include "itkSmoothingRecursiveGaussianImageFilter.h"
@@ -1012,6 +1013,19 @@ private:
     }
   }
 
+  // The height along `up` (unit, on the image axes) of box voxel c3: its position index * spacing on the full
+  // image's axes, in mm.
+  double
+  HeightAlong(const double up[3], const long c3[3]) const
+  {
+    double h = 0.0;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      h += up[d] * static_cast<double>(c3[d] + m_Box.Begin[d]) * m_Spacing[d];
+    }
+    return h;
+  }
+
   // The level's band where noise hid it.  A pool's level is flat and horizontal: up is the patient axis (one of the
   // image's direction cosines' rows, either sense) along which most of the body's air-contrast band points, and
   // the level's height is the median height of those band voxels half way from air to contrast (a body whose band
@@ -1081,15 +1095,7 @@ private:
       {
         continue;
       }
-      const double c = m_Bodies[b].Out.TaggingHU;
-      auto         height = [&](const long c3[3]) {
-        double h = 0.0;
-        for (unsigned int d = 0; d < 3; ++d)
-        {
-          h += up[d] * static_cast<double>(c3[d] + m_Box.Begin[d]) * m_Spacing[d];
-        }
-        return h;
-      };
+      const double       c = m_Bodies[b].Out.TaggingHU;
       std::vector<float> heights;
       for (size_t o = 0; o < m_Count; ++o)
       {
@@ -1099,7 +1105,7 @@ private:
         {
           long c3[3];
           BoxIndex(o, c3[0], c3[1], c3[2]);
-          heights.push_back(static_cast<float>(height(c3)));
+          heights.push_back(static_cast<float>(HeightAlong(up, c3)));
         }
       }
       if (heights.size() < 20)
@@ -1117,30 +1123,13 @@ private:
   MarkOpenLevel(std::uint32_t id, const double up[3], double level, double blur, double c)
   {
     const double a = m_A;
-    auto         height = [&](const long c3[3]) {
-      double h = 0.0;
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        h += up[d] * static_cast<double>(c3[d] + m_Box.Begin[d]) * m_Spacing[d];
-      }
-      return h;
-    };
     // two directions along the level
-    double side[2][3];
-    {
-      const double helper[3] = { std::abs(up[0]) < 0.9 ? 1.0 : 0.0, std::abs(up[0]) < 0.9 ? 0.0 : 1.0, 0.0 };
-      double       e1[3] = { up[1] * helper[2] - up[2] * helper[1],
-                             up[2] * helper[0] - up[0] * helper[2],
-                             up[0] * helper[1] - up[1] * helper[0] };
-      const double n1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        side[0][d] = e1[d] / n1;
-      }
-      side[1][0] = up[1] * side[0][2] - up[2] * side[0][1];
-      side[1][1] = up[2] * side[0][0] - up[0] * side[0][2];
-      side[1][2] = up[0] * side[0][1] - up[1] * side[0][0];
-    }
+    using namespace PointArithmetic;
+    const Point3 u{ { up[0], up[1], up[2] } };
+    const Point3 e1 = Cross(u, { { std::abs(up[0]) < 0.9 ? 1.0 : 0.0, std::abs(up[0]) < 0.9 ? 0.0 : 1.0, 0.0 } });
+    const double n1 = Norm(e1);
+    const Point3 e1u{ { e1[0] / n1, e1[1] / n1, e1[2] / n1 } };
+    const Point3 side[2] = { e1u, Cross(u, e1u) };
     // the smoothed value at box voxel c3 moved by `mm` (image axes), or NaN outside the box
     auto at = [&](const long c3[3], const double mm[3]) {
       long n[3];
@@ -1163,8 +1152,8 @@ private:
       }
       long c3[3];
       BoxIndex(o, c3[0], c3[1], c3[2]);
-      if (std::abs(height(c3) - level) > 2.0 * blur || !Interior(c3[0], c3[1], c3[2]) || InLumen(c3[0], c3[1], c3[2]) ||
-          m_S[o] < a + 0.03 * (c - a) || m_S[o] > c)
+      if (std::abs(HeightAlong(up, c3) - level) > 2.0 * blur || !Interior(c3[0], c3[1], c3[2]) ||
+          InLumen(c3[0], c3[1], c3[2]) || m_S[o] < a + 0.03 * (c - a) || m_S[o] > c)
       {
         continue;
       }
